@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Create .venv from the pinned, hashed environment.lock (idempotent).
+# Usage: bash scripts/setup_env.sh [VENV_DIR]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+venv="${1:-$here/.venv}"
+py="${PYTHON:-python3}"
+stamp="$venv/.lock-sha256"
+want="$(sha256sum "$here/environment.lock" | cut -d' ' -f1)"
+if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
+  exit 0
+fi
+"$py" -c 'import sys; assert sys.version_info >= (3, 11), "Python >= 3.11 is needed (snakemake 9)"'
+"$py" -m venv "$venv"
+# PYTHONDONTWRITEBYTECODE may be set on the machine; compile bytecode at install
+# time anyway, or every Snakemake job pays for recompiling its imports.
+env -u PYTHONDONTWRITEBYTECODE "$venv/bin/python" -m pip install --quiet --disable-pip-version-check \
+  --require-hashes --no-deps -r "$here/environment.lock" \
+  2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
+# the package is imported from the source tree (src/ layout) through a .pth file
+site="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+echo "$here/src" > "$site/adaptive_inverse_src.pth"
+echo "$want" > "$stamp"

@@ -1,0 +1,257 @@
+"""The synthetic servo track writer: the "truth" closed loop of the study.
+
+The STW is not available, so its closed loop is synthesised from the paper's
+own model.  With ``H = B/A`` the DC-normalised eq. (10), the loop transfer
+function is ``L = B/(A - B)`` (so ``L/(1+L) = H``; ``A - B`` has its root at
+``z = 1``: the loop contains an integrator).  An optional unmodelled
+structural mode ``M(z)`` multiplies the loop, ``L' = L M``.
+
+The optical encoder's gain varies with track ``x`` (Section III-A, Fig. 3):
+``k(x) = k0 + delta sin(2 pi x / period)``, period 56 tracks.  With the gain
+in the measurement path the measured position is
+
+    y_m = H_k r + S_k v,   H_k = k L'/(1 + k L'),   S_k = 1/(1 + k L'),
+
+which for ``M = 1`` is ``H_k = k B / (A + (k-1) B)`` (unity DC gain kept;
+the variation is largest near the 1 kHz bandwidth).  ``v`` is the sensor
+noise plus an optional output disturbance, both fed back by the loop as on
+the real machine.  The recorded signal is quantised to the encoder
+resolution.  A seek to track ``i`` uses ``H`` at track ``i`` (LTI within a
+seek); the loop's state carries over from seek to seek.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+
+import control
+import numpy as np
+from scipy import signal
+
+from .model import SAMPLE_TIME, paper_model, polymul, tf_polys
+
+
+@dataclass(frozen=True)
+class PlantParams:
+    """Parameters of the synthetic STW (units: tracks, Hz, samples).
+
+    Attributes
+    ----------
+    encoder_gain_offset : float
+        ``k0``, the mean encoder gain (1 = calibrated encoder).
+    encoder_gain_variation : float
+        ``delta``, amplitude of the periodic encoder-gain fluctuation.
+    encoder_period : float
+        Period of the fluctuation in tracks (56: the optical grating's
+        angular fringe spacing, Section III-A).
+    sensor_noise : float
+        Standard deviation of white sensor noise (track).
+    quantisation : float
+        Encoder resolution (track); 0.5 nrad = 5e-4 track.  0 disables it.
+    mode_freq_hz, mode_zero_freq_hz, mode_damping : float
+        Unmodelled structural mode in the loop: a pole pair at
+        ``mode_freq_hz`` and a zero pair at ``mode_zero_freq_hz`` with damping
+        ``mode_damping``, unity DC gain.  ``mode_freq_hz = 0`` disables it.
+    disturbance_rms, disturbance_freq_hz, disturbance_damping : float
+        Narrowband output disturbance (e.g. disk flutter / windage): white
+        noise through a 2nd-order resonance at ``disturbance_freq_hz``,
+        scaled to ``disturbance_rms`` (track).  ``0`` rms disables it.
+    sample_time : float
+        ``T`` in seconds.
+    """
+
+    encoder_gain_offset: float = 1.0
+    encoder_gain_variation: float = 0.1
+    encoder_period: float = 56.0
+    sensor_noise: float = 0.0075
+    quantisation: float = 5e-4
+    mode_freq_hz: float = 6000.0
+    mode_zero_freq_hz: float = 6300.0
+    mode_damping: float = 0.02
+    disturbance_rms: float = 0.0
+    disturbance_freq_hz: float = 3000.0
+    disturbance_damping: float = 0.05
+    sample_time: float = SAMPLE_TIME
+
+    def __post_init__(self):
+        checks = {
+            "encoder_gain_offset": self.encoder_gain_offset > 0,
+            "encoder_gain_variation": 0 <= self.encoder_gain_variation < self.encoder_gain_offset,
+            "encoder_period": self.encoder_period > 0,
+            "sensor_noise": self.sensor_noise >= 0,
+            "quantisation": self.quantisation >= 0,
+            "mode_freq_hz": 0 <= self.mode_freq_hz < 0.5 / self.sample_time,
+            "mode_zero_freq_hz": 0 < self.mode_zero_freq_hz < 0.5 / self.sample_time
+            or self.mode_freq_hz == 0,
+            "mode_damping": self.mode_damping > 0,
+            "disturbance_rms": self.disturbance_rms >= 0,
+            "disturbance_freq_hz": 0 < self.disturbance_freq_hz < 0.5 / self.sample_time,
+            "disturbance_damping": 0 < self.disturbance_damping < 1,
+            "sample_time": self.sample_time > 0,
+        }
+        bad = [k for k, ok in checks.items() if not ok]
+        if bad:
+            raise ValueError(f"invalid plant parameters: {', '.join(f'{k}={getattr(self, k)!r}' for k in bad)}")
+
+
+def encoder_gain(track, params: PlantParams) -> np.ndarray:
+    """``k(x) = k0 + delta sin(2 pi x / period)`` at track(s) ``x``."""
+    # reduce modulo the period first, so every visit of a track phase gives
+    # bit-identical gains (seek runs cache one seek map per distinct gain)
+    x = np.mod(np.asarray(track, float), params.encoder_period)
+    return params.encoder_gain_offset + params.encoder_gain_variation * np.sin(
+        2 * np.pi * x / params.encoder_period)
+
+
+def structural_mode(params: PlantParams) -> control.TransferFunction:
+    """Unity-DC-gain mode ``M(z)`` (Tustin, prewarped at the pole frequency)."""
+    dt = params.sample_time
+    if params.mode_freq_hz == 0:
+        return control.tf([1.0], [1.0], dt)
+    wp = 2 * np.pi * params.mode_freq_hz
+    wz = 2 * np.pi * params.mode_zero_freq_hz
+    z = params.mode_damping
+    Mc = control.tf([1 / wz**2, 2 * z / wz, 1], [1 / wp**2, 2 * z / wp, 1])
+    return control.sample_system(Mc, dt, method="tustin", prewarp_frequency=wp)
+
+
+@dataclass(frozen=True)
+class SeekMaps:
+    """Linear map of one seek of ``N`` samples at a fixed encoder gain.
+
+    With ``u = [x0; r; v]`` (state, reference, noise; length ``nx + 2N``):
+    ``y = out @ u`` (N,) and ``x_N = end @ u`` (nx,).  ``equilibrium`` is the
+    state at rest with ``r = 1``.
+    """
+
+    out: np.ndarray
+    end: np.ndarray
+    equilibrium: np.ndarray
+
+
+@dataclass(frozen=True)
+class Plant:
+    """The synthetic STW: loop polynomials plus :class:`PlantParams`."""
+
+    params: PlantParams = field(default_factory=PlantParams)
+    nominal: control.TransferFunction | None = None  # DC-normalised eq. (10) if None
+
+    @cached_property
+    def loop_polys(self) -> tuple[np.ndarray, np.ndarray]:
+        """Numerator and denominator of ``L' = L M`` (descending powers)."""
+        H = self.nominal if self.nominal is not None else paper_model(normalise_dc=True)
+        B, A = tf_polys(H)
+        Bp = np.concatenate((np.zeros(A.size - B.size), B))
+        Ln, Ld = B, A - Bp
+        M = structural_mode(self.params)
+        Mn, Md = tf_polys(M)
+        return polymul(Ln, Mn), polymul(Ld, Md)
+
+    def gain(self, track) -> np.ndarray:
+        return encoder_gain(track, self.params)
+
+    def closed_loop_polys(self, k: float):
+        """``(num, den)`` of ``H_k`` and ``(num, den)`` of ``S_k``.
+
+        Descending powers of ``z``, every numerator zero-padded to the length
+        of its denominator, so the pairs can go to ``scipy.signal.lfilter``
+        (which reads coefficients as powers of ``z^-1``) unchanged.
+        """
+        Ln, Ld = self.loop_polys
+        Lnp = np.concatenate((np.zeros(Ld.size - Ln.size), Ln))
+        den = Ld + k * Lnp
+        return (k * Lnp, den), (Ld, den)
+
+    def closed_loop(self, track) -> control.TransferFunction:
+        """``H_k`` at a track, as a python-control transfer function."""
+        (num, den), _ = self.closed_loop_polys(float(self.gain(track)))
+        return control.tf(num, den, self.params.sample_time)
+
+    def sensitivity(self, track) -> control.TransferFunction:
+        """``S_k`` at a track: the path from sensor noise to measured position."""
+        _, (num, den) = self.closed_loop_polys(float(self.gain(track)))
+        return control.tf(num, den, self.params.sample_time)
+
+    @cached_property
+    def loop_ss(self):
+        """``(F, g, h)`` of a realisation of ``L'`` (strictly proper)."""
+        Ln, Ld = self.loop_polys
+        F, g, h, D = signal.tf2ss(Ln, Ld)
+        if np.any(np.abs(D) > 0):
+            raise ValueError("loop must be strictly proper")
+        return F, g[:, 0], h[0]
+
+    def seek_maps(self, k: float, n_samples: int) -> SeekMaps:
+        """Stacked response of a seek at encoder gain ``k`` (see :class:`SeekMaps`).
+
+        State equations (``e = r - y_m`` into the loop, ``y_m = k h x + v``)::
+
+            x(j+1) = (F - k g h) x(j) + g r(j) - g v(j)
+            y_m(j) = k h x(j) + v(j)
+        """
+        F, g, h = self.loop_ss
+        nx = F.shape[0]
+        N = int(n_samples)
+        Ac = F - k * np.outer(g, h)
+        C = k * h
+        out = np.zeros((N, nx + 2 * N))
+        end = np.zeros((nx, nx + 2 * N))
+        # propagate the state map: x(j) = X_j @ u
+        X = np.zeros((nx, nx + 2 * N))
+        X[:, :nx] = np.eye(nx)
+        for j in range(N):
+            out[j] = C @ X
+            out[j, nx + N + j] += 1.0
+            X = Ac @ X
+            X[:, nx + j] += g
+            X[:, nx + N + j] -= g
+        end[:] = X
+        equilibrium = np.linalg.solve(np.eye(nx) - Ac, g)
+        return SeekMaps(out=out, end=end, equilibrium=equilibrium)
+
+    def noise(self, rng: np.random.Generator, n_samples: int) -> np.ndarray:
+        """Sensor noise plus output disturbance ``v`` (track), shape (n_samples,)."""
+        p = self.params
+        v = p.sensor_noise * rng.standard_normal(n_samples) if p.sensor_noise > 0 else np.zeros(n_samples)
+        if p.disturbance_rms > 0:
+            v = v + narrowband_disturbance(rng, n_samples, p.disturbance_rms,
+                                           p.disturbance_freq_hz, p.disturbance_damping,
+                                           p.sample_time)
+        return v
+
+    def quantise(self, y) -> np.ndarray:
+        """Encoder quantisation of a measured position (track)."""
+        q = self.params.quantisation
+        y = np.asarray(y, float)
+        return np.round(y / q) * q if q > 0 else y
+
+    def simulate(self, track, r, rng: np.random.Generator | None = None) -> np.ndarray:
+        """Measured position for reference ``r`` at a fixed track, from rest.
+
+        Used by the frequency-response identification: LTI at one track,
+        ``y = Q(H_k r + S_k v)``.
+        """
+        (hn, hd), (sn, sd) = self.closed_loop_polys(float(self.gain(track)))
+        r = np.asarray(r, float)
+        y = signal.lfilter(hn, hd, r)
+        if rng is not None:
+            y = y + signal.lfilter(sn, sd, self.noise(rng, r.size))
+        return self.quantise(y)
+
+    def with_params(self, **changes) -> "Plant":
+        return Plant(params=replace(self.params, **changes), nominal=self.nominal)
+
+
+def narrowband_disturbance(rng, n_samples, rms, freq_hz, damping, dt) -> np.ndarray:
+    """White noise through a resonance ``w^2/(s^2 + 2 z w s + w^2)`` (matched),
+    scaled so its stationary rms equals ``rms`` (track)."""
+    w = 2 * np.pi * freq_hz
+    poles = np.exp(dt * w * (-damping + 1j * np.sqrt(1 - damping**2)))
+    a = np.real(np.poly([poles, np.conj(poles)]))
+    b = [np.sum(a)]
+    # stationary variance of the AR(2) driven by unit white noise, via its impulse response
+    imp = signal.lfilter(b, a, np.r_[1.0, np.zeros(int(20 / (damping * w * dt)) + 100)])
+    scale = rms / np.sqrt(np.sum(imp**2))
+    burn = min(int(5 / (damping * w * dt)) + 10, 100000)
+    e = rng.standard_normal(n_samples + burn)
+    return scale * signal.lfilter(b, a, e)[burn:]

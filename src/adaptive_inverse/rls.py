@@ -1,0 +1,175 @@
+"""Recursive least squares, eq. (11)-(16) (Section IV).
+
+Parameter vector (eq. 13) ``theta = [a_1..a_n, b_0..b_m]`` and regressor
+(eq. 12, equation-error form)
+
+    phi(j) = [-y(j-1) .. -y(j-n), r(j-p) .. r(j-p-m)],   p = n - m,
+
+so ``y(j) = phi(j)^T theta`` for ``H = B/A`` (eq. 3, 6).  With ``n = 7``,
+``m = 5``: ``theta0 = [0_7, 1, 0_5]`` is ``y(j) = r(j-2)``, "unity gain".
+
+Units of ``P``: ``P`` has the units of ``1/phi^2``.  ``P0 = I`` with ``phi``
+in tracks is a very strong prior (the estimate barely moves from
+``theta0``); the same ``P0 = I`` with ``phi`` in encoder counts (2000 per
+track) equals ``4e6 I`` in tracks.  ``P0`` is therefore always a parameter.
+
+Two implementations that agree to round-off:
+
+* :func:`rls_reference` -- eq. (14)-(16) sample by sample (``P`` kept
+  symmetric), the definition.
+* :func:`rls_seek_update` -- with the inverse held fixed over a seek,
+  RLS over the seek's ``N`` samples equals one regularised least-squares
+  update from the previous seek's ``(theta, P)``::
+
+      P_N^{-1} = lambda^N P_0^{-1} + sum_j lambda^{N-j} phi_j phi_j^T
+
+  evaluated in covariance form through the matrix-inversion lemma
+  (an ``N x N`` system, well conditioned: ``D + Phi P Phi^T`` with
+  ``D = diag(lambda^j)``), so ``P`` never has to be inverted.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy import linalg
+from scipy.linalg import lapack
+
+
+def unity_gain_theta(n: int = 7, m: int = 5) -> np.ndarray:
+    """``theta0 = [0_n, 1, 0_m]``: the extremely poor initial estimate of V-A."""
+    th = np.zeros(n + m + 1)
+    th[n] = 1.0
+    return th
+
+
+@lru_cache(maxsize=64)
+def _regressor_index(N: int, n: int, m: int, start: int):
+    """Gather indices into ``concat(y, r)`` and signs for :func:`regressors`."""
+    p = n - m
+    j = np.arange(start, N)[:, None]
+    iy = j - np.arange(1, n + 1)[None, :]            # y(j-1) .. y(j-n)
+    ir = N + j - p - np.arange(0, m + 1)[None, :]    # r(j-p) .. r(j-p-m)
+    idx = np.concatenate((iy, ir), axis=1)
+    sign = np.concatenate((-np.ones(n), np.ones(m + 1)))
+    idx.setflags(write=False)
+    sign.setflags(write=False)
+    return idx, sign
+
+
+def regressors(r, y, n: int = 7, m: int = 5, start: int | None = None):
+    """Regressor matrix and targets over one seek, eq. (12).
+
+    Parameters
+    ----------
+    r, y : array_like, shape (N,)
+        Closed-loop input and output of one seek, samples ``j = 0..N-1``.
+    n, m : int
+        Model orders (``n >= m``).
+    start : int, optional
+        First sample used; default ``n`` (the paper skips the first ``n``
+        samples so that ``phi`` holds data of this seek only).
+
+    Returns
+    -------
+    Phi : ndarray, shape (N - start, n + m + 1)
+        Row ``j - start`` is ``phi(j)^T``.
+    Y : ndarray, shape (N - start,)
+    """
+    r = np.asarray(r)
+    y = np.asarray(y)
+    p = n - m
+    if start is None:
+        start = n
+    if start < n or start < p + m:
+        raise ValueError(f"start must be >= {max(n, p + m)} so phi uses this seek's data only")
+    N = y.size
+    if r.size != N:
+        raise ValueError("r and y must have the same length")
+    idx, sign = _regressor_index(N, n, m, start)
+    Phi = np.concatenate((y, r))[idx] * sign
+    return Phi, y[start:].copy()
+
+
+def rls_step(theta, P, phi, y, forgetting: float = 1.0):
+    """One RLS step, eq. (14)-(16).  Returns new ``(theta, P)``."""
+    Pphi = P @ phi
+    denom = forgetting + phi @ Pphi
+    L = Pphi / denom                                  # eq. (15)
+    theta = theta + L * (y - phi @ theta)             # eq. (14)
+    P = (P - np.outer(Pphi, Pphi) / denom) / forgetting  # eq. (16)
+    P = 0.5 * (P + P.T)
+    return theta, P
+
+
+def rls_reference(theta, P, Phi, Y, forgetting: float = 1.0):
+    """RLS over a block of samples, one :func:`rls_step` per row."""
+    theta = np.array(theta, float)
+    P = np.array(P, float)
+    for phi, y in zip(Phi, Y):
+        theta, P = rls_step(theta, P, phi, y, forgetting)
+    return theta, P
+
+
+def sqrt_information(P) -> np.ndarray:
+    """Upper-triangular ``R`` with ``R^T R = P^{-1}`` (square-root information)."""
+    P = np.asarray(P, float)
+    # P = L L^T  ->  P^-1 = L^-T L^-1, and R = L^-1 is lower; use the reversal trick
+    # to get an upper-triangular factor: chol of the inverse computed stably via QR.
+    Linv = linalg.solve_triangular(linalg.cholesky(P, lower=True), np.eye(P.shape[0]), lower=True)
+    return linalg.qr(Linv, mode="r")[0]
+
+
+def covariance(R) -> np.ndarray:
+    """``P = (R^T R)^{-1}`` from a square-root information factor."""
+    Rinv = linalg.solve_triangular(np.asarray(R, float), np.eye(R.shape[0]))
+    P = Rinv @ Rinv.T
+    return 0.5 * (P + P.T)
+
+
+def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0):
+    """RLS over a block of samples as one least-squares update (see module doc).
+
+    Works on the square-root information factor ``R`` (``R^T R = P^{-1}``):
+    one Householder QR of the stacked ``[sqrt(lambda^N) [R, R theta];
+    sqrt(lambda^(N-j)) [phi_j^T, y_j]]`` gives the new ``[R, R theta]``.
+    QR is backward stable, so the estimate keeps ~``eps sqrt(cond P)``
+    accuracy even when ``P`` is extremely ill-conditioned (regressors in
+    absolute encoder counts), where the covariance recursion loses it.
+
+    Parameters
+    ----------
+    theta : (q,) ndarray
+    R : (q, q) ndarray, upper triangular
+    Phi : (N, q) ndarray
+    Y : (N,) ndarray
+    forgetting : float in (0, 1]
+
+    Returns
+    -------
+    theta, R : the estimate and factor after the block; equal, up to
+        round-off, to :func:`rls_reference` from ``P = covariance(R)``.
+    """
+    Phi = np.asarray(Phi, float)
+    Y = np.asarray(Y, float)
+    N, q = Phi.shape
+    if N == 0:
+        return np.array(theta, float), np.array(R, float)
+    M = np.empty((q + N, q + 1))
+    M[:q, :q] = R
+    M[:q, q] = R @ theta
+    M[q:, :q] = Phi
+    M[q:, q] = Y
+    if forgetting != 1.0:
+        M[:q] *= np.sqrt(forgetting ** N)
+        M[q:] *= np.sqrt(forgetting ** np.arange(N - 1, -1, -1.0))[:, None]
+    # LAPACK directly: the wrappers' checks cost more than the 56 x 14 QR itself
+    qr, _tau, _work, info = lapack.dgeqrf(M, overwrite_a=1)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgeqrf failed (info={info})")
+    T = np.triu(qr[:q + 1])
+    Rn = T[:q, :q]
+    theta_new, info = lapack.dtrtrs(Rn, T[:q, q])
+    if info != 0:
+        raise np.linalg.LinAlgError("singular information factor: no data and no prior in some direction")
+    return theta_new, Rn

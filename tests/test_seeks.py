@@ -1,0 +1,114 @@
+import numpy as np
+import pytest
+
+from adaptive_inverse.model import paper_model, tf_polys
+from adaptive_inverse.plant import Plant, PlantParams
+from adaptive_inverse.rls import (covariance, regressors, rls_reference, rls_seek_update,
+                                  sqrt_information, unity_gain_theta)
+from adaptive_inverse.seeks import SeekSettings, Variant, ideal_response, paper_variant, run_seeks
+
+H = paper_model(normalise_dc=True)
+B, A = tf_polys(H)
+IDEAL_PLANT = Plant(PlantParams(encoder_gain_variation=0.0, sensor_noise=0.0, quantisation=0.0,
+                                mode_freq_hz=0.0))
+
+
+def test_nonadaptive_on_exact_model_is_ideal_every_seek():
+    run = run_seeks(IDEAL_PLANT, paper_variant("nonadaptive"), SeekSettings(n_seeks=30), model=H)
+    y0 = ideal_response(B, A)
+    # the carried r tail and plant state make every seek the ideal FIR response
+    np.testing.assert_allclose(run.y, np.broadcast_to(y0, run.y.shape), atol=1e-9)
+    assert np.all(run.settling == 8) and not run.censored.any()
+    assert np.all(run.n_nmp == 2)
+
+
+def test_r_is_continuous_across_seeks():
+    run = run_seeks(IDEAL_PLANT, paper_variant("nonadaptive"), SeekSettings(n_seeks=5), model=H)
+    r_abs = run.r + (run.track - 1)[:, None]
+    jumps = r_abs[1:, 0] - r_abs[:-1, -1]
+    within = np.abs(np.diff(r_abs, axis=1)).max()
+    # r at the start of a seek continues the unfinished tail, not a restart from 0
+    assert np.all(np.abs(jumps) < 0.01 * within)
+    assert abs(run.r[0, -1] - 1) > 1e-3    # the inverse's slow tail is real (~1 % at kf)
+
+
+def test_same_seed_same_bytes_and_seeds_differ():
+    plant = Plant()
+    v = paper_variant("adaptive_lpf_reset")
+    s = SeekSettings(n_seeks=40)
+    a, b = run_seeks(plant, v, s, seed=7), run_seeks(plant, v, s, seed=7)
+    c = run_seeks(plant, v, s, seed=8)
+    assert a.y.tobytes() == b.y.tobytes() and a.theta.tobytes() == b.theta.tobytes()
+    assert a.y.tobytes() != c.y.tobytes()
+
+
+def _replay(run, variant, form):
+    """RLS over a run's recorded seeks (open loop) with one form."""
+    theta = unity_gain_theta()
+    P = variant.p0 * np.eye(13)
+    state = sqrt_information(P) if form == "fast" else P
+    out = []
+    for r, y in zip(run.r, run.y):
+        Phi, Y = regressors(r, y)
+        if form == "fast":
+            theta, state = rls_seek_update(theta, state, Phi, Y)
+        else:
+            theta, state = rls_reference(theta, state, Phi, Y)
+        out.append(theta)
+    return np.array(out), (covariance(state) if form == "fast" else state)
+
+
+def test_fast_and_reference_rls_agree_on_real_seek_data():
+    variant = paper_variant("adaptive_baseline", regressor="relative", p0=4e6)
+    run = run_seeks(Plant(), variant, SeekSettings(n_seeks=60), seed=3)
+    th_f, P_f = _replay(run, variant, "fast")
+    th_r, P_r = _replay(run, variant, "reference")
+    rel = np.max(np.abs(th_f - th_r), axis=1) / np.max(np.abs(th_r), axis=1)
+    assert rel.max() < 1e-9
+    assert np.max(np.abs(P_f - P_r)) / np.max(np.abs(P_r)) < 1e-9
+    # and the run's own estimates are these
+    assert np.max(np.abs(run.theta - th_f)) / np.max(np.abs(th_f)) < 1e-9
+
+
+def test_adaptive_runs_fast_and_reference_agree_at_first_seeks():
+    variant = paper_variant("adaptive_lpf_reset", regressor="relative", p0=4e6)
+    s = SeekSettings(n_seeks=5)
+    a = run_seeks(Plant(), variant, s, seed=1, rls="fast")
+    b = run_seeks(Plant(), variant, s, seed=1, rls="reference")
+    rel = np.max(np.abs(a.theta - b.theta)) / np.max(np.abs(b.theta))
+    assert rel < 1e-8
+
+
+@pytest.mark.parametrize("regressor,p0", [("relative", 4e6), ("absolute", 1.0)])
+def test_lpf_reset_converges_to_8_samples_on_ideal_plant(regressor, p0):
+    plant = Plant(PlantParams(encoder_gain_variation=0.0, sensor_noise=1e-3, quantisation=5e-4))
+    run = run_seeks(plant, paper_variant("adaptive_lpf_reset", regressor=regressor, p0=p0),
+                    SeekSettings(n_seeks=120), seed=0)
+    assert run.settling[0] > 15                  # poor initial model: slow first seek
+    assert np.median(run.settling[20:]) <= 9
+    assert np.all(run.n_nmp[30:] >= 2)           # the NMP pair (at least) is identified
+
+
+def test_covariance_reset_keeps_P_from_shrinking():
+    plant = Plant()
+    s = SeekSettings(n_seeks=200)
+    lpf = run_seeks(plant, paper_variant("adaptive_lpf"), s, seed=0)
+    rst = run_seeks(plant, paper_variant("adaptive_lpf_reset"), s, seed=0)
+    np.testing.assert_allclose(rst.p_trace[:2], lpf.p_trace[:2])
+    # lambda = 1 without reset: P only shrinks, seek after seek
+    assert np.all(np.diff(lpf.p_trace) < 0)
+    # with reset every seek starts from P(2, kf), so P(i, kf) is one seek's
+    # update of it: it stays within a few percent of P(2, kf)
+    np.testing.assert_allclose(rst.p_trace[2:], rst.p_trace[1], rtol=0.05)
+    assert lpf.p_trace[-1] < 0.7 * rst.p_trace[-1]
+
+
+def test_variant_validation():
+    with pytest.raises(ValueError, match="forgetting"):
+        Variant("x", forgetting=1.5)
+    with pytest.raises(ValueError, match="regressor"):
+        Variant("x", regressor="bogus")
+    with pytest.raises(ValueError, match="unknown variant"):
+        paper_variant("nope")
+    with pytest.raises(ValueError, match="model"):
+        run_seeks(Plant(), paper_variant("nonadaptive"), SeekSettings(n_seeks=2))
