@@ -65,8 +65,8 @@ class PlantParams:
     encoder_period: float = 56.0
     sensor_noise: float = 0.0075
     quantisation: float = 5e-4
-    mode_freq_hz: float = 6000.0
-    mode_zero_freq_hz: float = 6300.0
+    mode_freq_hz: float = 6800.0
+    mode_zero_freq_hz: float = 6900.0
     mode_damping: float = 0.02
     disturbance_rms: float = 0.0
     disturbance_freq_hz: float = 3000.0

@@ -1,0 +1,268 @@
+"""Frequency-response identification by pseudo-random sinusoidal injection (Section III-A).
+
+A periodic multisine ``r`` (one period of ``P`` samples, flat amplitude
+spectrum on the FFT lines of one period inside a band) is injected as the
+closed-loop reference at a fixed track.  After ``n_transient`` periods the
+response is periodic up to noise; every steady-state period is Fourier
+transformed and the frequency response on the excited lines is
+
+    H(f_k) = mean_p Y_p(k) / R(k),
+
+with the variance of that mean estimated from the period-to-period scatter,
+``var_p(Y_p(k) / R(k)) / n_periods``.  Because the excitation and the
+analysis window are both exactly one period, there is no leakage: for a
+noise-free LTI system whose transient has died out the estimate equals the
+true frequency response on the excited lines.
+
+Units: positions in tracks, time in samples of ``dt`` seconds (default
+``T = 68e-6`` s), frequencies in Hz.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model import SAMPLE_TIME
+from .plant import Plant
+
+#: Default multisine period (samples): 14.4 Hz line spacing at T = 68 us.
+DEFAULT_PERIOD = 1024
+#: Default excitation rms (track).
+DEFAULT_RMS = 0.1
+
+
+@dataclass(frozen=True)
+class Multisine:
+    """One period of a periodic multisine excitation.
+
+    Attributes
+    ----------
+    signal : ndarray, shape (P,)
+        One period of the reference (track).
+    lines : ndarray of int, shape (F,)
+        Excited FFT lines ``k`` of a ``P``-sample period (``0 < k < P/2``).
+    freqs_hz : ndarray, shape (F,)
+        Their frequencies ``k / (P dt)`` (Hz).
+    dt : float
+        Sample time (s).
+    """
+
+    signal: np.ndarray
+    lines: np.ndarray
+    freqs_hz: np.ndarray
+    dt: float
+
+    @property
+    def period(self) -> int:
+        """``P``, samples per period."""
+        return self.signal.size
+
+
+@dataclass(frozen=True)
+class FRFEstimate:
+    """Nonparametric frequency-response estimate on the excited lines.
+
+    Attributes
+    ----------
+    freqs_hz : ndarray, shape (F,)
+    H : ndarray of complex, shape (F,)
+        ``mean_p Y_p / R``.
+    variance : ndarray, shape (F,)
+        Variance of ``H`` (of its complex value, ``E|H - E H|^2``), from the
+        period-to-period scatter.
+    """
+
+    freqs_hz: np.ndarray
+    H: np.ndarray
+    variance: np.ndarray
+
+
+@dataclass(frozen=True)
+class TrackFRFs:
+    """Frequency responses identified at several tracks.
+
+    Attributes
+    ----------
+    tracks : ndarray, shape (n_tracks,)
+    freqs_hz : ndarray, shape (F,)
+    H : ndarray of complex, shape (n_tracks, F)
+    variance : ndarray, shape (n_tracks, F)
+    """
+
+    tracks: np.ndarray
+    freqs_hz: np.ndarray
+    H: np.ndarray
+    variance: np.ndarray
+
+
+def excited_lines(period_samples: int, band_hz: tuple[float, float],
+                  dt: float = SAMPLE_TIME) -> np.ndarray:
+    """FFT lines ``k`` with ``band_hz[0] <= k/(P dt) <= band_hz[1]``, excluding DC and Nyquist."""
+    P = int(period_samples)
+    k = np.arange(1, (P + 1) // 2)  # strictly between DC and Nyquist
+    f = k / (P * dt)
+    return k[(f >= band_hz[0]) & (f <= band_hz[1])]
+
+
+def schroeder_phases(n_lines: int) -> np.ndarray:
+    """Schroeder phases ``-pi k (k - 1) / F``, ``k = 1..F``: a low crest factor."""
+    k = np.arange(1, n_lines + 1)
+    return -np.pi * k * (k - 1) / n_lines
+
+
+def multisine(period_samples: int = DEFAULT_PERIOD, band_hz: tuple[float, float] = (50.0, 7300.0),
+              dt: float = SAMPLE_TIME, rms: float = DEFAULT_RMS, phases: str = "schroeder",
+              rng: np.random.Generator | None = None) -> Multisine:
+    """One period of a flat-spectrum multisine.
+
+    Parameters
+    ----------
+    period_samples : int
+        ``P``, samples per period (>= 4).
+    band_hz : (float, float)
+        Every FFT line of one period in ``[f_lo, f_hi]`` Hz is excited with
+        the same amplitude (DC and Nyquist never are).
+    dt : float
+        Sample time (s).
+    rms : float
+        Rms of the signal (track), > 0.
+    phases : {"schroeder", "random"}
+        Schroeder phases (deterministic, low crest factor) or independent
+        uniform phases drawn from ``rng``.
+    rng : numpy.random.Generator, optional
+        Required for ``phases="random"``.
+
+    Returns
+    -------
+    Multisine
+        ``signal`` of shape (P,) with zero mean and the requested rms.
+    """
+    if int(period_samples) < 4:
+        raise ValueError(f"period_samples must be >= 4, got {period_samples}")
+    if not rms > 0:
+        raise ValueError(f"rms must be > 0, got {rms}")
+    P = int(period_samples)
+    lines = excited_lines(P, band_hz, dt)
+    if lines.size == 0:
+        raise ValueError(f"no FFT line of a {P}-sample period lies in {band_hz} Hz")
+    if phases == "schroeder":
+        phi = schroeder_phases(lines.size)
+    elif phases == "random":
+        if rng is None:
+            raise ValueError("phases='random' needs an rng")
+        phi = rng.uniform(0.0, 2 * np.pi, lines.size)
+    else:
+        raise ValueError(f"phases must be 'schroeder' or 'random', got {phases!r}")
+    spectrum = np.zeros(P // 2 + 1, complex)
+    spectrum[lines] = np.exp(1j * phi)
+    x = np.fft.irfft(spectrum, n=P)
+    x *= rms / np.sqrt(np.mean(x**2))
+    return Multisine(signal=x, lines=lines, freqs_hz=lines / (P * dt), dt=dt)
+
+
+def estimate_frf(r_period, y, n_periods: int, n_transient: int, lines,
+                 dt: float = SAMPLE_TIME) -> FRFEstimate:
+    """Frequency response from the response to a periodic excitation.
+
+    Parameters
+    ----------
+    r_period : array_like, shape (P,)
+        One period of the excitation (track).
+    y : array_like, shape ((n_transient + n_periods) * P,)
+        Measured response, starting with the first excitation sample (track).
+    n_periods : int
+        Steady-state periods averaged, >= 2 (the variance needs two).
+    n_transient : int
+        Leading periods discarded, >= 0.
+    lines : array_like of int, shape (F,)
+        Excited FFT lines.
+    dt : float
+        Sample time (s).
+
+    Returns
+    -------
+    FRFEstimate
+    """
+    r_period = np.asarray(r_period, float)
+    y = np.asarray(y, float)
+    lines = np.asarray(lines, int)
+    P = r_period.size
+    if n_periods < 2 or n_transient < 0:
+        raise ValueError(f"need n_periods >= 2 and n_transient >= 0, got {n_periods}, {n_transient}")
+    if y.shape != ((n_transient + n_periods) * P,):
+        raise ValueError(f"y must have shape ({(n_transient + n_periods) * P},), got {y.shape}")
+    R = np.fft.rfft(r_period)[lines]
+    Y = np.fft.rfft(y[n_transient * P:].reshape(n_periods, P), axis=1)[:, lines]
+    G = Y / R  # per-period estimates, (n_periods, F)
+    variance = np.var(G, axis=0, ddof=1) / n_periods
+    return FRFEstimate(freqs_hz=lines / (P * dt), H=G.mean(axis=0), variance=variance)
+
+
+def track_seeds(seed: int, n_tracks: int) -> list[np.random.SeedSequence]:
+    """Independent seed sequences, one per track position, spawned from ``seed``."""
+    return np.random.SeedSequence(seed).spawn(n_tracks)
+
+
+def identify_tracks(plant: Plant, tracks, seed: int = 0, excitation: Multisine | None = None,
+                    n_periods: int = 16, n_transient: int = 2) -> TrackFRFs:
+    """Identify the closed-loop frequency response at each track (Fig. 2).
+
+    At every track the plant starts from rest, the multisine is injected for
+    ``n_transient + n_periods`` periods (time-domain :meth:`Plant.simulate`,
+    with sensor noise and quantisation), and :func:`estimate_frf` is applied.
+
+    Parameters
+    ----------
+    plant : Plant
+    tracks : array_like, shape (n_tracks,)
+        Track of each experiment.
+    seed : int
+        The noise of the experiment at position ``i`` of ``tracks`` comes
+        from the ``i``-th child of ``numpy.random.SeedSequence(seed)``; the
+        result is a deterministic function of ``seed``.
+    excitation : Multisine, optional
+        Default ``multisine()`` (1024 samples, 50-7300 Hz, 0.1 track rms,
+        Schroeder phases).
+    n_periods, n_transient : int
+        See :func:`estimate_frf`.
+
+    Returns
+    -------
+    TrackFRFs
+        ``H`` and ``variance`` of shape (n_tracks, F).
+    """
+    tracks = np.asarray(tracks, float)
+    ms = multisine(dt=plant.params.sample_time) if excitation is None else excitation
+    r = np.tile(ms.signal, n_transient + n_periods)
+    H = np.empty((tracks.size, ms.lines.size), complex)
+    variance = np.empty((tracks.size, ms.lines.size))
+    for i, (track, ss) in enumerate(zip(tracks, track_seeds(seed, tracks.size))):
+        y = plant.simulate(track, r, np.random.default_rng(ss))
+        est = estimate_frf(ms.signal, y, n_periods, n_transient, ms.lines, ms.dt)
+        H[i], variance[i] = est.H, est.variance
+    return TrackFRFs(tracks=tracks, freqs_hz=ms.freqs_hz, H=H, variance=variance)
+
+
+def nearest_lines(freqs_hz, at_hz) -> np.ndarray:
+    """Index of the line of ``freqs_hz`` nearest to each frequency of ``at_hz``."""
+    freqs_hz = np.asarray(freqs_hz, float)
+    return np.abs(freqs_hz[None, :] - np.asarray(at_hz, float)[:, None]).argmin(axis=1)
+
+
+def magnitude_vs_track(freqs_hz, H, at_hz=(100.0, 1000.0, 3000.0)) -> np.ndarray:
+    """``|H|`` at the lines nearest ``at_hz`` per track, mean over tracks removed (Fig. 3).
+
+    Parameters
+    ----------
+    freqs_hz : array_like, shape (F,)
+    H : array_like of complex, shape (n_tracks, F)
+    at_hz : sequence of float, length K
+
+    Returns
+    -------
+    ndarray, shape (n_tracks, K)
+        ``|H(track, f_k)| - mean_track |H(track, f_k)|`` (absolute magnitude, not dB).
+    """
+    mag = np.abs(np.asarray(H)[:, nearest_lines(freqs_hz, at_hz)])
+    return mag - mag.mean(axis=0)
