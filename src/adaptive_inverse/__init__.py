@@ -3,15 +3,34 @@
 Rigney, Pao & Lawrence, "Adaptive Inverse Control for Settling Performance
 Improvements", ACC 2009, on a synthetic servo track writer.  Units: tracks
 (1 track = 1 urad) and samples (T = 68 us).
+
+The public names below are imported lazily (PEP 562), so that importing one
+submodule (as each pipeline step does) loads only what it uses -- the
+workflow declares exactly those source files as a step's inputs.
 """
-from .inversion import Inverse, InversionError, split_zeros, taylor_coefficients, taylor_inverse
-from .model import (SAMPLE_TIME, bandwidth_hz, dc_gain, freqresp, paper_model, polys_to_theta,
-                    tf_polys, theta_to_polys)
-from .plant import Plant, PlantParams, encoder_gain
-from .rls import (covariance, regressors, rls_reference, rls_seek_update, rls_step,
-                  sqrt_information, unity_gain_theta)
-from .seeks import VARIANTS, SeekRun, SeekSettings, Variant, ideal_response, paper_variant, run_seeks
-from .settling import Settling, periodic_amplitude, periodicity_peak_ratio, settling_time
-from .trajectory import desired_trajectory
+from importlib import import_module
 
 __version__ = "0.1.0"
+
+_EXPORTS = {
+    "inversion": ["Inverse", "InversionError", "split_zeros", "taylor_coefficients", "taylor_inverse"],
+    "model": ["SAMPLE_TIME", "bandwidth_hz", "dc_gain", "freqresp", "paper_model", "polys_to_theta",
+              "tf_polys", "theta_to_polys"],
+    "plant": ["Plant", "PlantParams", "encoder_gain"],
+    "rls": ["covariance", "regressors", "rls_reference", "rls_seek_update", "rls_step",
+            "sqrt_information", "unity_gain_theta"],
+    "seeks": ["VARIANTS", "SeekRun", "SeekSettings", "Variant", "ideal_response", "paper_variant",
+              "run_seeks"],
+    "settling": ["Settling", "periodic_amplitude", "periodicity_peak_ratio", "settling_time"],
+    "trajectory": ["desired_trajectory"],
+    "identification": ["multisine", "estimate_frf", "identify_tracks", "magnitude_vs_track"],
+    "fitting": ["FitError", "FitResult", "fit_frf", "fit_report"],
+}
+_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name):
+    if name in _WHERE:
+        return getattr(import_module(f".{_WHERE[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

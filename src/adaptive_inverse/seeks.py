@@ -337,6 +337,84 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
                    meta=dict(seed=seed, rls=rls, n_plants=len(maps)))
 
 
+def settings_from_config(seeks: dict, trajectory: dict, inverse: dict, settling: dict
+                         ) -> SeekSettings:
+    """``SeekSettings`` from the pipeline config's ``seeks``, ``trajectory``,
+    ``inverse`` and ``settling`` sections (plain dicts)."""
+    return SeekSettings(n_seeks=int(seeks["n_seeks"]), kf=int(seeks["kf"]),
+                        d=int(trajectory["d"]), taylor_order=int(inverse["taylor_order"]),
+                        window=float(settling["window"]), tail_seeks=int(seeks["tail_seeks"]))
+
+
+#: Config sections each variant depends on, beyond plant/seeks/trajectory/...
+VARIANT_SECTIONS = {
+    "nonadaptive": (),
+    "adaptive_baseline": ("rls",),
+    "adaptive_lpf": ("rls", "prefilter"),
+    "adaptive_lpf_reset": ("rls", "prefilter", "covariance_reset"),
+}
+
+
+def variant_from_config(name: str, rls: dict | None = None, prefilter: dict | None = None,
+                        covariance_reset: dict | None = None) -> Variant:
+    """The named paper variant configured by the config sections that concern it."""
+    overrides = {}
+    if rls is not None:
+        overrides.update(p0=float(rls["p0"]), forgetting=float(rls["forgetting"]),
+                         regressor=rls["regressor"],
+                         encoder_offset_tracks=float(rls["encoder_offset_tracks"]),
+                         counts_per_track=float(rls["counts_per_track"]))
+    if prefilter is not None:
+        overrides.update(prefilter_order=int(prefilter["order"]),
+                         prefilter_corner_hz=float(prefilter["corner_hz"]))
+    if covariance_reset is not None:
+        overrides.update(covariance_reset_seek=int(covariance_reset["seek"]))
+    return paper_variant(name, **overrides)
+
+
+def seek_table(run: SeekRun):
+    """Per-seek results as a ``pandas.DataFrame`` (one row per seek)."""
+    import pandas as pd
+
+    cols = {
+        "seek": np.arange(1, run.track.size + 1),
+        "track": run.track,
+        "encoder_gain": run.encoder_gain,
+        "settling_time": run.settling,
+        "censored": run.censored,
+        "nmp_zeros": run.n_nmp,
+        "inverse_failed": run.inverse_failed,
+        "y_final": run.y[:, -1],
+        "y_peak": run.y.max(axis=1),
+    }
+    if np.isfinite(run.theta).any():
+        names = [f"a{i}" for i in range(1, 8)] + [f"b{i}" for i in range(6)]
+        for j, nm in enumerate(names[: run.theta.shape[1]]):
+            cols[f"theta_{nm}"] = run.theta[:, j]
+        cols["p_trace"] = run.p_trace
+    return pd.DataFrame(cols)
+
+
+def save_run(path, run: SeekRun) -> None:
+    """Write a run's arrays to ``.npz`` (see :func:`load_run`)."""
+    from .io import save_npz
+
+    save_npz(path, track=run.track, encoder_gain=run.encoder_gain, y=run.y, r=run.r,
+             settling=run.settling, censored=run.censored, n_nmp=run.n_nmp,
+             inverse_failed=run.inverse_failed, theta=run.theta, p_trace=run.p_trace,
+             variant=np.array(run.variant), seed=np.array(run.meta.get("seed", -1)))
+
+
+def load_run(path) -> SeekRun:
+    from .io import load_npz
+
+    d = load_npz(path)
+    return SeekRun(variant=str(d["variant"]), track=d["track"], encoder_gain=d["encoder_gain"],
+                   y=d["y"], r=d["r"], settling=d["settling"], censored=d["censored"],
+                   n_nmp=d["n_nmp"], inverse_failed=d["inverse_failed"], theta=d["theta"],
+                   p_trace=d["p_trace"], meta={"seed": int(d["seed"])})
+
+
 def ideal_response(B, A, settings: SeekSettings = SeekSettings()) -> np.ndarray:
     """Noise-free response of the model ``B/A`` to its own inverse (eq. 9), N samples."""
     N = settings.kf + 1

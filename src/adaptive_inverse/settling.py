@@ -85,3 +85,23 @@ def periodicity_peak_ratio(x, period: float = 56.0) -> float:
     freqs = np.fft.rfftfreq(N)
     others = spec[(freqs > 0) & (np.abs(freqs - f0) > 1.5 / N)]
     return float(p0 / np.median(others))
+
+
+def summarise(settling, censored) -> dict:
+    """Summary statistics of per-seek settling times (samples).
+
+    ``std`` is the sample standard deviation (``ddof = 1``).  Censored seeks
+    (not settled within the record) enter with their lower bound and are
+    counted in ``censored``.
+    """
+    ts = np.asarray(settling, float)
+    return {
+        "n_seeks": int(ts.size),
+        "mean": float(ts.mean()),
+        "std": float(ts.std(ddof=1)) if ts.size > 1 else float("nan"),
+        "median": float(np.median(ts)),
+        "p90": float(np.percentile(ts, 90)),
+        "max": int(ts.max()),
+        "censored": int(np.sum(censored)),
+        "fraction_above_40": float(np.mean(ts > 40)),
+    }

@@ -1,0 +1,11 @@
+# A small study for the end-to-end test: few tracks, few seeks.
+identification:
+  n_tracks: 12
+  period_samples: 1024
+  n_periods: 3
+seeks:
+  n_seeks: 60
+figures:
+  example_seeks: [20, 40]
+fidelity:
+  seeds: [101, 102]

@@ -1,0 +1,43 @@
+# Adaptive inverse control for settling performance (Rigney, Pao & Lawrence, ACC 2009):
+# the whole study, from the synthetic servo track writer to the paper.
+#
+#   snakemake --cores all                 # everything
+#   snakemake --cores all --configfile .test/config/config.yaml   # small test study
+import sys
+from pathlib import Path
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+sys.path.insert(0, str(Path(workflow.basedir) / "src"))
+from adaptive_inverse.validation import check_consistency, check_schema  # noqa: E402
+
+SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
+
+
+configfile: "config/config.yaml"
+
+
+# every problem at once, each named by its key with the allowed range; then defaults
+check_schema(config, SCHEMA)
+validate(config, str(SCHEMA), set_default=True)
+check_consistency(config)
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/identification.smk"
+include: "workflow/rules/fit.smk"
+include: "workflow/rules/seeks.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/tables.smk"
+include: "workflow/rules/paper.smk"
+
+
+rule all:
+    input:
+        rules.paper.output.html,
+        rules.paper.output.pdf,
+        ALL_FIGURES,
+        ALL_TABLES,
+        expand("results/seeks/{variant}.csv", variant=VARIANTS),
+    default_target: True

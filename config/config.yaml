@@ -1,0 +1,73 @@
+# Every parameter of the study, grouped by stage.  Validated against
+# workflow/schemas/config.schema.yaml (which documents units, ranges and the
+# physics of each value).  Units: tracks (1 track = 1 urad), samples (T = 68 us), Hz.
+
+plant:                          # the synthetic servo track writer (truth)
+  encoder_gain_offset: 1.0
+  encoder_gain_variation: 0.10
+  encoder_period: 56
+  sensor_noise: 0.0075
+  quantisation: 0.0005
+  mode_freq_hz: 6800.0
+  mode_zero_freq_hz: 6900.0
+  mode_damping: 0.02
+  disturbance_rms: 0.0
+  disturbance_freq_hz: 3000.0
+  disturbance_damping: 0.05
+
+identification:                 # Section III-A: pseudo-random sinusoidal injection
+  n_tracks: 100
+  first_track: 0
+  seed: 1
+  period_samples: 2048
+  n_periods: 8
+  n_transient: 2
+  band_low_hz: 50.0
+  band_high_hz: 7300.0
+  rms: 0.05
+  phases: schroeder
+
+fit:                            # the weighted least-squares model fit, eq. (10)
+  n_poles: 7
+  n_zeros: 5
+  dc_constraint: true
+  method: averaged
+  weighting: track_scatter
+  max_iterations: 30
+  tolerance: 1.0e-10
+
+trajectory:
+  d: 3                          # eq. (1)
+
+inverse:
+  taylor_order: 0               # m_T of eq. (8)
+
+settling:
+  window: 0.05                  # track
+
+seeks:
+  n_seeks: 1000
+  kf: 49
+  seed: 2
+  tail_seeks: 8
+  variants: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset]
+
+rls:                            # Section IV, eq. (11)-(16)
+  p0: 1.0
+  forgetting: 1.0
+  regressor: absolute
+  encoder_offset_tracks: 1000.0
+  counts_per_track: 2000.0
+
+prefilter:                      # Section V-B
+  order: 2
+  corner_hz: 100.0
+
+covariance_reset:               # Section V-C
+  seek: 2
+
+figures:
+  example_seeks: [552, 572]     # Fig. 5
+
+fidelity:                       # multi-seed calibration check (issue 5)
+  seeds: [101, 102, 103, 104, 105, 106, 107, 108, 109, 110]

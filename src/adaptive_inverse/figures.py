@@ -1,0 +1,215 @@
+"""Plotting functions: data in, matplotlib ``Figure`` out (numbered as in the paper).
+
+Every function is called by exactly one pipeline rule and can be used from a
+notebook.  Axes carry units: tracks, samples, Hz, dB, degrees.
+"""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.patches import FancyArrowPatch, FancyBboxPatch  # noqa: E402
+
+from .model import SAMPLE_TIME, freqresp  # noqa: E402
+
+plt.rcParams.update({"figure.dpi": 100, "axes.grid": True, "grid.alpha": 0.3,
+                     "font.size": 9, "legend.fontsize": 8, "svg.hashsalt": "adaptive-inverse"})
+
+THETA_LABELS = [f"$\\hat a_{i}$" for i in range(1, 8)] + [f"$\\hat b_{i}$" for i in range(6)]
+
+
+def _db(x):
+    return 20 * np.log10(np.abs(x))
+
+
+# --- block diagrams (Fig. 1, Fig. 6)
+
+def _box(ax, xy, text, w=1.6, h=0.7, color="#dde8f5"):
+    x, y = xy
+    ax.add_patch(FancyBboxPatch((x - w / 2, y - h / 2), w, h, boxstyle="round,pad=0.05",
+                                fc=color, ec="black", lw=1))
+    ax.text(x, y, text, ha="center", va="center", fontsize=10)
+
+
+def _arrow(ax, p0, p1, label=None, pos=0.5, dy=0.18):
+    ax.add_patch(FancyArrowPatch(p0, p1, arrowstyle="-|>", mutation_scale=12, lw=1.2,
+                                 shrinkA=0, shrinkB=0))
+    if label:
+        x = p0[0] + pos * (p1[0] - p0[0])
+        y = p0[1] + pos * (p1[1] - p0[1])
+        ax.text(x, y + dy, label, ha="center", va="bottom", fontsize=10)
+
+
+def _diagram_axes(width, height):
+    fig, ax = plt.subplots(figsize=(width, height))
+    ax.set_axis_off()
+    ax.grid(False)
+    return fig, ax
+
+
+def fig1_block_diagram():
+    """Fig. 1: trajectory generator -> inverse -> closed loop."""
+    fig, ax = _diagram_axes(7.5, 1.6)
+    _box(ax, (1.3, 0.5), "trajectory\ngenerator (d)", w=1.9)
+    _box(ax, (4.0, 0.5), r"$\tilde H_{CL}^{-1}$")
+    _box(ax, (6.7, 0.5), r"$H_{CL}$")
+    _arrow(ax, (2.25, 0.5), (3.2, 0.5), r"$y_d$")
+    _arrow(ax, (4.8, 0.5), (5.9, 0.5), r"$r$")
+    _arrow(ax, (7.5, 0.5), (8.4, 0.5), r"$y$")
+    ax.set_xlim(0, 8.6)
+    ax.set_ylim(-0.1, 1.1)
+    ax.set_title("Fig. 1. NMP dynamic inversion for settling time reduction")
+    return fig
+
+
+def fig6_block_diagram():
+    """Fig. 6: indirect adaptive inversion (RLS on prefiltered r and y)."""
+    fig, ax = _diagram_axes(7.5, 3.0)
+    _box(ax, (1.0, 2.0), r"$y_d$ (eq. 1)", w=1.4)
+    _box(ax, (3.6, 2.0), r"$\tilde H_{CL}^{-1}(\hat\theta_{inv})$", w=2.0)
+    _box(ax, (6.4, 2.0), r"$H_{CL}$ (STW)", w=1.6)
+    _box(ax, (3.6, 0.9), "LPF", w=1.0, color="#f5e6d3")
+    _box(ax, (6.4, 0.9), "LPF", w=1.0, color="#f5e6d3")
+    _box(ax, (5.0, -0.3), r"RLS (eq. 14-16) $\to \hat\theta$ $\to$ inversion (eq. 7-8)",
+         w=4.6, color="#e3f0dc")
+    _arrow(ax, (1.7, 2.0), (2.6, 2.0), r"$y_d$")
+    _arrow(ax, (4.6, 2.0), (5.6, 2.0), r"$r$")
+    _arrow(ax, (7.2, 2.0), (8.2, 2.0), r"$y$")
+    _arrow(ax, (5.1, 2.0), (4.1, 0.9))
+    _arrow(ax, (7.7, 2.0), (6.9, 0.9))
+    _arrow(ax, (3.6, 0.55), (4.2, 0.05), r"$r_f$", dy=0.0)
+    _arrow(ax, (6.4, 0.55), (5.8, 0.05), r"$y_f$", dy=0.0)
+    _arrow(ax, (2.7, -0.3), (2.9, 1.65))
+    ax.text(1.2, 0.7, r"$\hat\theta_{inv}$" "\n(held over the\nnext seek)", ha="center", fontsize=9)
+    ax.set_xlim(0, 8.6)
+    ax.set_ylim(-0.8, 2.6)
+    ax.set_title("Fig. 6. Indirect adaptive dynamic inversion")
+    return fig
+
+
+# --- identification (Fig. 2, Fig. 3)
+
+def fig2_frf(freqs_hz, H_tracks, fit_B, fit_A, paper_B=None, paper_A=None, dt=SAMPLE_TIME):
+    """Fig. 2: the identified FRF at every track and the fitted model."""
+    fig, (am, ap) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True)
+    f_dense = np.logspace(np.log10(freqs_hz.min()), np.log10(0.5 / dt * 0.999), 800)
+    for i, H in enumerate(H_tracks):
+        lab = f"identified, {len(H_tracks)} tracks" if i == 0 else None
+        am.semilogx(freqs_hz, _db(H), color="0.6", lw=0.4, alpha=0.5, label=lab)
+        ap.semilogx(freqs_hz, np.degrees(np.angle(H)), color="0.6", lw=0.4, alpha=0.5)
+    Hf = freqresp(fit_B, fit_A, f_dense, dt)
+    am.semilogx(f_dense, _db(Hf), "C0", lw=1.5, label="weighted LS fit (7 poles, 5 zeros)")
+    ap.semilogx(f_dense, np.degrees(np.angle(Hf)), "C0", lw=1.5)
+    if paper_B is not None:
+        Hp = freqresp(paper_B, paper_A, f_dense, dt)
+        am.semilogx(f_dense, _db(Hp), "C3--", lw=1.0, label="paper eq. (10)")
+        ap.semilogx(f_dense, np.degrees(np.angle(Hp)), "C3--", lw=1.0)
+    am.set_ylabel("magnitude (dB)")
+    ap.set_ylabel("phase (deg, wrapped)")
+    ap.set_ylim(-185, 185)
+    ap.set_yticks([-180, -90, 0, 90, 180])
+    ap.set_xlabel("frequency (Hz)")
+    am.set_ylim(-40, 15)
+    am.legend(loc="lower left")
+    am.set_title("Fig. 2. Identified and modelled closed-loop frequency responses")
+    fig.tight_layout()
+    return fig
+
+
+def fig3_magnitude_vs_track(tracks, mags, at_hz=(100, 1000, 3000)):
+    """Fig. 3: |H| at 100/1000/3000 Hz versus track, mean removed."""
+    fig, ax = plt.subplots(figsize=(6.5, 3.2))
+    for j, f in enumerate(at_hz):
+        ax.plot(tracks, mags[:, j], marker=".", ms=3, lw=0.8, label=f"{f:g} Hz")
+    ax.set_xlabel("track")
+    ax.set_ylabel(r"$|H_{CL}|$ minus its mean over tracks (track/track)")
+    ax.legend()
+    ax.set_title("Fig. 3. Closed-loop magnitude versus track (56-track encoder period)")
+    fig.tight_layout()
+    return fig
+
+
+# --- seek runs
+
+def fig_settling_vs_seek(settling, censored, title, ideal=None, ylim_max=None):
+    """Settling time per seek (Figs. 4, 11, 13), simulated ideal drawn as a line."""
+    settling = np.asarray(settling)
+    seeks = np.arange(1, settling.size + 1)
+    fig, ax = plt.subplots(figsize=(6.5, 3.0))
+    ax.plot(seeks, settling, ".", ms=2.5, color="C0", label="synthetic STW (\"experimental\")")
+    if np.any(censored):
+        ax.plot(seeks[censored], settling[censored], "x", ms=4, color="C3",
+                label="not settled within the seek (censored)")
+    if ideal is not None:
+        ax.axhline(ideal, color="k", lw=1.2, ls="--", label=f"simulated, ideal model ({ideal} samples)")
+    ax.set_xlabel("seek number")
+    ax.set_ylabel("settling time $t_s$ (samples)")
+    ax.set_ylim(0, ylim_max or max(10, settling.max() + 2))
+    ax.legend(loc="upper right")
+    ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def fig_trajectories(y, ideal, window, title, highlight=None, show_all=True):
+    """Output trajectories (Figs. 5, 8, 10): all seeks, their average, the ideal, the band."""
+    y = np.asarray(y)
+    k = np.arange(y.shape[1])
+    fig, ax = plt.subplots(figsize=(6.5, 3.6))
+    if show_all:
+        for i, yi in enumerate(y):
+            ax.plot(k, yi, color="0.75", lw=0.3, alpha=0.35,
+                    label="individual seeks" if i == 0 else None)
+    ax.plot(k, ideal, "k--", lw=1.5, label="simulated, ideal model")
+    ax.plot(k, y.mean(axis=0), "C0", lw=2, label=f"average of {y.shape[0]} seeks")
+    for n, (seek, yi) in enumerate((highlight or {}).items()):
+        ax.plot(k, yi, color=f"C{n + 1}", lw=1.2, label=f"seek {seek}")
+    ax.axhspan(1 - window, 1 + window, color="C2", alpha=0.12, label=f"settling band $\\pm${window:g} track")
+    ax.axhline(1 - window, color="C2", lw=0.6)
+    ax.axhline(1 + window, color="C2", lw=0.6)
+    ax.set_xlabel("sample $k$ (T = 68 $\\mu$s)")
+    ax.set_ylabel("position (tracks)")
+    ax.set_ylim(-0.1, 1.35)
+    ax.legend(loc="lower right", ncol=2)
+    ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def fig_theta(theta, title):
+    """Parameter estimates at the end of each seek (Figs. 9, 12)."""
+    theta = np.asarray(theta)
+    seeks = np.arange(1, theta.shape[0] + 1)
+    fig, (aa, ab) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
+    for j in range(7):
+        aa.plot(seeks, theta[:, j], lw=0.8, label=THETA_LABELS[j])
+    for j in range(7, theta.shape[1]):
+        ab.plot(seeks, theta[:, j], lw=0.8, label=THETA_LABELS[j])
+    aa.set_ylabel(r"$\hat a_i(i, k_f)$ (dimensionless)")
+    ab.set_ylabel(r"$\hat b_i(i, k_f)$ (dimensionless)")
+    ab.set_xlabel("seek number")
+    aa.legend(ncol=7, loc="upper right", fontsize=7)
+    ab.legend(ncol=6, loc="upper right", fontsize=7)
+    aa.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def fig_identified_vs_true(freqs_hz, H_true, models, title):
+    """Diagnostic: final RLS models of each variant vs the true closed loop."""
+    fig, (am, ap) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
+    am.semilogx(freqs_hz, _db(H_true), "k", lw=2, label="true closed loop (last track)")
+    ap.semilogx(freqs_hz, np.degrees(np.unwrap(np.angle(H_true))), "k", lw=2)
+    for n, (name, Hm) in enumerate(models.items()):
+        am.semilogx(freqs_hz, _db(Hm), f"C{n}", lw=1.1, label=name)
+        ap.semilogx(freqs_hz, np.degrees(np.unwrap(np.angle(Hm))), f"C{n}", lw=1.1)
+    am.set_ylabel("magnitude (dB)")
+    ap.set_ylabel("phase (deg)")
+    ap.set_xlabel("frequency (Hz)")
+    am.set_ylim(-40, 30)
+    am.legend(loc="lower left")
+    am.set_title(title)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,83 @@
+# Shared helpers: config sections for params, source dependencies for inputs.
+import ast
+from pathlib import Path
+
+PACKAGE = Path(workflow.basedir) / "src" / "adaptive_inverse"
+VARIANTS = list(config["seeks"]["variants"])
+MAIN_SEED = int(config["seeks"]["seed"])
+SEEK_KEYS = ("n_seeks", "kf", "tail_seeks")
+
+
+wildcard_constraints:
+    variant="|".join(VARIANTS),
+    seed=r"\d+",
+
+
+def sections(*names):
+    """Config sections as plain dicts, for params: (tracked by Snakemake)."""
+    return {name: dict(config[name]) for name in names}
+
+
+def seek_config():
+    """The seek-run keys every run uses (not the variant list or the seed)."""
+    return {key: config["seeks"][key] for key in SEEK_KEYS}
+
+
+def _module_imports(mod):
+    """adaptive_inverse modules imported by one module (relative imports)."""
+    tree = ast.parse((PACKAGE / f"{mod}.py").read_text())
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            if node.module:
+                found.add(node.module.split(".")[0])
+            else:
+                found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("adaptive_inverse."):
+            found.add(node.module.split(".")[1])
+    return found
+
+
+def src(*mods):
+    """Source files of the given package modules and everything they import.
+
+    Declared as a rule's inputs, so a code change reruns exactly the rules
+    whose scripts use that code.
+    """
+    todo, seen = list(mods) + ["__init__"], set()
+    while todo:
+        mod = todo.pop()
+        if mod in seen:
+            continue
+        seen.add(mod)
+        todo.extend(_module_imports(mod))
+    return sorted(str(PACKAGE.relative_to(workflow.basedir) / f"{m}.py") for m in seen)
+
+
+def figure_files(stem):
+    return [f"results/figures/{stem}.pdf", f"results/figures/{stem}.png"]
+
+
+def seek_run(variant, seed=MAIN_SEED):
+    return f"results/seeks/{variant}/seed{seed}.npz"
+
+
+def seek_inputs(wildcards):
+    inputs = {"code": src("seeks", "io"), "paper": "data/paper_model.json"}
+    if wildcards.variant == "nonadaptive":
+        # the fixed inverse comes from the pipeline's own fitted model, as in the paper
+        inputs["model"] = "results/model/fitted_model.json"
+    return inputs
+
+
+def seek_params(wildcards):
+    from_variant = {
+        "nonadaptive": (),
+        "adaptive_baseline": ("rls",),
+        "adaptive_lpf": ("rls", "prefilter"),
+        "adaptive_lpf_reset": ("rls", "prefilter", "covariance_reset"),
+    }[wildcards.variant]
+    return {
+        **sections("plant", "trajectory", "inverse", "settling", *from_variant),
+        "seeks": seek_config(),
+    }

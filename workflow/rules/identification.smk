@@ -1,0 +1,19 @@
+# Section III-A: pseudo-random sinusoidal injection at 100 tracks, 1 track apart.
+
+
+rule identify:
+    """Identify the closed-loop frequency response of the synthetic STW at every track."""
+    input:
+        src("identification", "plant", "io"),
+        "data/paper_model.json",
+    output:
+        "results/identification/frf.npz",
+    params:
+        plant=config["plant"],
+        identification=config["identification"],
+    log:
+        "results/logs/identify.log",
+    benchmark:
+        "results/benchmarks/identify.tsv"
+    script:
+        "../scripts/identify.py"

@@ -1,0 +1,33 @@
+# The paper: paper/paper.md (a jupytext notebook) executed against results/,
+# rendered to a self-contained HTML (MathML maths, figures embedded) and a PDF.
+
+PAPER_INPUTS = {
+    "source": "paper/paper.md",
+    "figures": ALL_FIGURES,
+    "tables": ALL_TABLES,
+    "model": "results/model/fitted_model.json",
+    "seeks": [f"results/seeks/{v}.csv" for v in VARIANTS],
+}
+if "FIDELITY_TABLE" in globals():
+    PAPER_INPUTS["fidelity"] = FIDELITY_TABLE
+
+
+rule paper:
+    """Execute the paper notebook and render it to HTML and PDF."""
+    input:
+        **PAPER_INPUTS,
+        code=src("paper", "io"),
+        paper_data="data/paper_reported.csv",
+    output:
+        html="results/paper/paper.html",
+        pdf="results/paper/paper.pdf",
+        notebook="results/paper/paper.ipynb",
+        config="results/paper/config_used.json",
+    params:
+        config=config,
+    log:
+        "results/logs/paper.log",
+    benchmark:
+        "results/benchmarks/paper.tsv"
+    script:
+        "../scripts/paper.py"
