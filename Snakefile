@@ -30,6 +30,7 @@ include: "workflow/rules/fit.smk"
 include: "workflow/rules/seeks.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/tables.smk"
+include: "workflow/rules/fidelity.smk"
 include: "workflow/rules/paper.smk"
 
 
@@ -39,5 +40,6 @@ rule all:
         rules.paper.output.pdf,
         ALL_FIGURES,
         ALL_TABLES,
+        FIDELITY_TABLE,
         expand("results/seeks/{variant}.csv", variant=VARIANTS),
     default_target: True

@@ -5,12 +5,14 @@ from pathlib import Path
 PACKAGE = Path(workflow.basedir) / "src" / "adaptive_inverse"
 VARIANTS = list(config["seeks"]["variants"])
 MAIN_SEED = int(config["seeks"]["seed"])
+ID_SEED = int(config["identification"]["seed"])
 SEEK_KEYS = ("n_seeks", "kf", "tail_seeks")
 
 
 wildcard_constraints:
     variant="|".join(VARIANTS),
     seed=r"\d+",
+    iseed=r"\d+",
 
 
 def sections(*names):
@@ -62,11 +64,24 @@ def seek_run(variant, seed=MAIN_SEED):
     return f"results/seeks/{variant}/seed{seed}.npz"
 
 
+def frf_file(seed=ID_SEED):
+    return f"results/identification/seed{seed}/frf.npz"
+
+
+def model_file(seed=ID_SEED):
+    return f"results/model/seed{seed}/fitted_model.json"
+
+
+def identification_config():
+    """The identification keys a run uses; the seed is the {iseed} wildcard."""
+    return {k: v for k, v in config["identification"].items() if k != "seed"}
+
+
 def seek_inputs(wildcards):
     inputs = {"code": src("seeks", "io"), "paper": "data/paper_model.json"}
     if wildcards.variant == "nonadaptive":
         # the fixed inverse comes from the pipeline's own fitted model, as in the paper
-        inputs["model"] = "results/model/fitted_model.json"
+        inputs["model"] = model_file()
     return inputs
 
 

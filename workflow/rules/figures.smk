@@ -63,8 +63,8 @@ rule figure_frf:
     """Fig. 2: FRFs of all tracks with the fitted model (and eq. 10)."""
     input:
         src("figures", "identification", "io"),
-        frf="results/identification/frf.npz",
-        model="results/model/fitted_model.json",
+        frf=frf_file(),
+        model=model_file(),
         paper="data/paper_model.json",
     output:
         pdf="results/figures/fig02_frf.pdf",
@@ -85,7 +85,7 @@ rule figure_magnitude_vs_track:
     """Fig. 3: |H| at 100, 1000, 3000 Hz versus track, mean removed."""
     input:
         src("figures", "identification", "io"),
-        frf="results/identification/frf.npz",
+        frf=frf_file(),
     output:
         pdf="results/figures/fig03_magnitude_vs_track.pdf",
         png=report("results/figures/fig03_magnitude_vs_track.png", caption="../report/figure.rst",
@@ -106,7 +106,7 @@ rule seek_figure:
     input:
         src("figures", "seeks", "io"),
         run=lambda wc: seek_run(SEEK_FIGURES[wc.stem][1]),
-        model="results/model/fitted_model.json",
+        model=model_file(),
     output:
         pdf="results/figures/{stem}.pdf",
         png=report("results/figures/{stem}.png", caption="../report/figure.rst", category="Seeks"),

@@ -7,13 +7,13 @@ rule identify:
         src("identification", "plant", "io"),
         "data/paper_model.json",
     output:
-        "results/identification/frf.npz",
+        "results/identification/seed{iseed}/frf.npz",
     params:
         plant=config["plant"],
-        identification=config["identification"],
+        identification=identification_config(),
     log:
-        "results/logs/identify.log",
+        "results/logs/identify/seed{iseed}.log",
     benchmark:
-        "results/benchmarks/identify.tsv"
+        "results/benchmarks/identify/seed{iseed}.tsv"
     script:
         "../scripts/identify.py"

@@ -5,7 +5,7 @@ PAPER_INPUTS = {
     "source": "paper/paper.md",
     "figures": ALL_FIGURES,
     "tables": ALL_TABLES,
-    "model": "results/model/fitted_model.json",
+    "model": model_file(),
     "seeks": [f"results/seeks/{v}.csv" for v in VARIANTS],
 }
 if "FIDELITY_TABLE" in globals():
@@ -25,6 +25,7 @@ rule paper:
         config="results/paper/config_used.json",
     params:
         config=config,
+        results="results",
     log:
         "results/logs/paper.log",
     benchmark:

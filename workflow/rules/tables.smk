@@ -12,7 +12,7 @@ rule settling_summary:
     input:
         src("seeks", "settling", "io"),
         runs=[seek_run(v) for v in VARIANTS],
-        model="results/model/fitted_model.json",
+        model=model_file(),
         paper="data/paper_reported.csv",
     output:
         summary="results/tables/settling_summary.csv",

@@ -6,7 +6,7 @@ from adaptive_inverse.paper import build_paper
 
 with log_to(snakemake.log[0]) as log:  # noqa: F821
     out = snakemake.output  # noqa: F821
-    results = Path(snakemake.input.model).parents[1]  # noqa: F821  (results/model/x -> results)
+    results = Path(snakemake.params.results)  # noqa: F821
     save_json(out.config, snakemake.params.config)  # noqa: F821  (the config the paper states)
     build_paper(snakemake.input.source, results, out.html, out.pdf, out.notebook)  # noqa: F821
     log.info("paper built from %s", results)

@@ -1,0 +1,121 @@
+"""How closely the reproduction tells the paper's story: one metric per behaviour.
+
+Each metric is computed per noise seed from the seek runs (and the fit of
+that seed's identification); :func:`fidelity_table` averages them over the
+seeds and checks each against its acceptance band (``data/fidelity_targets.csv``).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .seeks import SeekRun
+from .settling import periodicity_peak_ratio, settling_time
+
+PAPER_NMP_ZERO = complex(-1.1946, 0.3838)
+
+
+def theta_periodic_amplitude(theta, period: float = 56.0) -> float:
+    """Mean over components of the amplitude of the ``period``-seek sinusoid in
+    ``theta`` (S, q), after removing each component's mean and linear trend."""
+    theta = np.asarray(theta, float)
+    k = np.arange(theta.shape[0])
+    w = 2 * np.pi * k / period
+    X = np.column_stack([np.ones_like(w), k / max(k.size, 1), np.cos(w), np.sin(w)])
+    coef, *_ = np.linalg.lstsq(X, theta, rcond=None)
+    return float(np.mean(np.hypot(coef[2], coef[3])))
+
+
+def _blocks(n: int):
+    fifth = max(n // 5, 1)
+    return slice(0, fifth), slice(n - fifth, n)
+
+
+def ideal_metrics(ideal_y, window: float) -> dict:
+    """Settling of the ideal response and the last sample not exactly on target."""
+    y = np.asarray(ideal_y, float)
+    off = np.flatnonzero(np.abs(y - 1.0) > 1e-9)
+    return {"ideal_settling": int(settling_time(y, 1.0, window).samples),
+            "ideal_exact_after": int(off[-1]) if off.size else -1}
+
+
+def upper_nmp_zero(B) -> complex | None:
+    z = np.roots(np.asarray(B, float))
+    z = z[(np.abs(z) > 1) & (z.imag > 0)]
+    return complex(z[np.argmin(np.abs(z - PAPER_NMP_ZERO))]) if z.size else None
+
+
+def run_metrics(runs: dict[str, SeekRun], window: float) -> dict:
+    """The seek-run metrics of one noise seed (see ``data/fidelity_targets.csv``)."""
+    m = {}
+    na = runs.get("nonadaptive")
+    if na is not None:
+        ts = na.settling
+        m["nonadaptive_mean"] = float(ts.mean())
+        m["nonadaptive_std"] = float(ts.std(ddof=1))
+        m["nonadaptive_periodicity"] = periodicity_peak_ratio(ts, 56.0)
+        m["nonadaptive_max"] = float(ts.max())
+        m["nonadaptive_average_peak"] = float(na.y.mean(axis=0).max())
+    bl = runs.get("adaptive_baseline")
+    if bl is not None:
+        ts = bl.settling
+        m["baseline_median"] = float(np.median(ts))
+        m["baseline_fraction_above_40"] = float(np.mean(ts > 40))
+        m["baseline_average_late_level"] = float(bl.y.mean(axis=0)[20:].mean())
+        early, late = _blocks(ts.size)
+        m["baseline_theta_56_decay"] = (theta_periodic_amplitude(bl.theta[late])
+                                        / theta_periodic_amplitude(bl.theta[early]))
+        motion = np.abs(np.diff(bl.theta, axis=0)).mean(axis=1)
+        first_tenth = motion[:max(ts.size // 10, 1)]
+        m["baseline_theta_late_motion"] = float(motion[ts.size // 2:].mean() / first_tenth.mean())
+    lpf, rst = runs.get("adaptive_lpf"), runs.get("adaptive_lpf_reset")
+    if lpf is not None:
+        m["lpf_first5_median"] = float(np.median(lpf.settling[:5]))
+        m["lpf_late_median"] = float(np.median(lpf.settling[20:]))
+    if rst is not None:
+        ts = rst.settling
+        m["reset_mean"] = float(ts.mean())
+        m["reset_std"] = float(ts.std(ddof=1))
+        early, late = _blocks(ts.size)
+        m["reset_theta_56_persistence"] = (theta_periodic_amplitude(rst.theta[late])
+                                           / theta_periodic_amplitude(rst.theta[early]))
+        if lpf is not None:
+            # from seek 21 on: the initial convergence is not periodicity
+            m["lpf_periodicity_over_reset"] = (periodicity_peak_ratio(lpf.settling[20:])
+                                               / periodicity_peak_ratio(ts[20:]))
+        if na is not None:
+            m["mean_reduction_percent"] = 100 * (1 - ts.mean() / na.settling.mean())
+            m["std_reduction_percent"] = 100 * (1 - ts.std(ddof=1) / na.settling.std(ddof=1))
+    return m
+
+
+def fidelity_table(per_seed, targets):
+    """Average per-seed metrics and check them against their bands.
+
+    Parameters
+    ----------
+    per_seed : pandas.DataFrame
+        One row per seed, column ``seed`` plus one column per metric.
+    targets : pandas.DataFrame
+        ``data/fidelity_targets.csv``: metric, paper, band_low, band_high, ...
+
+    Returns
+    -------
+    pandas.DataFrame
+        metric, paper, band_low, band_high, reproduced_mean, spread (std over
+        seeds), n_seeds, pass, unit, description.  ``pass`` is False where the
+        mean is outside the band or the metric could not be computed.
+    """
+    import pandas as pd
+
+    rows = []
+    for t in targets.itertuples(index=False):
+        values = per_seed[t.metric].dropna() if t.metric in per_seed else pd.Series(dtype=float)
+        mean = float(values.mean()) if len(values) else np.nan
+        spread = float(values.std(ddof=1)) if len(values) > 1 else np.nan
+        lo = -np.inf if pd.isna(t.band_low) else float(t.band_low)
+        hi = np.inf if pd.isna(t.band_high) else float(t.band_high)
+        rows.append({"metric": t.metric, "paper": t.paper, "band_low": t.band_low,
+                     "band_high": t.band_high, "reproduced_mean": mean, "spread": spread,
+                     "n_seeds": int(len(values)), "pass": bool(np.isfinite(mean) and lo <= mean <= hi),
+                     "unit": t.unit, "description": t.description})
+    return pd.DataFrame(rows)

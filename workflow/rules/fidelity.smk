@@ -1,0 +1,30 @@
+# The paper's behaviours as metrics, each the mean over several noise seeds
+# (seek noise and identification noise), checked against its acceptance band.
+
+FIDELITY_SEEDS = [int(s) for s in config["fidelity"]["seeds"]]
+FIDELITY_TABLE = "results/tables/fidelity.csv"
+
+
+rule fidelity:
+    """Fidelity table: every behaviour of the paper over the fidelity seeds."""
+    input:
+        src("fidelity", "seeks", "io"),
+        runs=expand("results/seeks/{variant}/seed{seed}.npz", variant=VARIANTS, seed=FIDELITY_SEEDS),
+        models=[model_file(s) for s in FIDELITY_SEEDS],
+        targets="data/fidelity_targets.csv",
+    output:
+        table=FIDELITY_TABLE,
+        per_seed="results/tables/fidelity_per_seed.csv",
+    params:
+        seeds=FIDELITY_SEEDS,
+        variants=VARIANTS,
+        window=config["settling"]["window"],
+        seeks=seek_config(),
+        trajectory=config["trajectory"],
+        inverse=config["inverse"],
+    log:
+        "results/logs/fidelity.log",
+    benchmark:
+        "results/benchmarks/fidelity.tsv"
+    script:
+        "../scripts/fidelity.py"
