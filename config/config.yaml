@@ -4,13 +4,14 @@
 
 plant:                          # the synthetic servo track writer (truth)
   encoder_gain_offset: 1.0
-  encoder_gain_variation: 0.10
+  encoder_gain_variation: 0.05
   encoder_period: 56
   sensor_noise: 0.0075
   quantisation: 0.0005
   mode_freq_hz: 6800.0
   mode_zero_freq_hz: 6900.0
   mode_damping: 0.02
+  loop_gain_drift: -0.055
   disturbance_rms: 0.0
   disturbance_freq_hz: 3000.0
   disturbance_damping: 0.05

@@ -91,3 +91,13 @@ def test_invalid_params_are_named():
         PlantParams(sensor_noise=-1)
     with pytest.raises(ValueError, match="mode_freq_hz"):
         PlantParams(mode_freq_hz=8000)
+
+
+def test_loop_gain_drift_acts_on_seeks_only():
+    base = Plant()
+    drift = base.with_params(loop_gain_drift=-0.05)
+    x = np.arange(60)
+    np.testing.assert_array_equal(drift.gain(x), base.gain(x))           # identification
+    np.testing.assert_allclose(drift.seek_gain(x), 0.95 * base.gain(x))  # seek runs
+    r = np.ones(200)
+    np.testing.assert_array_equal(drift.simulate(5, r), base.simulate(5, r))

@@ -42,14 +42,14 @@ def test_same_seed_same_bytes_and_seeds_differ():
     assert a.y.tobytes() != c.y.tobytes()
 
 
-def _replay(run, variant, form):
+def _replay(run, variant, form, dtype=np.float64):
     """RLS over a run's recorded seeks (open loop) with one form."""
-    theta = unity_gain_theta()
-    P = variant.p0 * np.eye(13)
+    theta = unity_gain_theta().astype(dtype)
+    P = variant.p0 * np.eye(13, dtype=dtype)
     state = sqrt_information(P) if form == "fast" else P
     out = []
     for r, y in zip(run.r, run.y):
-        Phi, Y = regressors(r, y)
+        Phi, Y = regressors(r.astype(dtype), y.astype(dtype))
         if form == "fast":
             theta, state = rls_seek_update(theta, state, Phi, Y)
         else:
@@ -62,10 +62,16 @@ def test_fast_and_reference_rls_agree_on_real_seek_data():
     variant = paper_variant("adaptive_baseline", regressor="relative", p0=4e6)
     run = run_seeks(Plant(), variant, SeekSettings(n_seeks=60), seed=3)
     th_f, P_f = _replay(run, variant, "fast")
-    th_r, P_r = _replay(run, variant, "reference")
+    # the reference in 80-bit extended precision, so that its own round-off
+    # (the covariance recursion loses digits on this ill-conditioned data) is
+    # not what is measured
+    th_r, P_r = _replay(run, variant, "reference", np.longdouble)
     rel = np.max(np.abs(th_f - th_r), axis=1) / np.max(np.abs(th_r), axis=1)
     assert rel.max() < 1e-9
     assert np.max(np.abs(P_f - P_r)) / np.max(np.abs(P_r)) < 1e-9
+    # and the float64 reference agrees to its own accuracy
+    th_64, _ = _replay(run, variant, "reference")
+    assert np.max(np.abs(th_64 - th_r)) / np.max(np.abs(th_r)) < 1e-7
     # and the run's own estimates are these
     assert np.max(np.abs(run.theta - th_f)) / np.max(np.abs(th_f)) < 1e-9
 

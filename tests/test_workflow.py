@@ -83,6 +83,12 @@ def test_end_to_end_outputs(study):
     assert "<math" in html                          # maths as MathML: renders offline
     assert "Paper versus reproduced" in html
     assert (study / "results" / "paper" / "paper.pdf").read_bytes()[:4] == b"%PDF"
+    fidelity = pd.read_csv(study / "results" / "tables" / "fidelity.csv")
+    assert {"metric", "paper", "band_low", "band_high", "reproduced_mean", "spread",
+            "pass"} <= set(fidelity.columns)
+    assert fidelity["reproduced_mean"].notna().all()
+    assert (fidelity["n_seeds"] == 2).all()
+    assert "Table III" in html
 
 
 def test_report_builds(study):
@@ -104,12 +110,14 @@ def _with_config(study, tmp_path, text):
 def test_lpf_corner_change_reruns_only_the_lpf_runs(study, tmp_path):
     jobs = _with_config(study, tmp_path, "prefilter:\n  corner_hz: 80.0\n")
     runs = {out for rule, out in jobs if rule == "seek_run"}
-    assert runs == {"results/seeks/adaptive_lpf/seed2.npz", "results/seeks/adaptive_lpf_reset/seed2.npz"}
+    # the main runs and the fidelity runs (seeds 101, 102) of the two LPF variants
+    assert runs == {f"results/seeks/{v}/seed{s}.npz" for v in ("adaptive_lpf", "adaptive_lpf_reset")
+                    for s in (2, 101, 102)}
     rules = {rule for rule, _ in jobs}
     assert not rules & {"identify", "fit_model", "figure_frf", "figure_magnitude_vs_track", "block_diagram"}
     outs = " ".join(out for _, out in jobs)
     assert "nonadaptive" not in outs and "adaptive_baseline" not in outs
-    assert {"settling_summary", "paper"} <= rules
+    assert {"settling_summary", "fidelity", "paper"} <= rules
 
 
 def test_identification_seed_change_reruns_identification_onward(study, tmp_path):
@@ -118,7 +126,9 @@ def test_identification_seed_change_reruns_identification_onward(study, tmp_path
     assert {"identify", "fit_model", "figure_frf", "figure_magnitude_vs_track", "paper"} <= rules
     runs = {out for rule, out in jobs if rule == "seek_run"}
     # the adaptive runs start from the unity-gain estimate: they do not use the fit
-    assert runs == {"results/seeks/nonadaptive/seed2.npz"}
+    assert runs == {f"results/seeks/nonadaptive/seed{s}.npz" for s in (2, 101, 102)}
+    # the fidelity seeds' own identifications are untouched; the new main one runs
+    assert {out for rule, out in jobs if rule == "identify"} == {"results/identification/seed7/frf.npz"}
 
 
 def test_code_change_reruns_exactly_its_users(study, tmp_path):
@@ -129,7 +139,7 @@ def test_code_change_reruns_exactly_its_users(study, tmp_path):
     jobs = planned_jobs(work)
     rules = {rule for rule, _ in jobs}
     runs = {out for rule, out in jobs if rule == "seek_run"}
-    assert len(runs) == 4            # seeks.py imports rls.py: every seek run uses it
+    assert len(runs) == 4 * 3        # seeks.py imports rls.py: every seek run (3 seeds) uses it
     assert not rules & {"identify", "fit_model", "figure_frf", "block_diagram"}
     shutil.copytree(study, tmp_path / "copy2", symlinks=True)
     fig = tmp_path / "copy2" / "src" / "adaptive_inverse" / "figures.py"

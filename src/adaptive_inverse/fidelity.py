@@ -26,8 +26,9 @@ def theta_periodic_amplitude(theta, period: float = 56.0) -> float:
 
 
 def _blocks(n: int):
+    """First, second and last fifth of ``n`` seeks."""
     fifth = max(n // 5, 1)
-    return slice(0, fifth), slice(n - fifth, n)
+    return slice(0, fifth), slice(fifth, 2 * fifth), slice(n - fifth, n)
 
 
 def ideal_metrics(ideal_y, window: float) -> dict:
@@ -61,7 +62,7 @@ def run_metrics(runs: dict[str, SeekRun], window: float) -> dict:
         m["baseline_median"] = float(np.median(ts))
         m["baseline_fraction_above_40"] = float(np.mean(ts > 40))
         m["baseline_average_late_level"] = float(bl.y.mean(axis=0)[20:].mean())
-        early, late = _blocks(ts.size)
+        early, _, late = _blocks(ts.size)
         m["baseline_theta_56_decay"] = (theta_periodic_amplitude(bl.theta[late])
                                         / theta_periodic_amplitude(bl.theta[early]))
         motion = np.abs(np.diff(bl.theta, axis=0)).mean(axis=1)
@@ -75,9 +76,10 @@ def run_metrics(runs: dict[str, SeekRun], window: float) -> dict:
         ts = rst.settling
         m["reset_mean"] = float(ts.mean())
         m["reset_std"] = float(ts.std(ddof=1))
-        early, late = _blocks(ts.size)
+        _, second, late = _blocks(ts.size)
+        # after the initial convergence (the first fifth holds it)
         m["reset_theta_56_persistence"] = (theta_periodic_amplitude(rst.theta[late])
-                                           / theta_periodic_amplitude(rst.theta[early]))
+                                           / theta_periodic_amplitude(rst.theta[second]))
         if lpf is not None:
             # from seek 21 on: the initial convergence is not periodicity
             m["lpf_periodicity_over_reset"] = (periodicity_peak_ratio(lpf.settling[20:])

@@ -52,6 +52,11 @@ class PlantParams:
         Unmodelled structural mode in the loop: a pole pair at
         ``mode_freq_hz`` and a zero pair at ``mode_zero_freq_hz`` with damping
         ``mode_damping``, unity DC gain.  ``mode_freq_hz = 0`` disables it.
+    loop_gain_drift : float
+        Relative change of the loop gain during the seek runs with respect to
+        the identification experiment (e.g. the VCM torque constant falling
+        as the coil heats up under continuous seeking).  Multiplies the
+        encoder gain in :meth:`Plant.seek_gain`; 0 = no drift.
     disturbance_rms, disturbance_freq_hz, disturbance_damping : float
         Narrowband output disturbance (e.g. disk flutter / windage): white
         noise through a 2nd-order resonance at ``disturbance_freq_hz``,
@@ -61,13 +66,14 @@ class PlantParams:
     """
 
     encoder_gain_offset: float = 1.0
-    encoder_gain_variation: float = 0.1
+    encoder_gain_variation: float = 0.05
     encoder_period: float = 56.0
     sensor_noise: float = 0.0075
     quantisation: float = 5e-4
     mode_freq_hz: float = 6800.0
     mode_zero_freq_hz: float = 6900.0
     mode_damping: float = 0.02
+    loop_gain_drift: float = 0.0
     disturbance_rms: float = 0.0
     disturbance_freq_hz: float = 3000.0
     disturbance_damping: float = 0.05
@@ -84,6 +90,7 @@ class PlantParams:
             "mode_zero_freq_hz": 0 < self.mode_zero_freq_hz < 0.5 / self.sample_time
             or self.mode_freq_hz == 0,
             "mode_damping": self.mode_damping > 0,
+            "loop_gain_drift": -0.5 < self.loop_gain_drift < 0.5,
             "disturbance_rms": self.disturbance_rms >= 0,
             "disturbance_freq_hz": 0 < self.disturbance_freq_hz < 0.5 / self.sample_time,
             "disturbance_damping": 0 < self.disturbance_damping < 1,
@@ -148,7 +155,12 @@ class Plant:
         return polymul(Ln, Mn), polymul(Ld, Md)
 
     def gain(self, track) -> np.ndarray:
+        """Loop gain factor ``k(x)`` at track(s) ``x`` during identification."""
         return encoder_gain(track, self.params)
+
+    def seek_gain(self, track) -> np.ndarray:
+        """Loop gain factor during the seek runs: ``k(x) (1 + loop_gain_drift)``."""
+        return encoder_gain(track, self.params) * (1.0 + self.params.loop_gain_drift)
 
     def closed_loop_polys(self, k: float):
         """``(num, den)`` of ``H_k`` and ``(num, den)`` of ``S_k``.

@@ -225,7 +225,7 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
     noise = plant.noise(rng, S * N).reshape(S, N)
 
     tracks = s.first_track + np.arange(S)
-    gains = plant.gain(tracks)
+    gains = plant.seek_gain(tracks)
     maps = {}
     nx = plant.loop_ss[0].shape[0]
 

@@ -25,7 +25,6 @@ rule paper:
         config="results/paper/config_used.json",
     params:
         config=config,
-        results="results",
     log:
         "results/logs/paper.log",
     benchmark:

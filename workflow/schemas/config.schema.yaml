@@ -25,16 +25,18 @@ properties:
         description: >
           Amplitude delta of the periodic encoder-gain fluctuation
           k(x) = k0 + delta sin(2 pi x / 56) (Section III-A: the optical
-          grating's fringe spacing modulates the gain).  0.10 (+-10 %) is the
-          calibrated value: with the d = 3 inverse it reproduces the
-          nonadaptive t_s spread of Fig. 4 (10.1 +- 3.0 samples) while the
-          closed-loop magnitude changes by under 1 dB at 100 and 3000 Hz, so
-          the 100 FRFs of Fig. 2 still nearly coincide; the change peaks near
-          the 1 kHz bandwidth, as in Fig. 3.
+          grating's fringe spacing modulates the gain).  Calibrated: 0.05
+          (+-5 %, a typical interpolation-gain ripple of an optical encoder).
+          It gives the 56-track periodicity of t_s (Fig. 4) while the
+          closed-loop magnitude moves by about +-0.1 at 1 kHz and much less
+          at 100 and 3000 Hz, so the 100 FRFs of Fig. 2 nearly coincide and
+          Fig. 3's fluctuation peaks near the 1 kHz bandwidth.  (0.10 alone,
+          without gain drift, also matches the t_s spread but gives no
+          average overshoot and twice the Fig. 3 fluctuation.)
         type: number
         minimum: 0
         maximum: 0.5
-        default: 0.10
+        default: 0.05
       encoder_period:
         description: Period of the encoder-gain fluctuation in tracks (56, Section III-A).
         type: number
@@ -80,6 +82,23 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.02
+      loop_gain_drift:
+        description: >
+          Relative change of the loop gain during the seek runs with respect
+          to the identification experiment.  Calibrated: -0.055.  Physics: a
+          VCM's torque constant falls with coil and magnet temperature (NdFeB
+          flux about -0.1 %/K), and hundreds of thousands of back-to-back
+          seeks heat the coil by tens of kelvin, while the low-level
+          identification does not; the paper's Introduction names such
+          slowly time- and position-variant dynamics.  It makes the fixed
+          inverse misjudge the dominant 2nd-order dynamics, which is the
+          low-frequency average overshoot of Fig. 5, and raises the
+          nonadaptive mean to the paper's 10.1 samples; the adaptive runs
+          identify the drifted loop and are unaffected.
+        type: number
+        exclusiveMinimum: -0.5
+        exclusiveMaximum: 0.5
+        default: 0.0
       disturbance_rms:
         description: >
           RMS (track) of an optional narrowband output disturbance (disk

@@ -12,7 +12,7 @@ with log_to(snakemake.log[0]):  # noqa: F821
     f = np.logspace(1, np.log10(7300), 600)
     runs = [load_run(path) for path in snakemake.input.runs]  # noqa: F821
     track = int(runs[0].track[-1])
-    (num, den), _ = plant.closed_loop_polys(float(plant.gain(track)))
+    (num, den), _ = plant.closed_loop_polys(float(plant.seek_gain(track)))
     models = {r.variant.replace("_", " "): freqresp(*theta_to_polys(r.theta[-1]), f) for r in runs}
     fig = fig_identified_vs_true(f, freqresp(num, den, f), models,
                                  f"Fig. S4. Final RLS models vs the true loop at track {track}")
