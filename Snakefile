@@ -31,6 +31,7 @@ include: "workflow/rules/seeks.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/fidelity.smk"
+include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/paper.smk"
 
 
@@ -41,5 +42,6 @@ rule all:
         ALL_FIGURES,
         ALL_TABLES,
         FIDELITY_TABLE,
+        SENSITIVITY_TABLE,
         expand("results/seeks/{variant}.csv", variant=VARIANTS),
     default_target: True

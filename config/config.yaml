@@ -70,5 +70,25 @@ covariance_reset:               # Section V-C
 figures:
   example_seeks: [552, 572]     # Fig. 5
 
-fidelity:                       # multi-seed calibration check (issue 5)
+fidelity:                       # multi-seed calibration check
   seeds: [101, 102, 103, 104, 105, 106, 107, 108, 109, 110]
+
+sensitivity:                    # what else was tried: each scenario changes a few keys
+  seeds: [101, 102]
+  scenarios:
+    - name: no loop-gain drift
+      plant: {loop_gain_drift: 0.0}
+    - name: no drift, 10 % encoder ripple
+      plant: {loop_gain_drift: 0.0, encoder_gain_variation: 0.10}
+    - name: sensor noise 0.01 track
+      plant: {sensor_noise: 0.01}
+    - name: narrowband disturbance 3 kHz, 0.005 track rms
+      plant: {disturbance_rms: 0.005, disturbance_freq_hz: 3000.0}
+    - name: no unmodelled structural mode
+      plant: {mode_freq_hz: 0.0}
+    - name: seek-relative regressors (P0 = 4e6 I in tracks)
+      rls: {regressor: relative, p0: 4.0e+6}
+    - name: stronger prior P0 = 0.01 I (counts)
+      rls: {p0: 0.01}
+    - name: weaker prior P0 = 100 I (counts)
+      rls: {p0: 100.0}

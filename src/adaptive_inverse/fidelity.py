@@ -121,3 +121,44 @@ def fidelity_table(per_seed, targets):
                      "n_seeds": int(len(values)), "pass": bool(np.isfinite(mean) and lo <= mean <= hi),
                      "unit": t.unit, "description": t.description})
     return pd.DataFrame(rows)
+
+
+def run_scenario(plant_params: dict, identification: dict, fit: dict, settings, variants: dict,
+                 seeds, id_seed: int, window: float) -> list[dict]:
+    """The whole study (identification, fit, seek runs) for one set of parameters.
+
+    Parameters
+    ----------
+    plant_params : dict
+        ``PlantParams`` keyword arguments.
+    identification, fit : dict
+        The pipeline's config sections.
+    settings : SeekSettings
+    variants : dict of name -> Variant
+    seeds : sequence of int
+        Noise seeds of the seek runs.
+    id_seed : int
+        Seed of the identification.
+
+    Returns
+    -------
+    list of dict
+        :func:`run_metrics` per seed, with ``seed`` and ``nmp_zero_distance``.
+    """
+    from .fitting import fit_from_config
+    from .identification import identify_from_config
+    from .plant import Plant, PlantParams
+    from .seeks import run_seeks
+
+    plant = Plant(PlantParams(**plant_params))
+    frf = identify_from_config(plant, identification, id_seed)
+    model = fit_from_config(frf.freqs_hz, frf.H, frf.variance, fit)
+    z = upper_nmp_zero(model.B)
+    out = []
+    for seed in seeds:
+        runs = {name: run_seeks(plant, v, settings, seed=int(seed), model=(model.B, model.A))
+                for name, v in variants.items()}
+        out.append({"seed": int(seed),
+                    "nmp_zero_distance": abs(z - PAPER_NMP_ZERO) if z is not None else np.nan,
+                    **run_metrics(runs, window)})
+    return out

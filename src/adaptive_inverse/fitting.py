@@ -426,3 +426,14 @@ def model_comparison(result: FitResult, printed: control.TransferFunction,
             add(f"{kind}_{k + 1}_imag", np.imag(f), np.imag(p), np.imag(p))
             add(f"{kind}_{k + 1}_modulus", np.abs(f), np.abs(p), np.abs(p))
     return rows
+
+
+def fit_from_config(freqs_hz, H_tracks, variance, fit: dict) -> FitResult:
+    """:func:`fit_frf` as configured by the pipeline's ``fit`` section."""
+    if fit["method"] == "pooled":
+        H, weights = H_tracks, 1.0 / np.asarray(variance)
+    else:
+        H, weights = compile_tracks(H_tracks, variance, fit["weighting"])
+    return fit_frf(freqs_hz, H, weights, n=int(fit["n_poles"]), m=int(fit["n_zeros"]),
+                   unity_dc=bool(fit["dc_constraint"]), pool=fit["method"] == "pooled",
+                   max_iter=int(fit["max_iterations"]), tol=float(fit["tolerance"]))

@@ -266,3 +266,14 @@ def magnitude_vs_track(freqs_hz, H, at_hz=(100.0, 1000.0, 3000.0)) -> np.ndarray
     """
     mag = np.abs(np.asarray(H)[:, nearest_lines(freqs_hz, at_hz)])
     return mag - mag.mean(axis=0)
+
+
+def identify_from_config(plant: Plant, identification: dict, seed: int) -> TrackFRFs:
+    """:func:`identify_tracks` as configured by the pipeline's ``identification`` section."""
+    cfg = identification
+    excitation = multisine(int(cfg["period_samples"]), (cfg["band_low_hz"], cfg["band_high_hz"]),
+                           dt=plant.params.sample_time, rms=float(cfg["rms"]), phases=cfg["phases"],
+                           rng=np.random.default_rng(seed))
+    tracks = int(cfg["first_track"]) + np.arange(int(cfg["n_tracks"]))
+    return identify_tracks(plant, tracks, seed=seed, excitation=excitation,
+                           n_periods=int(cfg["n_periods"]), n_transient=int(cfg["n_transient"]))

@@ -8,8 +8,8 @@ PAPER_INPUTS = {
     "model": model_file(),
     "seeks": [f"results/seeks/{v}.csv" for v in VARIANTS],
 }
-if "FIDELITY_TABLE" in globals():
-    PAPER_INPUTS["fidelity"] = FIDELITY_TABLE
+PAPER_INPUTS["fidelity"] = FIDELITY_TABLE
+PAPER_INPUTS["sensitivity"] = SENSITIVITY_TABLE
 
 
 rule paper:

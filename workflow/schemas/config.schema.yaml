@@ -260,3 +260,38 @@ properties:
         uniqueItems: true
         default: [101, 102, 103, 104, 105, 106, 107, 108, 109, 110]
         description: Noise seeds of the multi-seed fidelity runs.
+  sensitivity:
+    description: >
+      Alternative settings, each run through the whole study (identification,
+      fit, the four variants) with a few seeds, to show what each mechanism
+      does to the paper's behaviours.  A scenario overrides keys of the plant
+      and rls sections only.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
+        default: [101, 102]
+      scenarios:
+        type: array
+        default: []
+        items:
+          type: object
+          additionalProperties: false
+          required: [name]
+          properties:
+            name: {type: string, minLength: 1}
+            plant:
+              type: object
+              propertyNames:
+                enum: [encoder_gain_offset, encoder_gain_variation, encoder_period, sensor_noise,
+                       quantisation, mode_freq_hz, mode_zero_freq_hz, mode_damping, loop_gain_drift,
+                       disturbance_rms, disturbance_freq_hz, disturbance_damping]
+            rls:
+              type: object
+              propertyNames:
+                enum: [p0, forgetting, regressor, encoder_offset_tracks, counts_per_track]

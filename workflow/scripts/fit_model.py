@@ -1,20 +1,14 @@
 """Rule fit_model: weighted least-squares fit of the closed-loop model (eq. 10)."""
 import pandas as pd
 
-from adaptive_inverse.fitting import compile_tracks, fit_frf, fit_report, model_comparison
+from adaptive_inverse.fitting import fit_from_config, fit_report, model_comparison
 from adaptive_inverse.io import load_npz, log_to, save_csv, save_json
 from adaptive_inverse.model import paper_model
 
 cfg = snakemake.params.fit  # noqa: F821
 with log_to(snakemake.log[0]) as log:  # noqa: F821
     frf = load_npz(snakemake.input.frf)  # noqa: F821
-    if cfg["method"] == "pooled":
-        H, weights = frf["H"], 1.0 / frf["variance"]
-    else:
-        H, weights = compile_tracks(frf["H"], frf["variance"], cfg["weighting"])
-    result = fit_frf(frf["freqs_hz"], H, weights, n=int(cfg["n_poles"]), m=int(cfg["n_zeros"]),
-                     unity_dc=bool(cfg["dc_constraint"]), pool=cfg["method"] == "pooled",
-                     max_iter=int(cfg["max_iterations"]), tol=float(cfg["tolerance"]))
+    result = fit_from_config(frf["freqs_hz"], frf["H"], frf["variance"], cfg)
     report = fit_report(result, frf["freqs_hz"], frf["H"])
     log.info("fit converged in %d iterations; NMP zeros %s; DC gain %.6f",
              result.iterations, report["nmp_zeros"], report["dc_gain"])
