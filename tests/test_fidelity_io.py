@@ -1,0 +1,69 @@
+import numpy as np
+import pandas as pd
+import pytest
+
+from adaptive_inverse.fidelity import (PAPER_NMP_ZERO, fidelity_table, ideal_metrics, run_metrics,
+                                       theta_periodic_amplitude, upper_nmp_zero)
+from adaptive_inverse.io import load_npz, save_figure, save_npz
+from adaptive_inverse.model import paper_model, tf_polys
+from adaptive_inverse.plant import Plant
+from adaptive_inverse.seeks import SeekSettings, ideal_response, paper_variant, run_seeks
+from adaptive_inverse.validation import ConfigError, check_consistency
+
+
+def test_theta_periodic_amplitude_recovers_a_56_seek_sinusoid():
+    k = np.arange(400)
+    theta = np.column_stack([0.3 * np.sin(2 * np.pi * k / 56 + 0.4) + 0.001 * k,
+                             0.1 * np.cos(2 * np.pi * k / 56) - 2.0])
+    assert theta_periodic_amplitude(theta) == pytest.approx(0.2, rel=0.02)
+
+
+def test_ideal_metrics_of_eq10_are_the_paper_facts():
+    B, A = tf_polys(paper_model(normalise_dc=True))
+    m = ideal_metrics(ideal_response(B, A), 0.05)
+    assert m == {"ideal_settling": 8, "ideal_exact_after": 9}
+    assert abs(upper_nmp_zero(B) - PAPER_NMP_ZERO) < 5e-4
+
+
+def test_run_metrics_and_fidelity_table():
+    plant = Plant()
+    s = SeekSettings(n_seeks=120)
+    runs = {v: run_seeks(plant, paper_variant(v), s, seed=0, model=paper_model(normalise_dc=True))
+            for v in ("nonadaptive", "adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset")}
+    m = run_metrics(runs, 0.05)
+    assert m["nonadaptive_mean"] == pytest.approx(runs["nonadaptive"].settling.mean())
+    assert m["baseline_median"] > 30                      # the baseline fails
+    assert m["mean_reduction_percent"] == pytest.approx(
+        100 * (1 - runs["adaptive_lpf_reset"].settling.mean() / runs["nonadaptive"].settling.mean()))
+    targets = pd.DataFrame({"metric": ["nonadaptive_mean", "baseline_median", "missing"],
+                            "paper": [10.1, np.nan, 1], "band_low": [0.0, 100.0, 0],
+                            "band_high": [np.nan, np.nan, 1], "unit": "-", "description": "-"})
+    per_seed = pd.DataFrame([{"seed": 1, **m}, {"seed": 2, **m}])
+    t = fidelity_table(per_seed, targets).set_index("metric")
+    assert t.loc["nonadaptive_mean", "pass"] and t.loc["nonadaptive_mean", "spread"] == 0
+    assert not t.loc["baseline_median", "pass"]           # below its (made-up) band
+    assert not t.loc["missing", "pass"] and t.loc["missing", "n_seeds"] == 0
+
+
+def test_npz_and_figures_are_byte_reproducible(tmp_path):
+    a = {"x": np.arange(5.0), "H": np.array([1 + 2j]), "name": np.array("v")}
+    save_npz(tmp_path / "a.npz", **a)
+    save_npz(tmp_path / "b.npz", **a)
+    assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
+    np.testing.assert_array_equal(load_npz(tmp_path / "a.npz")["H"], a["H"])
+    assert not list(tmp_path.glob("*.part"))
+    from adaptive_inverse.figures import fig1_block_diagram
+    for name in ("f1", "f2"):
+        save_figure(fig1_block_diagram(), [tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"])
+    assert (tmp_path / "f1.pdf").read_bytes() == (tmp_path / "f2.pdf").read_bytes()
+    assert (tmp_path / "f1.png").read_bytes() == (tmp_path / "f2.png").read_bytes()
+
+
+def test_cross_key_checks_name_both_keys():
+    cfg = {"fit": {"n_poles": 7, "n_zeros": 7}, "seeks": {"kf": 7},
+           "identification": {"band_low_hz": 500.0, "band_high_hz": 100.0}}
+    with pytest.raises(ConfigError) as err:
+        check_consistency(cfg)
+    msg = str(err.value)
+    assert "fit.n_zeros = 7: must be < fit.n_poles = 7" in msg
+    assert "seeks.kf = 7" in msg and "identification.band_low_hz" in msg
