@@ -89,3 +89,11 @@ def test_forgetting_tracks_a_change():
     Y2 = Phi @ th_new
     th, _ = rls_reference(TRUE_THETA, 1e4 * np.eye(13), Phi, Y2, forgetting=0.95)
     np.testing.assert_allclose(th, th_new, atol=1e-6)
+
+
+def test_covariance_trace_from_sqrt_information():
+    rng = np.random.default_rng(4)
+    G = rng.standard_normal((13, 13))
+    P = G @ G.T + np.eye(13)
+    from adaptive_inverse.rls import covariance_trace
+    assert covariance_trace(sqrt_information(P)) == pytest.approx(np.trace(P), rel=1e-10)

@@ -86,9 +86,14 @@ def regressors(r, y, n: int = 7, m: int = 5, start: int | None = None):
     N = y.size
     if r.size != N:
         raise ValueError("r and y must have the same length")
+    return stacked_regressors(np.concatenate((y, r)), N, n, m, start)
+
+
+def stacked_regressors(yr, N: int, n: int = 7, m: int = 5, start: int | None = None):
+    """:func:`regressors` from ``concat(y, r)`` (length ``2N``), without checks."""
+    start = n if start is None else start
     idx, sign = _regressor_index(N, n, m, start)
-    Phi = np.concatenate((y, r))[idx] * sign
-    return Phi, y[start:].copy()
+    return yr[idx] * sign, yr[start:N].copy()
 
 
 def rls_step(theta, P, phi, y, forgetting: float = 1.0):
@@ -109,6 +114,21 @@ def rls_reference(theta, P, Phi, Y, forgetting: float = 1.0):
     for phi, y in zip(Phi, Y):
         theta, P = rls_step(theta, P, phi, y, forgetting)
     return theta, P
+
+
+@lru_cache(maxsize=8)
+def _upper_mask(n: int) -> np.ndarray:
+    mask = np.triu(np.ones((n, n)))
+    mask.setflags(write=False)
+    return mask
+
+
+def covariance_trace(R) -> float:
+    """``trace(P) = ||R^{-1}||_F^2`` from the square-root information factor."""
+    Rinv, info = lapack.dtrtri(np.asarray(R, float), lower=0)
+    if info != 0:
+        raise np.linalg.LinAlgError("singular information factor")
+    return float(np.sum(np.triu(Rinv) ** 2))
 
 
 def sqrt_information(P) -> np.ndarray:
@@ -167,7 +187,7 @@ def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0):
     qr, _tau, _work, info = lapack.dgeqrf(M, overwrite_a=1)
     if info != 0:
         raise np.linalg.LinAlgError(f"dgeqrf failed (info={info})")
-    T = np.triu(qr[:q + 1])
+    T = qr[:q + 1] * _upper_mask(q + 1)   # R factor (Householder vectors below removed)
     Rn = T[:q, :q]
     theta_new, info = lapack.dtrtrs(Rn, T[:q, q])
     if info != 0:

@@ -32,12 +32,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import linalg, signal
+from scipy import signal
 
 from .inversion import InversionError, taylor_inverse
 from .model import SAMPLE_TIME, polys_to_theta, theta_to_polys
 from .plant import Plant
-from .rls import regressors, rls_reference, rls_seek_update, unity_gain_theta
+from .rls import (covariance_trace, rls_reference, rls_seek_update, stacked_regressors,
+                  unity_gain_theta)
 from .settling import settling_time
 from .trajectory import desired_trajectory
 
@@ -258,10 +259,11 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         lb, la = signal.butter(variant.prefilter_order, variant.prefilter_corner_hz,
                                fs=1.0 / plant.params.sample_time)
         lpf_out, lpf_state = filter_maps(lb, la, N)
+        lpf_out_T, lpf_state_T = lpf_out.T.copy(), lpf_state.T.copy()
         zi0 = signal.lfilter_zi(lb, la)
-        zr = zi0 * (s.first_track - 1)
-        zy = zi0 * (s.first_track - 1)
         nz = zi0.size
+        z_lpf = np.vstack((zi0, zi0)) * (s.first_track - 1)  # at rest at the first start
+        lpf_in = np.empty((2, nz + N))
     P_reset = None
 
     Y = np.empty((S, N))
@@ -299,18 +301,21 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         if not variant.adaptive:
             continue
         start = tracks[i] - 1.0  # absolute position of the seek start
+        # rows y and r of this seek, absolute, then prefiltered (one product
+        # for both signals and both filter states)
         if use_lpf:
-            ur = np.concatenate((zr, r + start))
-            uy = np.concatenate((zy, y + start))
-            rf, zr = lpf_out @ ur, lpf_state @ ur
-            yf, zy = lpf_out @ uy, lpf_state @ uy
+            lpf_in[:, :nz] = z_lpf
+            lpf_in[0, nz:] = y + start
+            lpf_in[1, nz:] = r + start
+            sig = lpf_in @ lpf_out_T
+            z_lpf = lpf_in @ lpf_state_T
         else:
-            rf, yf = r + start, y + start
+            sig = np.vstack((y, r)) + start
         if variant.regressor == "relative":
-            rf, yf = rf - start, yf - start
+            sig -= start
         else:
-            rf, yf = (rf + offset_counts) * cpt, (yf + offset_counts) * cpt
-        Phi, Yt = regressors(rf, yf, s.n, s.m)
+            sig = (sig + offset_counts) * cpt
+        Phi, Yt = stacked_regressors(sig.ravel(), N, s.n, s.m)
         if rls != "fast":
             Phi, Yt = Phi.astype(rls_dtype), Yt.astype(rls_dtype)
         if P_reset is not None and i + 1 > variant.covariance_reset_seek:
@@ -319,8 +324,7 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         if variant.covariance_reset_seek is not None and i + 1 == variant.covariance_reset_seek:
             P_reset = P.copy()
         thetas[i] = theta
-        p_trace[i] = (np.sum(linalg.solve_triangular(P, np.eye(q)) ** 2) if rls == "fast"
-                      else float(np.trace(P)))
+        p_trace[i] = covariance_trace(P) if rls == "fast" else float(np.trace(P))
         # re-invert for the next seek; keep the old inverse if impossible
         if i + 1 < S:
             try:
