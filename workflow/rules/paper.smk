@@ -16,7 +16,8 @@ rule paper:
     """Execute the paper notebook and render it to HTML and PDF."""
     input:
         **PAPER_INPUTS,
-        code=src("paper", "io"),
+        code=src("paper", "seeks", "io"),
+        paper_model="data/paper_model.json",
         paper_data="data/paper_reported.csv",
     output:
         html="results/paper/paper.html",
