@@ -118,3 +118,13 @@ def test_variant_validation():
         paper_variant("nope")
     with pytest.raises(ValueError, match="model"):
         run_seeks(Plant(), paper_variant("nonadaptive"), SeekSettings(n_seeks=2))
+
+
+def test_model_dc_error_offsets_only_the_seek_that_uses_it():
+    # a fixed inverse from a model with 5 % too little DC gain: every seek ends
+    # ~5 % long, but the error does not accumulate through the carried tail
+    Bbad = 0.95 * B
+    run = run_seeks(IDEAL_PLANT, paper_variant("nonadaptive"), SeekSettings(n_seeks=30),
+                    model=(Bbad, A))
+    np.testing.assert_allclose(run.y[:, -1], 1 / 0.95, rtol=2e-3)
+    assert np.ptp(run.y[5:, -1]) < 1e-6

@@ -68,6 +68,11 @@ class Inverse:
     Bn: np.ndarray
     alpha: np.ndarray
 
+    @property
+    def dc_gain(self) -> float:
+        """``H_inv(1)``: the final value of ``r`` for a unit ``y_d`` (``A(1)/B(1)``)."""
+        return float(np.sum(self.num) / np.sum(self.den))
+
     def ideal_response_fir(self) -> np.ndarray:
         """Impulse response of eq. (9), ``Y/Y_d``, coefficients of ``z^-k``."""
         # B_n(z) sum alpha_i z^i / (z^kp c): numerator in descending powers

@@ -11,10 +11,14 @@ the inverse is recomputed once for seek ``i+1``.
 Signals.  Seek ``i`` (1-based) moves from track ``i-1`` to ``i``; inside
 the seek positions are relative to ``i-1`` (target 1).  Each seek's command
 ``y_d`` passes through the inverse held in that seek; its ``r``
-contribution converges to 1 only slowly (the inverse's poles are the slow
-MP zeros of ``B``), so the unfinished tail of every seek's contribution is
-carried into the following seeks (``tail_seeks`` seeks long) instead of
-restarting ``r`` from zero, which would kick the plant.  The plant's state
+contribution converges to its final value (the inverse's DC gain, 1 for a
+unity-DC model) only slowly (the inverse's poles are the slow MP zeros of
+``B``), so the unfinished transient of every seek's contribution (its
+difference from that final value) is carried into the following seeks
+(``tail_seeks`` seeks long) instead of restarting ``r`` from zero, which
+would kick the plant.  The final value itself is not carried: each seek's
+command is relative to the previous seek's target track, so a model DC
+error offsets the seek it is used in, not the later ones.  The plant's state
 also carries over, as its deviation from the rest state at the new track.
 The prefilters run continuously on the absolute signals.
 
@@ -252,6 +256,7 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         theta = None
     inv = taylor_inverse(B, A, s.taylor_order)
     contrib = _inverse_step_response(inv, yd)
+    contrib_final = inv.dc_gain
 
     # --- prefilters (continuous, on absolute positions, at rest at track first-1)
     use_lpf = variant.adaptive and variant.prefilter_order > 0
@@ -295,7 +300,7 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         Y[i] = y
         n_nmp[i] = inv.n_nmp
         # carry the unfinished tail of this seek's r contribution
-        tail[:-N] = tail[N:] + contrib[N:] - 1.0
+        tail[:-N] = tail[N:] + contrib[N:] - contrib_final
         tail[-N:] = 0.0
 
         if not variant.adaptive:
@@ -331,6 +336,7 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
                 Bh, Ah = theta_to_polys(np.asarray(theta, float), s.n, s.m)
                 inv = taylor_inverse(Bh, Ah, s.taylor_order)
                 contrib = _inverse_step_response(inv, yd)
+                contrib_final = inv.dc_gain
             except InversionError:
                 failed[i + 1] = True
 
