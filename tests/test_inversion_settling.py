@@ -5,7 +5,7 @@ from scipy import signal
 
 from adaptive_inverse.inversion import InversionError, split_zeros, taylor_coefficients, taylor_inverse
 from adaptive_inverse.model import paper_model, tf_polys
-from adaptive_inverse.seeks import SeekSettings, ideal_response
+from adaptive_inverse.seeks import ideal_response
 from adaptive_inverse.settling import periodicity_peak_ratio, settling_time
 from adaptive_inverse.trajectory import desired_trajectory
 

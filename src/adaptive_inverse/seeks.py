@@ -39,14 +39,14 @@ import numpy as np
 from scipy import signal
 
 from .inversion import InversionError, taylor_inverse
-from .model import SAMPLE_TIME, polys_to_theta, theta_to_polys
+from .model import tf_polys, theta_to_polys
 from .plant import Plant
 from .rls import (covariance_trace, rls_reference, rls_seek_update, stacked_regressors,
                   unity_gain_theta)
 from .settling import settling_time
 from .trajectory import desired_trajectory
+from .variants import VARIANTS
 
-VARIANTS = ("nonadaptive", "adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset")
 
 
 @dataclass(frozen=True)
@@ -249,7 +249,6 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         if model is None:
             raise ValueError("the nonadaptive run needs a model for its fixed inverse")
         if hasattr(model, "num"):
-            from .model import tf_polys
             B, A = tf_polys(model)
         else:
             B, A = (np.asarray(p, float) for p in model)
@@ -356,18 +355,10 @@ def settings_from_config(seeks: dict, trajectory: dict, inverse: dict, settling:
                         window=float(settling["window"]), tail_seeks=int(seeks["tail_seeks"]))
 
 
-#: Config sections each variant depends on, beyond plant/seeks/trajectory/...
-VARIANT_SECTIONS = {
-    "nonadaptive": (),
-    "adaptive_baseline": ("rls",),
-    "adaptive_lpf": ("rls", "prefilter"),
-    "adaptive_lpf_reset": ("rls", "prefilter", "covariance_reset"),
-}
-
-
 def variant_from_config(name: str, rls: dict | None = None, prefilter: dict | None = None,
                         covariance_reset: dict | None = None) -> Variant:
-    """The named paper variant configured by the config sections that concern it."""
+    """The named paper variant configured by the config sections that concern it
+    (pass ``None`` for a section it does not use; see ``VARIANT_SECTIONS``)."""
     overrides = {}
     if rls is not None:
         overrides.update(p0=float(rls["p0"]), forgetting=float(rls["forgetting"]),
@@ -432,7 +423,3 @@ def ideal_response(B, A, settings: SeekSettings = SeekSettings()) -> np.ndarray:
     r = signal.lfilter(inv.num, inv.den, desired_trajectory(settings.d, N))
     Bp = np.concatenate((np.zeros(len(A) - len(B)), B))
     return signal.lfilter(Bp, A, r)
-
-
-__all__ = ["Variant", "SeekSettings", "SeekRun", "run_seeks", "paper_variant", "VARIANTS",
-           "ideal_response", "polys_to_theta", "SAMPLE_TIME"]

@@ -2,6 +2,8 @@
 import ast
 from pathlib import Path
 
+from adaptive_inverse.variants import VARIANT_SECTIONS
+
 PACKAGE = Path(workflow.basedir) / "src" / "adaptive_inverse"
 VARIANTS = list(config["seeks"]["variants"])
 MAIN_SEED = int(config["seeks"]["seed"])
@@ -86,13 +88,7 @@ def seek_inputs(wildcards):
 
 
 def seek_params(wildcards):
-    from_variant = {
-        "nonadaptive": (),
-        "adaptive_baseline": ("rls",),
-        "adaptive_lpf": ("rls", "prefilter"),
-        "adaptive_lpf_reset": ("rls", "prefilter", "covariance_reset"),
-    }[wildcards.variant]
     return {
-        **sections("plant", "trajectory", "inverse", "settling", *from_variant),
+        **sections("plant", "trajectory", "inverse", "settling", *VARIANT_SECTIONS[wildcards.variant]),
         "seeks": seek_config(),
     }

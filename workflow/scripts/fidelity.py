@@ -11,8 +11,8 @@ p = snakemake.params  # noqa: F821
 inp = snakemake.input  # noqa: F821
 with log_to(snakemake.log[0]) as log:  # noqa: F821
     settings = settings_from_config(p.seeks, p.trajectory, p.inverse, {"window": p.window})
-    runs = {(load_run(path).variant, seed): path
-            for path, (variant, seed) in zip(inp.runs, [(v, s) for v in p.variants for s in p.seeds])}
+    # expand() order: variant outer, seed inner
+    runs = dict(zip([(v, s) for v in p.variants for s in p.seeds], inp.runs))
     rows = []
     for seed, model_path in zip(p.seeds, inp.models):
         fit = load_json(model_path)

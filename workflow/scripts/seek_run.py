@@ -4,13 +4,14 @@ import numpy as np
 from adaptive_inverse.io import load_json, log_to
 from adaptive_inverse.plant import Plant, PlantParams
 from adaptive_inverse.seeks import run_seeks, save_run, settings_from_config, variant_from_config
+from adaptive_inverse.variants import VARIANT_SECTIONS
 
 cfg = snakemake.params.cfg  # noqa: F821
 name = snakemake.wildcards.variant  # noqa: F821
 with log_to(snakemake.log[0]) as log:  # noqa: F821
     plant = Plant(PlantParams(**cfg["plant"]))
     settings = settings_from_config(cfg["seeks"], cfg["trajectory"], cfg["inverse"], cfg["settling"])
-    variant = variant_from_config(name, cfg.get("rls"), cfg.get("prefilter"), cfg.get("covariance_reset"))
+    variant = variant_from_config(name, **{k: cfg[k] for k in VARIANT_SECTIONS[name]})
     model = None
     if not variant.adaptive:
         fitted = load_json(snakemake.input.model)  # noqa: F821

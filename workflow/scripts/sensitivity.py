@@ -4,10 +4,9 @@ import pandas as pd
 from adaptive_inverse.fidelity import run_scenario
 from adaptive_inverse.io import log_to, save_csv
 from adaptive_inverse.seeks import settings_from_config, variant_from_config
+from adaptive_inverse.variants import VARIANT_SECTIONS
 
 cfg = snakemake.params.cfg  # noqa: F821
-SECTIONS = {"adaptive_baseline": ("rls",), "adaptive_lpf": ("rls", "prefilter"),
-            "adaptive_lpf_reset": ("rls", "prefilter", "covariance_reset")}
 with log_to(snakemake.log[0]) as log:  # noqa: F821
     settings = settings_from_config(cfg["seeks"], cfg["trajectory"], cfg["inverse"], cfg["settling"])
     scenarios = [{"name": "calibrated (config)"}] + list(cfg["sensitivity"]["scenarios"])
@@ -16,8 +15,7 @@ with log_to(snakemake.log[0]) as log:  # noqa: F821
         plant = {**cfg["plant"], **sc.get("plant", {})}
         rls = {**cfg["rls"], **sc.get("rls", {})}
         sections = {"rls": rls, "prefilter": cfg["prefilter"], "covariance_reset": cfg["covariance_reset"]}
-        variants = {v: variant_from_config(v, *(sections.get(k) if k in SECTIONS.get(v, ()) else None
-                                                for k in ("rls", "prefilter", "covariance_reset")))
+        variants = {v: variant_from_config(v, **{k: sections[k] for k in VARIANT_SECTIONS[v]})
                     for v in cfg["variants"]}
         per_seed = run_scenario(plant, cfg["identification"], cfg["fit"], settings, variants,
                                 cfg["sensitivity"]["seeds"], int(cfg["identification"]["seed"]),

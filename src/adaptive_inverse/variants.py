@@ -1,0 +1,16 @@
+"""The four seek variants of the paper and the config sections each depends on.
+
+Kept free of heavy imports: the workflow reads it while building the DAG.
+"""
+
+#: The paper's runs: fixed inverse (III-B), baseline RLS (V-A), with low-pass
+#: prefilters (V-B), and with covariance resetting as well (V-C).
+VARIANTS = ("nonadaptive", "adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset")
+
+#: Config sections each variant depends on, beyond plant/seeks/trajectory/inverse/settling.
+VARIANT_SECTIONS = {
+    "nonadaptive": (),
+    "adaptive_baseline": ("rls",),
+    "adaptive_lpf": ("rls", "prefilter"),
+    "adaptive_lpf_reset": ("rls", "prefilter", "covariance_reset"),
+}
