@@ -58,6 +58,8 @@ class Inverse:
         The monic NMP factor ``B_n(z)`` (descending powers).
     alpha : ndarray, shape (m_T + 1,)
         Taylor coefficients ``alpha_0 .. alpha_mT`` of eq. (8).
+    dc_gain : float
+        ``H_inv(1)``: the final value of ``r`` for a unit ``y_d`` (``A(1)/B(1)``).
     """
 
     num: np.ndarray
@@ -67,11 +69,7 @@ class Inverse:
     taylor_order: int
     Bn: np.ndarray
     alpha: np.ndarray
-
-    @property
-    def dc_gain(self) -> float:
-        """``H_inv(1)``: the final value of ``r`` for a unit ``y_d`` (``A(1)/B(1)``)."""
-        return float(np.sum(self.num) / np.sum(self.den))
+    dc_gain: float
 
     def ideal_response_fir(self) -> np.ndarray:
         """Impulse response of eq. (9), ``Y/Y_d``, coefficients of ``z^-k``."""
@@ -95,7 +93,11 @@ def split_zeros(B, unit_circle_tol: float = 1e-9):
         Descending-power polynomials with ``B = Bm * Bn`` up to round-off.
     zeros_mp, zeros_nmp : ndarray (complex)
     """
-    B = trim_leading_zeros(B)
+    return _split(trim_leading_zeros(B), unit_circle_tol)
+
+
+def _split(B, unit_circle_tol):
+    """:func:`split_zeros` of a polynomial with nonzero leading coefficient."""
     zeros = _roots(B)
     nmp = np.abs(zeros) > 1.0 - unit_circle_tol
     zeros_mp, zeros_nmp = zeros[~nmp], zeros[nmp]
@@ -192,11 +194,12 @@ def taylor_inverse(B, A, taylor_order: int = 0, unit_circle_tol: float = 1e-9,
         A = trim_leading_zeros(A)
     except ValueError as exc:
         raise InversionError("A is identically zero") from exc
-    B, A = B / A[0], A / A[0]
+    if A[0] != 1.0:
+        B, A = B / A[0], A / A[0]
     n = A.size - 1
     if B.size - 1 > n:
         raise InversionError(f"improper model: deg B = {B.size - 1} > deg A = {n}")
-    Bm, Bn, _, zeros_nmp = split_zeros(B, unit_circle_tol)
+    Bm, Bn, _, zeros_nmp = _split(B, unit_circle_tol)
     m_n = zeros_nmp.size
     m_m = Bm.size - 1
     m_T = int(taylor_order) if m_n > 0 else 0
@@ -212,4 +215,4 @@ def taylor_inverse(B, A, taylor_order: int = 0, unit_circle_tol: float = 1e-9,
     den = np.concatenate((Bm, np.zeros(k_p))) * norm  # degree k_p + m_m = n + m_T
     assert num.size == den.size
     return Inverse(num=num / den[0], den=den / den[0], delay=k_p, n_nmp=m_n,
-                   taylor_order=m_T, Bn=Bn, alpha=alpha)
+                   taylor_order=m_T, Bn=Bn, alpha=alpha, dc_gain=float(num.sum() / den.sum()))

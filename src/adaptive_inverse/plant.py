@@ -26,7 +26,7 @@ from functools import cached_property
 
 import control
 import numpy as np
-from scipy import signal
+from scipy import linalg, signal
 
 from .model import SAMPLE_TIME, paper_model, polymul, tf_polys
 
@@ -206,18 +206,20 @@ class Plant:
         N = int(n_samples)
         Ac = F - k * np.outer(g, h)
         C = k * h
-        out = np.zeros((N, nx + 2 * N))
-        end = np.zeros((nx, nx + 2 * N))
-        # propagate the state map: x(j) = X_j @ u
-        X = np.zeros((nx, nx + 2 * N))
-        X[:, :nx] = np.eye(nx)
+        # observability rows C Ac^j and reachability columns Ac^j g, j = 0..N-1
+        O = np.empty((N, nx))
+        Wg = np.empty((nx, N))
+        row, col = C.copy(), g.copy()
         for j in range(N):
-            out[j] = C @ X
-            out[j, nx + N + j] += 1.0
-            X = Ac @ X
-            X[:, nx + j] += g
-            X[:, nx + N + j] -= g
-        end[:] = X
+            O[j], Wg[:, j] = row, col
+            row, col = row @ Ac, Ac @ col
+        AcN = np.linalg.matrix_power(Ac, N)
+        # Markov parameters m_l = C Ac^(l-1) g; Toeplitz: y(j) gets m_(j-i) r(i), i < j
+        markov = np.concatenate(([0.0], O[:-1] @ g))
+        T = linalg.toeplitz(markov, np.zeros(N))
+        out = np.hstack((O, T, np.eye(N) - T))          # u = [x0; r; v]
+        reach = Wg[:, ::-1]                              # Ac^(N-1-i) g for input i
+        end = np.hstack((AcN, reach, -reach))
         equilibrium = np.linalg.solve(np.eye(nx) - Ac, g)
         return SeekMaps(out=out, end=end, equilibrium=equilibrium)
 
@@ -235,7 +237,7 @@ class Plant:
         """Encoder quantisation of a measured position (track)."""
         q = self.params.quantisation
         y = np.asarray(y, float)
-        return np.round(y / q) * q if q > 0 else y
+        return np.rint(y * (1.0 / q)) * q if q > 0 else y
 
     def simulate(self, track, r, rng: np.random.Generator | None = None) -> np.ndarray:
         """Measured position for reference ``r`` at a fixed track, from rest.

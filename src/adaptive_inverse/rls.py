@@ -123,12 +123,15 @@ def _upper_mask(n: int) -> np.ndarray:
     return mask
 
 
-def covariance_trace(R) -> float:
-    """``trace(P) = ||R^{-1}||_F^2`` from the square-root information factor."""
-    Rinv, info = lapack.dtrtri(np.asarray(R, float), lower=0)
-    if info != 0:
-        raise np.linalg.LinAlgError("singular information factor")
-    return float(np.sum(np.triu(Rinv) ** 2))
+def covariance_trace(R):
+    """``trace(P) = ||R^{-1}||_F^2`` from square-root information factor(s).
+
+    ``R`` is (q, q) or a stack (S, q, q) of upper-triangular factors; returns a
+    float or an (S,) array.
+    """
+    R = np.asarray(R, float)
+    Rinv = np.linalg.inv(R)
+    return np.sum(Rinv ** 2, axis=(-2, -1)) if R.ndim == 3 else float(np.sum(Rinv ** 2))
 
 
 def sqrt_information(P) -> np.ndarray:

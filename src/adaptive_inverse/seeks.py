@@ -276,6 +276,7 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
     failed = np.zeros(S, bool)
     thetas = np.full((S, q), np.nan)
     p_trace = np.full(S, np.nan)
+    factors = np.full((S, q, q), np.nan) if (variant.adaptive and rls == "fast") else None
     tail = np.zeros(H)
     x = np.zeros(nx)
     u = np.empty(nx + 2 * N)
@@ -328,17 +329,23 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         if variant.covariance_reset_seek is not None and i + 1 == variant.covariance_reset_seek:
             P_reset = P.copy()
         thetas[i] = theta
-        p_trace[i] = covariance_trace(P) if rls == "fast" else float(np.trace(P))
+        if rls == "fast":
+            factors[i] = P   # trace(P) from all factors at once, after the loop
+        else:
+            p_trace[i] = float(np.trace(P))
         # re-invert for the next seek; keep the old inverse if impossible
         if i + 1 < S:
             try:
-                Bh, Ah = theta_to_polys(np.asarray(theta, float), s.n, s.m)
+                Bh, Ah = theta_to_polys(theta if rls == "fast" else np.asarray(theta, float),
+                                        s.n, s.m)
                 inv = taylor_inverse(Bh, Ah, s.taylor_order)
                 contrib = _inverse_step_response(inv, yd)
                 contrib_final = inv.dc_gain
             except InversionError:
                 failed[i + 1] = True
 
+    if factors is not None:
+        p_trace = covariance_trace(factors)
     st = settling_time(Y, 1.0, s.window)
     return SeekRun(variant=variant.name, track=tracks, encoder_gain=gains, y=Y, r=R,
                    settling=st.samples, censored=st.censored, n_nmp=n_nmp,
