@@ -220,6 +220,8 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
     -------
     SeekRun
     """
+    if rls not in ("fast", "reference"):
+        raise ValueError(f"rls must be 'fast' or 'reference', got {rls!r}")
     s = settings
     N = s.kf + 1
     S = s.n_seeks
@@ -270,8 +272,8 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         lpf_in = np.empty((2, nz + N))
     P_reset = None
 
-    Y = np.empty((S, N))
-    R = np.empty((S, N))
+    y_rec = np.empty((S, N))
+    r_rec = np.empty((S, N))
     n_nmp = np.empty(S, int)
     failed = np.zeros(S, bool)
     thetas = np.full((S, q), np.nan)
@@ -280,8 +282,6 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
     tail = np.zeros(H)
     x = np.zeros(nx)
     u = np.empty(nx + 2 * N)
-    if rls not in ("fast", "reference"):
-        raise ValueError(f"rls must be 'fast' or 'reference', got {rls!r}")
     update = rls_seek_update if rls == "fast" else rls_reference
     offset_counts = variant.encoder_offset_tracks
     cpt = variant.counts_per_track
@@ -296,8 +296,8 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         u[nx + N:] = noise[i]
         y = plant.quantise(mp.out @ u)
         x = mp.end @ u - mp.equilibrium
-        R[i] = r
-        Y[i] = y
+        r_rec[i] = r
+        y_rec[i] = y
         n_nmp[i] = inv.n_nmp
         # carry the unfinished tail of this seek's r contribution
         tail[:-N] = tail[N:] + contrib[N:] - contrib_final
@@ -346,8 +346,8 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
 
     if factors is not None:
         p_trace = covariance_trace(factors)
-    st = settling_time(Y, 1.0, s.window)
-    return SeekRun(variant=variant.name, track=tracks, encoder_gain=gains, y=Y, r=R,
+    st = settling_time(y_rec, 1.0, s.window)
+    return SeekRun(variant=variant.name, track=tracks, encoder_gain=gains, y=y_rec, r=r_rec,
                    settling=st.samples, censored=st.censored, n_nmp=n_nmp,
                    inverse_failed=failed, theta=thetas, p_trace=p_trace,
                    meta=dict(seed=seed, rls=rls, n_plants=len(maps)))
