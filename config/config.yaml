@@ -25,7 +25,7 @@ identification:                 # Section III-A: pseudo-random sinusoidal inject
   n_transient: 2
   band_low_hz: 50.0
   band_high_hz: 7300.0
-  rms: 0.05
+  rms: 0.2
   phases: schroeder
 
 fit:                            # the weighted least-squares model fit, eq. (10)

@@ -134,7 +134,17 @@ properties:
       n_transient: {type: integer, minimum: 0, maximum: 100, default: 2, description: Periods discarded as transient.}
       band_low_hz: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 7352.9, default: 50.0, description: Lowest excited frequency (Hz).}
       band_high_hz: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 7352.9, default: 7300.0, description: Highest excited frequency (Hz), below Nyquist 7352.9 Hz.}
-      rms: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.05, description: RMS of the injected reference (track).}
+      rms:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.2
+        description: >
+          RMS of the injected reference (track).  0.2 track: small against the
+          1-track seeks, yet each of the ~900 excited lines then carries about
+          0.01 track, so the 56-track variation of |H| near 1 kHz (about +-0.1)
+          stands well above the noise in Fig. 3 (at 0.05 track the line-by-line
+          noise is as large as the variation).
       phases: {enum: [schroeder, random], default: schroeder, description: Multisine phases.}
   fit:
     description: Weighted least-squares (Sanathanan-Koerner) fit of the closed-loop model, eq. (10).
