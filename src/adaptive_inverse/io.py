@@ -79,6 +79,12 @@ def load_json(path):
         return json.load(fh)
 
 
+def load_model(path) -> tuple[np.ndarray, np.ndarray]:
+    """``(B, A)`` of a fitted model written by the ``fit_model`` rule."""
+    fit = load_json(path)
+    return np.array(fit["B"], float), np.array(fit["A"], float)
+
+
 def save_csv(path, frame) -> None:
     """Write a pandas DataFrame (no index) with full float precision."""
     tmp = _atomic_target(path)

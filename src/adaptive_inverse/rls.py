@@ -137,8 +137,8 @@ def covariance_trace(R):
 def sqrt_information(P) -> np.ndarray:
     """Upper-triangular ``R`` with ``R^T R = P^{-1}`` (square-root information)."""
     P = np.asarray(P, float)
-    # P = L L^T  ->  P^-1 = L^-T L^-1, and R = L^-1 is lower; use the reversal trick
-    # to get an upper-triangular factor: chol of the inverse computed stably via QR.
+    # P = L L^T, so P^-1 = L^-T L^-1 = (L^-1)^T (L^-1); the QR of L^-1 gives an
+    # upper-triangular R with R^T R = P^-1, without ever forming P^-1.
     Linv = linalg.solve_triangular(linalg.cholesky(P, lower=True), np.eye(P.shape[0]), lower=True)
     return linalg.qr(Linv, mode="r")[0]
 

@@ -4,7 +4,7 @@ import pandas as pd
 
 from adaptive_inverse.fidelity import (PAPER_NMP_ZERO, fidelity_table, ideal_metrics, run_metrics,
                                        upper_nmp_zero)
-from adaptive_inverse.io import load_json, log_to, save_csv
+from adaptive_inverse.io import load_model, log_to, save_csv
 from adaptive_inverse.seeks import ideal_response, load_run, settings_from_config
 
 p = snakemake.params  # noqa: F821
@@ -15,8 +15,7 @@ with log_to(snakemake.log[0]) as log:  # noqa: F821
     runs = dict(zip([(v, s) for v in p.variants for s in p.seeds], inp.runs))
     rows = []
     for seed, model_path in zip(p.seeds, inp.models):
-        fit = load_json(model_path)
-        B, A = np.array(fit["B"]), np.array(fit["A"])
+        B, A = load_model(model_path)
         row = {"seed": seed, **ideal_metrics(ideal_response(B, A, settings), p.window)}
         z = upper_nmp_zero(B)
         row["nmp_zero_distance"] = abs(z - PAPER_NMP_ZERO) if z is not None else np.nan

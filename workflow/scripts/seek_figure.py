@@ -1,19 +1,17 @@
 """Rule seek_figure: settling time, trajectories or theta of one variant (Figs. 4, 5, 8-13)."""
 import re
 
-import numpy as np
 
 from adaptive_inverse import figures
-from adaptive_inverse.io import load_json, log_to, save_figure
+from adaptive_inverse.io import load_model, log_to, save_figure
 from adaptive_inverse.seeks import ideal_response, load_run, settings_from_config
 from adaptive_inverse.settling import settling_time
 
 p = snakemake.params  # noqa: F821
 with log_to(snakemake.log[0]):  # noqa: F821
     run = load_run(snakemake.input.run)  # noqa: F821
-    fit = load_json(snakemake.input.model)  # noqa: F821
     settings = settings_from_config(p.seeks, p.trajectory, p.inverse, {"window": p.window})
-    ideal = ideal_response(np.array(fit["B"]), np.array(fit["A"]), settings)
+    ideal = ideal_response(*load_model(snakemake.input.model), settings)  # noqa: F821
     number = re.match(r"Fig\. (\w+)\.", p.caption)
     title = f"Fig. {number.group(1)}. {run.variant.replace('_', ' ')}" if number else run.variant
     if p.kind == "settling":

@@ -1,7 +1,7 @@
 """Rule seek_run: one variant's seeks with one noise seed on the synthetic STW."""
 import numpy as np
 
-from adaptive_inverse.io import load_json, log_to
+from adaptive_inverse.io import load_model, log_to
 from adaptive_inverse.plant import Plant, PlantParams
 from adaptive_inverse.seeks import run_seeks, save_run, settings_from_config, variant_from_config
 from adaptive_inverse.variants import VARIANT_SECTIONS
@@ -14,8 +14,7 @@ with log_to(snakemake.log[0]) as log:  # noqa: F821
     variant = variant_from_config(name, **{k: cfg[k] for k in VARIANT_SECTIONS[name]})
     model = None
     if not variant.adaptive:
-        fitted = load_json(snakemake.input.model)  # noqa: F821
-        model = (np.array(fitted["B"]), np.array(fitted["A"]))
+        model = load_model(snakemake.input.model)  # noqa: F821
     run = run_seeks(plant, variant, settings, seed=int(snakemake.wildcards.seed), model=model)  # noqa: F821
     ts = run.settling
     log.info("%s seed %s: t_s mean %.3f std %.3f median %.1f max %d, censored %d",

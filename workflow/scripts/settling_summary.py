@@ -2,7 +2,7 @@
 import numpy as np
 import pandas as pd
 
-from adaptive_inverse.io import load_json, log_to, save_csv
+from adaptive_inverse.io import load_model, log_to, save_csv
 from adaptive_inverse.seeks import ideal_response, load_run, settings_from_config
 from adaptive_inverse.settling import settling_time, summarise
 
@@ -14,9 +14,8 @@ with log_to(snakemake.log[0]):  # noqa: F821
         hit = paper[(paper.quantity == quantity) & (paper.variant == variant)]
         return float(hit.value.iloc[0]) if len(hit) else np.nan
 
-    fit = load_json(snakemake.input.model)  # noqa: F821
     settings = settings_from_config(p.seeks, p.trajectory, p.inverse, {"window": p.window})
-    ideal_ts = int(settling_time(ideal_response(np.array(fit["B"]), np.array(fit["A"]), settings),
+    ideal_ts = int(settling_time(ideal_response(*load_model(snakemake.input.model), settings),  # noqa: F821
                                  1.0, p.window).samples)
     rows, nmp_rows = [], []
     for path in snakemake.input.runs:  # noqa: F821
