@@ -10,7 +10,7 @@ from snakemake.utils import min_version, validate
 
 min_version("9.0")
 sys.path.insert(0, str(Path(workflow.basedir) / "src"))
-from adaptive_inverse.validation import check_consistency, check_schema  # noqa: E402
+from adaptive_inverse.validation import check_consistency, check_schema, load_loop  # noqa: E402
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
 
@@ -21,7 +21,9 @@ configfile: "config/config.yaml"
 # every problem at once, each named by its key with the allowed range; then defaults
 check_schema(config, SCHEMA)
 validate(config, str(SCHEMA), set_default=True)
-check_consistency(config)
+# the closed loop (plant.model_file), checked; its sample time bounds every frequency
+LOOP = load_loop(config)
+check_consistency(config, LOOP)
 
 
 include: "workflow/rules/common.smk"
@@ -44,4 +46,5 @@ rule all:
         FIDELITY_TABLE,
         SENSITIVITY_TABLE,
         expand("results/seeks/{variant}.csv", variant=VARIANTS),
+        # (the per-seed runs, fits and identifications are inputs of the tables above)
     default_target: True

@@ -1,8 +1,12 @@
 # Every parameter of the study, grouped by stage.  Validated against
 # workflow/schemas/config.schema.yaml (which documents units, ranges and the
-# physics of each value).  Units: tracks (1 track = 1 urad), samples (T = 68 us), Hz.
+# physics of each value, and is the one source of defaults: every value here is
+# its default).  Units: tracks (1 track = 1 urad), samples of the loop's sample
+# time (eq. 10: T = 68 us), Hz.
 
 plant:                          # the synthetic servo track writer (truth)
+  model_file: data/paper_model.json   # the closed loop: eq. (10), as printed
+  normalise_dc: false           # (eq. 10's file states the unity DC gain of the text)
   encoder_gain_offset: 1.0
   encoder_gain_variation: 0.05
   encoder_period: 56
@@ -24,7 +28,7 @@ identification:                 # Section III-A: pseudo-random sinusoidal inject
   n_periods: 8
   n_transient: 2
   band_low_hz: 50.0
-  band_high_hz: 7300.0
+  band_high_hz: null            # 99.3 % of the loop's Nyquist frequency (7301.5 Hz)
   rms: 0.2
   phases: schroeder
 
@@ -59,6 +63,10 @@ rls:                            # Section IV, eq. (11)-(16)
   regressor: absolute
   encoder_offset_tracks: 1000.0
   counts_per_track: 2000.0
+  guard: none                   # not in the paper; "structural" for loops it was not tuned for
+  guard_pole_radius: 0.995
+  guard_zero_margin: 0.005
+  guard_cancellation: 0.001
 
 prefilter:                      # Section V-B
   order: 2
@@ -92,3 +100,5 @@ sensitivity:                    # what else was tried: each scenario changes a f
       rls: {p0: 0.01}
     - name: weaker prior P0 = 100 I (counts)
       rls: {p0: 100.0}
+    - name: structural estimate guard (not in the paper)
+      rls: {guard: structural}

@@ -2,8 +2,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from adaptive_inverse.fidelity import (PAPER_NMP_ZERO, fidelity_table, ideal_metrics, run_metrics,
-                                       theta_periodic_amplitude, upper_nmp_zero)
+from adaptive_inverse.fidelity import (fidelity_table, ideal_metrics, nmp_zero_distance, nmp_zeros,
+                                       run_metrics, theta_periodic_amplitude)
 from adaptive_inverse.io import load_npz, save_figure, save_npz
 from adaptive_inverse.model import paper_model, tf_polys
 from adaptive_inverse.plant import Plant
@@ -22,7 +22,14 @@ def test_ideal_metrics_of_eq10_are_the_paper_facts():
     B, A = tf_polys(paper_model(normalise_dc=True))
     m = ideal_metrics(ideal_response(B, A), 0.05)
     assert m == {"ideal_settling": 8, "ideal_exact_after": 9}
-    assert abs(upper_nmp_zero(B) - PAPER_NMP_ZERO) < 5e-4
+    # the paper's stated NMP zeros, -1.1946 +- 0.3838j, are those of its printed coefficients
+    z = nmp_zeros(B)
+    assert z.size == 2 and np.max(np.abs(np.sort_complex(z) - np.array([-1.1946 - 0.3838j,
+                                                                          -1.1946 + 0.3838j]))) < 5e-4
+    assert nmp_zero_distance(B, B) == 0.0
+    assert nmp_zero_distance(np.polymul(B, [1, -1.5]), B) == np.inf   # a spurious NMP zero
+    moved = np.poly(np.concatenate((np.roots(B)[np.abs(np.roots(B)) <= 1], z + 0.01)))
+    assert nmp_zero_distance(moved, B) == pytest.approx(0.01, rel=1e-6)
 
 
 def test_run_metrics_and_fidelity_table():
@@ -30,7 +37,7 @@ def test_run_metrics_and_fidelity_table():
     s = SeekSettings(n_seeks=120)
     runs = {v: run_seeks(plant, paper_variant(v), s, seed=0, model=paper_model(normalise_dc=True))
             for v in ("nonadaptive", "adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset")}
-    m = run_metrics(runs, 0.05)
+    m = run_metrics(runs, 0.05, 56.0)
     assert m["nonadaptive_mean"] == pytest.approx(runs["nonadaptive"].settling.mean())
     assert m["baseline_median"] > 30                      # the baseline fails
     assert m["mean_reduction_percent"] == pytest.approx(
@@ -60,7 +67,7 @@ def test_npz_and_figures_are_byte_reproducible(tmp_path):
 
 
 def test_cross_key_checks_name_both_keys():
-    cfg = {"fit": {"n_poles": 7, "n_zeros": 7}, "seeks": {"kf": 7},
+    cfg = {"fit": {"n_poles": 7, "n_zeros": 7, "dc_constraint": True}, "seeks": {"kf": 7},
            "identification": {"band_low_hz": 500.0, "band_high_hz": 100.0}}
     with pytest.raises(ConfigError) as err:
         check_consistency(cfg)

@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from scipy import signal
 
-from adaptive_inverse.model import (SAMPLE_TIME, bandwidth_hz, dc_gain, paper_model, polys_to_theta,
+from adaptive_inverse.model import (bandwidth_hz, dc_gain, paper_model, polys_to_theta,
                                     tf_polys, theta_to_polys, trim_leading_zeros)
 from adaptive_inverse.trajectory import desired_trajectory
 
@@ -28,13 +28,14 @@ def test_normalised_model_structure():
                                atol=5e-4)
     assert np.all(np.abs(control.poles(H)) < 1)
     # "closed-loop bandwidth near 1 kHz"
-    assert 800 < bandwidth_hz(B, A) < 2000
+    assert 800 < bandwidth_hz(B, A, paper_model().dt) < 2000
 
 
 def test_theta_round_trip():
     B, A = tf_polys(paper_model(normalise_dc=True))
-    th = polys_to_theta(B, A)
-    B2, A2 = theta_to_polys(th)
+    n, m = A.size - 1, B.size - 1
+    th = polys_to_theta(B, A, n, m)
+    B2, A2 = theta_to_polys(th, n, m)
     np.testing.assert_allclose(B2, B)
     np.testing.assert_allclose(A2, A)
     assert dc_gain(B2, A2) == pytest.approx(1.0)
@@ -74,5 +75,7 @@ def test_trajectory_rejects_bad_d():
         desired_trajectory(0)
 
 
-def test_sample_time():
-    assert SAMPLE_TIME == 68e-6
+def test_sample_time_and_orders_are_the_papers():
+    H = paper_model()
+    assert H.dt == 68e-6                      # Section III-A: T = 68 us
+    assert len(H.poles()) == 7 and len(H.zeros()) == 5

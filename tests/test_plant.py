@@ -4,6 +4,7 @@ from scipy import signal
 
 from adaptive_inverse.model import freqresp, paper_model, tf_polys
 from adaptive_inverse.plant import Plant, PlantParams, encoder_gain, narrowband_disturbance
+from paper_loop import DT
 
 
 def test_closed_loop_formula_without_mode():
@@ -14,10 +15,10 @@ def test_closed_loop_formula_without_mode():
         k = float(plant.gain(track))
         (num, den), _ = plant.closed_loop_polys(k)
         f = np.linspace(10, 7000, 50)
-        np.testing.assert_allclose(freqresp(num, den, f), freqresp(k * B, A + (k - 1) * Bp, f),
+        np.testing.assert_allclose(freqresp(num, den, f, DT), freqresp(k * B, A + (k - 1) * Bp, f, DT),
                                    rtol=1e-10)
     # at k = 1 the truth is eq. (10) itself
-    np.testing.assert_allclose(freqresp(*plant.closed_loop_polys(1.0)[0], f), freqresp(B, A, f),
+    np.testing.assert_allclose(freqresp(*plant.closed_loop_polys(1.0)[0], f, DT), freqresp(B, A, f, DT),
                                rtol=1e-10)
 
 
@@ -34,7 +35,7 @@ def test_gain_variation_largest_near_bandwidth():
     tracks = np.arange(56)
     spread = {}
     for f in (100.0, 1000.0, 3000.0):
-        mags = [abs(freqresp(*plant.closed_loop_polys(float(plant.gain(x)))[0], [f])[0]) for x in tracks]
+        mags = [abs(freqresp(*plant.closed_loop_polys(float(plant.gain(x)))[0], [f], DT)[0]) for x in tracks]
         spread[f] = np.ptp(20 * np.log10(mags))
     assert spread[1000.0] > spread[100.0]
     assert spread[1000.0] > spread[3000.0]
@@ -82,7 +83,7 @@ def test_narrowband_disturbance_rms_and_frequency():
     rng = np.random.default_rng(0)
     d = narrowband_disturbance(rng, 200000, 0.01, 3000.0, 0.05, 68e-6)
     assert np.std(d) == pytest.approx(0.01, rel=0.05)
-    f, p = signal.welch(d, fs=1 / 68e-6, nperseg=4096)
+    f, p = signal.welch(d, fs=1 / DT, nperseg=4096)
     assert abs(f[np.argmax(p)] - 3000) < 100
 
 
@@ -90,7 +91,9 @@ def test_invalid_params_are_named():
     with pytest.raises(ValueError, match="sensor_noise"):
         PlantParams(sensor_noise=-1)
     with pytest.raises(ValueError, match="mode_freq_hz"):
-        PlantParams(mode_freq_hz=8000)
+        PlantParams(mode_freq_hz=-1.0)
+    with pytest.raises(ValueError, match="Nyquist frequency 7352.9 Hz: mode_freq_hz=8000"):
+        Plant(PlantParams(mode_freq_hz=8000))        # above eq. (10)'s Nyquist frequency
 
 
 def test_loop_gain_drift_acts_on_seeks_only():

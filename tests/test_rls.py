@@ -6,35 +6,36 @@ from scipy import signal
 from adaptive_inverse.model import paper_model, polys_to_theta, tf_polys
 from adaptive_inverse.rls import (covariance, regressors, rls_reference, rls_seek_update,
                                   sqrt_information, unity_gain_theta)
+from paper_loop import M, N, Q
 
 TRUE_B, TRUE_A = tf_polys(paper_model(normalise_dc=True))
-TRUE_THETA = polys_to_theta(TRUE_B, TRUE_A)
+TRUE_THETA = polys_to_theta(TRUE_B, TRUE_A, N, M)
 
 
 def rel_err(a, b):
     return np.max(np.abs(a - b)) / np.max(np.abs(b))
 
 
-def test_unity_gain_theta_is_two_sample_delay():
-    th = unity_gain_theta()
-    assert th.shape == (13,) and th[7] == 1 and th.sum() == 1
+def test_unity_gain_theta_is_a_delay_of_the_relative_degree():
+    th = unity_gain_theta(N, M)
+    assert th.shape == (Q,) and th[N] == 1 and th.sum() == 1
     r = np.random.default_rng(0).standard_normal(30)
-    y = np.concatenate(([0, 0], r[:-2]))
-    Phi, Y = regressors(r, y)
+    y = np.concatenate((np.zeros(N - M), r[:-(N - M)]))
+    Phi, Y = regressors(r, y, N, M)
     np.testing.assert_allclose(Phi @ th, Y)
 
 
 def test_regressor_layout():
-    N = 12
-    r = np.arange(N, dtype=float) + 100
-    y = np.arange(N, dtype=float)
-    Phi, Y = regressors(r, y)
-    assert Phi.shape == (N - 7, 13)
-    # row for j = 7: -y(6..0), r(5..0)
-    np.testing.assert_array_equal(Phi[0], np.r_[-np.arange(6, -1, -1), 100 + np.arange(5, -1, -1)])
-    assert Y[0] == 7
+    n_samples = 12
+    r = np.arange(n_samples, dtype=float) + 100
+    y = np.arange(n_samples, dtype=float)
+    Phi, Y = regressors(r, y, N, M)
+    assert Phi.shape == (n_samples - N, Q)
+    # row for j = n: -y(n-1..0), r(n-p..0) with p = n - m
+    np.testing.assert_array_equal(Phi[0], np.r_[-np.arange(N - 1, -1, -1), 100 + np.arange(M, -1, -1)])
+    assert Y[0] == N
     with pytest.raises(ValueError):
-        regressors(r, y, start=3)
+        regressors(r, y, N, M, start=3)
 
 
 @given(st.integers(0, 10_000), st.sampled_from([1.0, 0.999, 0.98, 0.9]), st.integers(1, 60),
@@ -56,14 +57,14 @@ def test_fast_form_equals_per_sample_rls_on_random_data(seed, lam, N, p0):
 
 def test_reference_keeps_P_symmetric():
     rng = np.random.default_rng(2)
-    _, P = rls_reference(np.zeros(13), 1e6 * np.eye(13), rng.standard_normal((200, 13)),
+    _, P = rls_reference(np.zeros(Q), 1e6 * np.eye(Q), rng.standard_normal((200, Q)),
                          rng.standard_normal(200))
     assert np.array_equal(P, P.T)
 
 
 def _closed_loop_data(rng, n=400, noise=0.0):
     r = rng.standard_normal(n)                       # persistently exciting input
-    Bp = np.concatenate((np.zeros(2), TRUE_B))
+    Bp = np.concatenate((np.zeros(N - M), TRUE_B))
     y = signal.lfilter(Bp, TRUE_A, r) + noise * rng.standard_normal(n)
     return r, y
 
@@ -71,29 +72,29 @@ def _closed_loop_data(rng, n=400, noise=0.0):
 def test_rls_recovers_true_theta_from_noise_free_exciting_data():
     rng = np.random.default_rng(0)
     r, y = _closed_loop_data(rng, 2000)
-    Phi, Y = regressors(r, y)
+    Phi, Y = regressors(r, y, N, M)
     # a weak prior: the estimate is then the least-squares solution of the data
-    th, P = rls_reference(unity_gain_theta(), 1e12 * np.eye(13), Phi, Y)
+    th, P = rls_reference(unity_gain_theta(N, M), 1e12 * np.eye(Q), Phi, Y)
     np.testing.assert_allclose(th, TRUE_THETA, atol=1e-6)
-    th2, _ = rls_seek_update(unity_gain_theta(), sqrt_information(1e12 * np.eye(13)), Phi, Y)
+    th2, _ = rls_seek_update(unity_gain_theta(N, M), sqrt_information(1e12 * np.eye(Q)), Phi, Y)
     np.testing.assert_allclose(th2, TRUE_THETA, atol=1e-8)
 
 
 def test_forgetting_tracks_a_change():
     rng = np.random.default_rng(1)
     r, y = _closed_loop_data(rng, 300)
-    Phi, Y = regressors(r, y)
+    Phi, Y = regressors(r, y, N, M)
     th_new = TRUE_THETA.copy()
-    th_new[7:] *= 1.1
-    th_new[7:] *= (1 + th_new[:7].sum()) / th_new[7:].sum()  # keep unit DC gain
+    th_new[N:] *= 1.1
+    th_new[N:] *= (1 + th_new[:N].sum()) / th_new[N:].sum()  # keep unit DC gain
     Y2 = Phi @ th_new
-    th, _ = rls_reference(TRUE_THETA, 1e4 * np.eye(13), Phi, Y2, forgetting=0.95)
+    th, _ = rls_reference(TRUE_THETA, 1e4 * np.eye(Q), Phi, Y2, forgetting=0.95)
     np.testing.assert_allclose(th, th_new, atol=1e-6)
 
 
 def test_covariance_trace_from_sqrt_information():
     rng = np.random.default_rng(4)
     G = rng.standard_normal((13, 13))
-    P = G @ G.T + np.eye(13)
+    P = G @ G.T + np.eye(Q)
     from adaptive_inverse.rls import covariance_trace
     assert covariance_trace(sqrt_information(P)) == pytest.approx(np.trace(P), rel=1e-10)

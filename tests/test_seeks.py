@@ -5,11 +5,12 @@ from adaptive_inverse.model import paper_model, tf_polys
 from adaptive_inverse.plant import Plant, PlantParams
 from adaptive_inverse.rls import (covariance, regressors, rls_reference, rls_seek_update,
                                   sqrt_information, unity_gain_theta)
+from paper_loop import M, N, Q
 from adaptive_inverse.seeks import SeekSettings, Variant, ideal_response, paper_variant, run_seeks
 
 H = paper_model(normalise_dc=True)
 B, A = tf_polys(H)
-IDEAL_PLANT = Plant(PlantParams(encoder_gain_variation=0.0, sensor_noise=0.0, quantisation=0.0,
+IDEAL_PLANT = Plant(PlantParams(encoder_gain_variation=0.0, sensor_noise=0.0, quantisation=0.0, loop_gain_drift=0.0,
                                 mode_freq_hz=0.0))
 
 
@@ -44,12 +45,12 @@ def test_same_seed_same_bytes_and_seeds_differ():
 
 def _replay(run, variant, form, dtype=np.float64):
     """RLS over a run's recorded seeks (open loop) with one form."""
-    theta = unity_gain_theta().astype(dtype)
-    P = variant.p0 * np.eye(13, dtype=dtype)
+    theta = unity_gain_theta(N, M).astype(dtype)
+    P = variant.p0 * np.eye(Q, dtype=dtype)
     state = sqrt_information(P) if form == "fast" else P
     out = []
     for r, y in zip(run.r, run.y):
-        Phi, Y = regressors(r.astype(dtype), y.astype(dtype))
+        Phi, Y = regressors(r.astype(dtype), y.astype(dtype), N, M)
         if form == "fast":
             theta, state = rls_seek_update(theta, state, Phi, Y)
         else:
@@ -128,3 +129,61 @@ def test_model_dc_error_offsets_only_the_seek_that_uses_it():
                     model=(Bbad, A))
     np.testing.assert_allclose(run.y[:, -1], 1 / 0.95, rtol=2e-3)
     assert np.ptp(run.y[5:, -1]) < 1e-6
+
+
+def test_structural_guard_accepts_the_true_loop_and_names_what_it_rejects():
+    from adaptive_inverse.guards import structural_problem
+
+    limits = dict(pole_radius=0.995, zero_margin=0.005, cancellation=1e-3)
+    assert structural_problem(B, A, **limits) is None
+    pair = (np.polymul(B, [1.0, -0.9895]), np.polymul(A, [1.0, -0.9890]))   # a nearly cancelled pair
+    assert "not identifiable" in structural_problem(*pair, **limits)
+    poles = np.roots(A)
+    slow = np.real(np.poly(np.r_[poles[np.abs(poles.imag) > 1e-9], 0.997]))  # real pole -> 0.997
+    assert "pole of modulus 0.9970" in structural_problem(B, slow, **limits)
+    near = np.polymul(B[:-1], [1.0, 1.002])                                  # a zero at -1.002
+    assert "from the unit circle" in structural_problem(near, A, **limits)
+
+
+def test_a_guard_that_rejects_everything_holds_the_first_inverse():
+    from adaptive_inverse.model import theta_to_polys
+    from adaptive_inverse.rls import unity_gain_theta
+
+    plant = Plant()
+    s = SeekSettings(n_seeks=25)
+    never = paper_variant("adaptive_lpf_reset", guard="structural", guard_pole_radius=1e-9)
+    run = run_seeks(plant, never, s, seed=4)
+    assert run.estimate_rejected[1:].all() and not run.estimate_rejected[0]
+    fixed = run_seeks(plant, paper_variant("nonadaptive"), s, seed=4,
+                      model=theta_to_polys(unity_gain_theta(N, M), N, M))
+    np.testing.assert_array_equal(run.y, fixed.y)           # the unity-gain inverse throughout
+    # RLS itself still ran on every seek
+    plain = run_seeks(plant, paper_variant("adaptive_lpf_reset"), SeekSettings(n_seeks=1), seed=4)
+    np.testing.assert_array_equal(run.theta[0], plain.theta[0])
+    assert np.isfinite(run.theta).all()
+
+
+def test_guard_off_is_the_paper_algorithm():
+    plant = Plant()
+    s = SeekSettings(n_seeks=40)
+    a = run_seeks(plant, paper_variant("adaptive_lpf_reset"), s, seed=2)
+    b = run_seeks(plant, paper_variant("adaptive_lpf_reset", guard="none"), s, seed=2)
+    assert a.y.tobytes() == b.y.tobytes() and not a.estimate_rejected.any()
+
+
+def test_run_records_round_trip_with_every_field(tmp_path):
+    from dataclasses import fields
+
+    from adaptive_inverse.seeks import SeekRun, load_run, save_run
+
+    run = run_seeks(Plant(), paper_variant("adaptive_lpf", guard="structural"), SeekSettings(n_seeks=5),
+                    seed=1)
+    save_run(tmp_path / "r.npz", run)
+    back = load_run(tmp_path / "r.npz")
+    for f in fields(SeekRun):
+        a, b = getattr(run, f.name), getattr(back, f.name)
+        if isinstance(a, np.ndarray):
+            assert a.tobytes() == b.tobytes() and a.dtype == b.dtype, f.name
+        else:
+            assert a == b, f.name
+    assert back.meta["guard"] == "structural" and back.meta["n"] == N

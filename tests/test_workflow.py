@@ -3,6 +3,7 @@
 One end-to-end run of the small test study (``.test/config/config.yaml``)
 in a temporary copy of the workflow serves every test here.
 """
+import json
 import os
 import re
 import shutil
@@ -77,7 +78,7 @@ def test_end_to_end_outputs(study):
         assert len(seeks) == 60
         assert {"seek", "track", "settling_time", "nmp_zeros"} <= set(seeks.columns)
     fitted = pd.read_csv(study / "results" / "tables" / "fitted_model.csv")
-    assert {"quantity", "fitted", "paper_printed"} <= set(fitted.columns)
+    assert {"quantity", "fitted", "loop_as_written", "loop_used"} <= set(fitted.columns)
     html = (study / "results" / "paper" / "paper.html").read_text()
     assert "data:image/png;base64" in html          # figures embedded
     assert "<math" in html                          # maths as MathML: renders offline
@@ -109,7 +110,7 @@ def _with_config(study, tmp_path, text):
 
 def test_lpf_corner_change_reruns_only_the_lpf_runs(study, tmp_path):
     jobs = _with_config(study, tmp_path, "prefilter:\n  corner_hz: 80.0\n")
-    runs = {out for rule, out in jobs if rule == "seek_run"}
+    runs = {out for rule, out in jobs if rule.startswith("seek_run")}
     # the main runs and the fidelity runs (seeds 101, 102) of the two LPF variants
     assert runs == {f"results/seeks/{v}/seed{s}.npz" for v in ("adaptive_lpf", "adaptive_lpf_reset")
                     for s in (2, 101, 102)}
@@ -124,9 +125,10 @@ def test_identification_seed_change_reruns_identification_onward(study, tmp_path
     jobs = _with_config(study, tmp_path, "identification:\n  seed: 7\n")
     rules = {rule for rule, _ in jobs}
     assert {"identify", "fit_model", "figure_frf", "figure_magnitude_vs_track", "paper"} <= rules
-    runs = {out for rule, out in jobs if rule == "seek_run"}
-    # the adaptive runs start from the unity-gain estimate: they do not use the fit
-    assert runs == {f"results/seeks/nonadaptive/seed{s}.npz" for s in (2, 101, 102)}
+    runs = {out for rule, out in jobs if rule.startswith("seek_run")}
+    # the adaptive runs start from the unity-gain estimate: they do not use the fit; the
+    # fidelity seeds' nonadaptive runs use their own seeds' fits, which did not change
+    assert runs == {"results/seeks/nonadaptive/id7/seed2.npz"}
     # the fidelity seeds' own identifications are untouched; the new main one runs
     assert {out for rule, out in jobs if rule == "identify"} == {"results/identification/seed7/frf.npz"}
 
@@ -138,14 +140,14 @@ def test_code_change_reruns_exactly_its_users(study, tmp_path):
     rls.write_text(rls.read_text() + "\n# a change\n")
     jobs = planned_jobs(work)
     rules = {rule for rule, _ in jobs}
-    runs = {out for rule, out in jobs if rule == "seek_run"}
+    runs = {out for rule, out in jobs if rule.startswith("seek_run")}
     assert len(runs) == 4 * 3        # seeks.py imports rls.py: every seek run (3 seeds) uses it
     assert not rules & {"identify", "fit_model", "figure_frf", "block_diagram"}
     shutil.copytree(study, tmp_path / "copy2", symlinks=True)
     fig = tmp_path / "copy2" / "src" / "adaptive_inverse" / "figures.py"
     fig.write_text(fig.read_text() + "\n# a change\n")
     rules2 = {rule for rule, _ in planned_jobs(tmp_path / "copy2")}
-    assert "seek_run" not in rules2 and "identify" not in rules2
+    assert not {r for r in rules2 if r.startswith("seek_run")} and "identify" not in rules2
     assert {"block_diagram", "figure_frf", "seek_figure", "paper"} <= rules2
 
 
@@ -153,7 +155,10 @@ def test_code_change_reruns_exactly_its_users(study, tmp_path):
     ("trajectory:\n  d: 0\n", "trajectory.d", "[1, 24]"),
     ("rls:\n  forgetting: 1.5\n", "rls.forgetting", "(0, 1]"),
     ("rls:\n  forgetting: 0\n", "rls.forgetting", "(0, 1]"),
-    ("prefilter:\n  corner_hz: 7400\n", "prefilter.corner_hz", "(0, 7352.9)"),
+    ("prefilter:\n  corner_hz: 7400\n", "prefilter.corner_hz = 7400", "Nyquist frequency 7352.9 Hz"),
+    ("identification:\n  band_high_hz: 7400\n", "identification.band_high_hz", "Nyquist"),
+    ("fit:\n  n_poles: 5\n  n_zeros: 5\n", "fit.n_zeros = 5", "< fit.n_poles = 5"),
+    ("plant:\n  model_file: nowhere.json\n", "plant.model_file nowhere.json", "no such file"),
     ("plant:\n  sensor_noise: -0.01\n", "plant.sensor_noise", "[0, 0.1]"),
     ("plant:\n  no_such_key: 1\n", "plant: unknown key(s) no_such_key", "allowed:"),
     ("no_such_section: 1\n", "unknown key(s) no_such_section", "allowed:"),
@@ -174,3 +179,89 @@ def test_lint_has_only_the_conda_advisory():
     bullets = re.findall(r"^\s+\* (.+?):?$", out, re.M)
     assert bullets, out[-2000:]
     assert set(bullets) == {"Specify a conda environment or container for each rule."}, bullets
+
+
+BAD_LOOPS = {
+    "unstable": ({"num": [0.5], "den": [1.0, -1.5], "dt": 1e-4}, "not stable"),
+    "improper": ({"num": [1.0, 0.5, 0.1], "den": [1.0, -0.5], "dt": 1e-4}, "not strictly proper"),
+    "nonfinite": ('{"num": [NaN], "den": [1.0, -0.5], "dt": 1e-4}', "non-finite"),
+    "missing_key": ({"num": [1.0], "den": [1.0, -0.5]}, "missing keys"),
+    "not_json": ("num = [1.0]", "not valid JSON"),
+    "dc_gain": ({"num": [0.45], "den": [1.0, -0.5], "dt": 1e-4}, "plant.normalise_dc: true"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_LOOPS))
+def test_bad_model_file_stops_before_any_job(tmp_path, case):
+    work = _copy_tree(tmp_path / "w")
+    data, problem = BAD_LOOPS[case]
+    loop = work / "loop.json"
+    loop.write_text(data if isinstance(data, str) else json.dumps(data))
+    cfg = tmp_path / "cfg.yaml"
+    cfg.write_text("plant:\n  model_file: loop.json\nfit:\n  n_poles: 1\n  n_zeros: 0\n")
+    code, out = snakemake(work, "--configfile", TEST_CONFIG, str(cfg), check=False)
+    assert code != 0
+    assert "invalid configuration" in out and "plant.model_file loop.json" in out and problem in out, out[-3000:]
+    assert not (work / "results").exists()
+
+
+# --- the whole study on a loop that is not eq. (10)
+
+OTHER_DT = 37.9e-6
+
+
+@pytest.fixture(scope="module")
+def other_loop_study(tmp_path_factory):
+    """The small study on an HDD-like 9th-order loop (relative degree 1, T = 37.9 us)."""
+    from adaptive_inverse.hdd_loop import hdd_closed_loop
+    from adaptive_inverse.loop import write_closed_loop
+
+    work = _copy_tree(tmp_path_factory.mktemp("other_loop"))
+    num, den = hdd_closed_loop(OTHER_DT)
+    write_closed_loop(work / "hdd_loop.json", num, den, OTHER_DT, name="HDD-like 9th-order loop")
+    (work / "other.yaml").write_text(
+        "plant:\n  model_file: hdd_loop.json\n"
+        "fit:\n  n_poles: 9\n  n_zeros: 8\n  max_iterations: 100\n  tolerance: 1.0e-8\n")
+    snakemake(work, "--configfile", TEST_CONFIG, "other.yaml")
+    return work, num, den
+
+
+def test_other_loop_runs_the_whole_study(other_loop_study):
+    import numpy as np
+
+    from adaptive_inverse.settling import settling_time
+    from adaptive_inverse.trajectory import desired_trajectory
+
+    work, num, den = other_loop_study
+    res = work / "results"
+    for stem in ("fig02_frf", "fig04_settling_nonadaptive", "fig12_theta_adaptive_lpf_reset"):
+        assert (res / "figures" / f"{stem}.png").exists()
+    assert (res / "paper" / "paper.pdf").read_bytes()[:4] == b"%PDF"
+    html = (res / "paper" / "paper.html").read_text()
+    assert "HDD-like 9th-order loop" in html
+    fit = json.loads((res / "model" / "seed1" / "fitted_model.json").read_text())
+    assert len(fit["A"]) == 10 and len(fit["B"]) == 9 and fit["dt"] == OTHER_DT
+    # its NMP zero is recovered by the fit
+    true_nmp = [z for z in np.roots(num) if abs(z) > 1]
+    fit_nmp = [z for z in np.roots(fit["B"]) if abs(z) > 1]
+    assert len(true_nmp) == len(fit_nmp) == 1
+    assert abs(fit_nmp[0] - true_nmp[0]) < 0.1 * abs(true_nmp[0])
+    # theta has n + m + 1 = 18 columns, named by the orders
+    seeks = pd.read_csv(res / "seeks" / "adaptive_lpf_reset.csv")
+    assert [c for c in seeks.columns if c.startswith("theta_")] == (
+        [f"theta_a{i}" for i in range(1, 10)] + [f"theta_b{i}" for i in range(9)])
+    # the ideal settling time of its inverse, independently: eq. (9) is the FIR
+    # B_n(z) / (z^kp B_n(1)), kp = p + m_n, with B_n the fit's NMP factor
+    B = np.array(fit["B"])
+    zeros = np.roots(B)
+    Bn = np.real(np.poly(zeros[np.abs(zeros) > 1]))
+    p = len(fit["A"]) - len(fit["B"])
+    N = 50
+    y = np.convolve(desired_trajectory(3, N), Bn / Bn.sum())[:N]
+    y = np.concatenate((np.zeros(p), y))[:N]
+    ideal = int(settling_time(y, 1.0, 0.05).samples)
+    summary = pd.read_csv(res / "tables" / "settling_summary.csv").set_index("variant")
+    assert (summary["ideal_simulated"] == ideal).all()
+    assert summary.loc["nonadaptive", "n_seeks"] == 60
+    log = (res / "logs" / "identify" / "seed1.log").read_text()
+    assert "HDD-like 9th-order loop" in log and "9 poles, 8 zeros, T = 3.79e-05 s" in log

@@ -11,7 +11,6 @@ import numpy as np
 from .seeks import SeekRun
 from .settling import periodicity_peak_ratio, settling_time
 
-PAPER_NMP_ZERO = complex(-1.1946, 0.3838)
 
 
 def theta_periodic_amplitude(theta, period: float = 56.0) -> float:
@@ -39,21 +38,41 @@ def ideal_metrics(ideal_y, window: float) -> dict:
             "ideal_exact_after": int(off[-1]) if off.size else -1}
 
 
-def upper_nmp_zero(B) -> complex | None:
+def nmp_zeros(B) -> np.ndarray:
+    """Zeros of ``B`` outside the unit circle."""
     z = np.roots(np.asarray(B, float))
-    z = z[(np.abs(z) > 1) & (z.imag > 0)]
-    return complex(z[np.argmin(np.abs(z - PAPER_NMP_ZERO))]) if z.size else None
+    return z[np.abs(z) > 1]
 
 
-def run_metrics(runs: dict[str, SeekRun], window: float) -> dict:
-    """The seek-run metrics of one noise seed (see ``data/fidelity_targets.csv``)."""
+def nmp_zero_distance(B_fit, B_true) -> float:
+    """How far the fitted NMP zeros are from the true ones.
+
+    The largest distance between paired zeros (optimal assignment); ``inf``
+    when the fit has a different number of NMP zeros than the truth, 0 when
+    neither has any.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    zf, zt = nmp_zeros(B_fit), nmp_zeros(B_true)
+    if zf.size != zt.size:
+        return float("inf")
+    if zt.size == 0:
+        return 0.0
+    cost = np.abs(zf[:, None] - zt[None, :])
+    i, j = linear_sum_assignment(cost)
+    return float(cost[i, j].max())
+
+
+def run_metrics(runs: dict[str, SeekRun], window: float, period: float) -> dict:
+    """The seek-run metrics of one noise seed (see ``data/fidelity_targets.csv``);
+    ``period`` is the encoder period in tracks (seeks)."""
     m = {}
     na = runs.get("nonadaptive")
     if na is not None:
         ts = na.settling
         m["nonadaptive_mean"] = float(ts.mean())
         m["nonadaptive_std"] = float(ts.std(ddof=1))
-        m["nonadaptive_periodicity"] = periodicity_peak_ratio(ts, 56.0)
+        m["nonadaptive_periodicity"] = periodicity_peak_ratio(ts, period)
         m["nonadaptive_max"] = float(ts.max())
         m["nonadaptive_average_peak"] = float(na.y.mean(axis=0).max())
     bl = runs.get("adaptive_baseline")
@@ -63,8 +82,8 @@ def run_metrics(runs: dict[str, SeekRun], window: float) -> dict:
         m["baseline_fraction_above_40"] = float(np.mean(ts > 40))
         m["baseline_average_late_level"] = float(bl.y.mean(axis=0)[20:].mean())
         early, _, late = _blocks(ts.size)
-        m["baseline_theta_56_decay"] = (theta_periodic_amplitude(bl.theta[late])
-                                        / theta_periodic_amplitude(bl.theta[early]))
+        m["baseline_theta_56_decay"] = (theta_periodic_amplitude(bl.theta[late], period)
+                                        / theta_periodic_amplitude(bl.theta[early], period))
         motion = np.abs(np.diff(bl.theta, axis=0)).mean(axis=1)
         first_tenth = motion[:max(ts.size // 10, 1)]
         m["baseline_theta_late_motion"] = float(motion[ts.size // 2:].mean() / first_tenth.mean())
@@ -78,12 +97,12 @@ def run_metrics(runs: dict[str, SeekRun], window: float) -> dict:
         m["reset_std"] = float(ts.std(ddof=1))
         _, second, late = _blocks(ts.size)
         # after the initial convergence (the first fifth holds it)
-        m["reset_theta_56_persistence"] = (theta_periodic_amplitude(rst.theta[late])
-                                           / theta_periodic_amplitude(rst.theta[second]))
+        m["reset_theta_56_persistence"] = (theta_periodic_amplitude(rst.theta[late], period)
+                                           / theta_periodic_amplitude(rst.theta[second], period))
         if lpf is not None:
             # from seek 21 on: the initial convergence is not periodicity
-            m["lpf_periodicity_over_reset"] = (periodicity_peak_ratio(lpf.settling[20:])
-                                               / periodicity_peak_ratio(ts[20:]))
+            m["lpf_periodicity_over_reset"] = (periodicity_peak_ratio(lpf.settling[20:], period)
+                                               / periodicity_peak_ratio(ts[20:], period))
         if na is not None:
             m["mean_reduction_percent"] = 100 * (1 - ts.mean() / na.settling.mean())
             m["std_reduction_percent"] = 100 * (1 - ts.std(ddof=1) / na.settling.std(ddof=1))
@@ -123,14 +142,16 @@ def fidelity_table(per_seed, targets):
     return pd.DataFrame(rows)
 
 
-def run_scenario(plant_params: dict, identification: dict, fit: dict, settings, variants: dict,
+def run_scenario(plant: dict, loop_file, identification: dict, fit: dict, settings, variants: dict,
                  seeds, id_seed: int, window: float) -> list[dict]:
     """The whole study (identification, fit, seek runs) for one set of parameters.
 
     Parameters
     ----------
-    plant_params : dict
-        ``PlantParams`` keyword arguments.
+    plant : dict
+        The config's ``plant`` section (its loop read from ``loop_file``).
+    loop_file : path-like
+        The closed-loop file (declared input of the calling rule).
     identification, fit : dict
         The pipeline's config sections.
     settings : SeekSettings
@@ -147,18 +168,17 @@ def run_scenario(plant_params: dict, identification: dict, fit: dict, settings, 
     """
     from .fitting import fit_from_config
     from .identification import identify_from_config
-    from .plant import Plant, PlantParams
+    from .plant import plant_from_config
     from .seeks import run_seeks
 
-    plant = Plant(PlantParams(**plant_params))
-    frf = identify_from_config(plant, identification, id_seed)
-    model = fit_from_config(frf.freqs_hz, frf.H, frf.variance, fit)
-    z = upper_nmp_zero(model.B)
+    truth = plant_from_config(plant, loop_file)
+    frf = identify_from_config(truth, identification, id_seed)
+    model = fit_from_config(frf.freqs_hz, frf.H, frf.variance, fit, truth.sample_time)
+    distance = nmp_zero_distance(model.B, truth.nominal_polys[0])
     out = []
     for seed in seeds:
-        runs = {name: run_seeks(plant, v, settings, seed=int(seed), model=(model.B, model.A))
+        runs = {name: run_seeks(truth, v, settings, seed=int(seed), model=(model.B, model.A))
                 for name, v in variants.items()}
-        out.append({"seed": int(seed),
-                    "nmp_zero_distance": abs(z - PAPER_NMP_ZERO) if z is not None else np.nan,
-                    **run_metrics(runs, window)})
+        out.append({"seed": int(seed), "nmp_zero_distance": distance,
+                    **run_metrics(runs, window, truth.params.encoder_period)})
     return out

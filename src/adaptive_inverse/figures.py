@@ -12,12 +12,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch  # noqa: E402
 
-from .model import SAMPLE_TIME, freqresp  # noqa: E402
+from .model import freqresp  # noqa: E402
 
 plt.rcParams.update({"figure.dpi": 100, "axes.grid": True, "grid.alpha": 0.3,
                      "font.size": 9, "legend.fontsize": 8, "svg.hashsalt": "adaptive-inverse"})
 
-THETA_LABELS = [f"$\\hat a_{i}$" for i in range(1, 8)] + [f"$\\hat b_{i}$" for i in range(6)]
+
+
+def theta_labels(n: int, m: int) -> list[str]:
+    """Legend labels of ``theta = [a_1..a_n, b_0..b_m]`` (eq. 13)."""
+    return [f"$\\hat a_{{{i}}}$" for i in range(1, n + 1)] + [f"$\\hat b_{{{i}}}$" for i in range(m + 1)]
 
 
 def _db(x):
@@ -91,8 +95,9 @@ def fig6_block_diagram():
 
 # --- identification (Fig. 2, Fig. 3)
 
-def fig2_frf(freqs_hz, H_tracks, fit_B, fit_A, paper_B=None, paper_A=None, dt=SAMPLE_TIME):
-    """Fig. 2: the identified FRF at every track and the fitted model."""
+def fig2_frf(freqs_hz, H_tracks, fit_B, fit_A, paper_B=None, paper_A=None, *, dt,
+             reference_label="paper eq. (10)"):
+    """Fig. 2: the identified FRF at every track, the fitted model and a reference model."""
     fig, (am, ap) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True)
     f_dense = np.logspace(np.log10(freqs_hz.min()), np.log10(0.5 / dt * 0.999), 800)
     for i, H in enumerate(H_tracks):
@@ -100,11 +105,12 @@ def fig2_frf(freqs_hz, H_tracks, fit_B, fit_A, paper_B=None, paper_A=None, dt=SA
         am.semilogx(freqs_hz, _db(H), color="0.6", lw=0.4, alpha=0.5, label=lab)
         ap.semilogx(freqs_hz, np.degrees(np.angle(H)), color="0.6", lw=0.4, alpha=0.5)
     Hf = freqresp(fit_B, fit_A, f_dense, dt)
-    am.semilogx(f_dense, _db(Hf), "C0", lw=1.5, label="weighted LS fit (7 poles, 5 zeros)")
+    fit_label = f"weighted LS fit ({len(fit_A) - 1} poles, {len(fit_B) - 1} zeros)"
+    am.semilogx(f_dense, _db(Hf), "C0", lw=1.5, label=fit_label)
     ap.semilogx(f_dense, np.degrees(np.angle(Hf)), "C0", lw=1.5)
     if paper_B is not None:
         Hp = freqresp(paper_B, paper_A, f_dense, dt)
-        am.semilogx(f_dense, _db(Hp), "C3--", lw=1.0, label="paper eq. (10)")
+        am.semilogx(f_dense, _db(Hp), "C3--", lw=1.0, label=reference_label)
         ap.semilogx(f_dense, np.degrees(np.angle(Hp)), "C3--", lw=1.0)
     am.set_ylabel("magnitude (dB)")
     ap.set_ylabel("phase (deg, wrapped)")
@@ -153,7 +159,7 @@ def fig_settling_vs_seek(settling, censored, title, ideal=None, ylim_max=None):
     return fig
 
 
-def fig_trajectories(y, ideal, window, title, highlight=None, show_all=True):
+def fig_trajectories(y, ideal, window, title, highlight=None, show_all=True, *, dt):
     """Output trajectories (Figs. 5, 8, 10): all seeks, their average, the ideal, the band."""
     y = np.asarray(y)
     k = np.arange(y.shape[1])
@@ -169,7 +175,7 @@ def fig_trajectories(y, ideal, window, title, highlight=None, show_all=True):
     ax.axhspan(1 - window, 1 + window, color="C2", alpha=0.12, label=f"settling band $\\pm${window:g} track")
     ax.axhline(1 - window, color="C2", lw=0.6)
     ax.axhline(1 + window, color="C2", lw=0.6)
-    ax.set_xlabel("sample $k$ (T = 68 $\\mu$s)")
+    ax.set_xlabel(f"sample $k$ (T = {dt * 1e6:.4g} $\\mu$s)")
     ax.set_ylabel("position (tracks)")
     ax.set_ylim(-0.1, 1.35)
     ax.legend(loc="lower right", ncol=2)
@@ -178,20 +184,22 @@ def fig_trajectories(y, ideal, window, title, highlight=None, show_all=True):
     return fig
 
 
-def fig_theta(theta, title):
-    """Parameter estimates at the end of each seek (Figs. 9, 12)."""
+def fig_theta(theta, n, title):
+    """Parameter estimates at the end of each seek (Figs. 9, 12); ``n`` poles."""
     theta = np.asarray(theta)
+    m = theta.shape[1] - n - 1
+    labels = theta_labels(n, m)
     seeks = np.arange(1, theta.shape[0] + 1)
     fig, (aa, ab) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
-    for j in range(7):
-        aa.plot(seeks, theta[:, j], lw=0.8, label=THETA_LABELS[j])
-    for j in range(7, theta.shape[1]):
-        ab.plot(seeks, theta[:, j], lw=0.8, label=THETA_LABELS[j])
+    for j in range(n):
+        aa.plot(seeks, theta[:, j], lw=0.8, label=labels[j])
+    for j in range(n, theta.shape[1]):
+        ab.plot(seeks, theta[:, j], lw=0.8, label=labels[j])
     aa.set_ylabel(r"$\hat a_i(i, k_f)$ (dimensionless)")
     ab.set_ylabel(r"$\hat b_i(i, k_f)$ (dimensionless)")
     ab.set_xlabel("seek number")
-    aa.legend(ncol=7, loc="upper right", fontsize=7)
-    ab.legend(ncol=6, loc="upper right", fontsize=7)
+    aa.legend(ncol=min(n, 7), loc="upper right", fontsize=7)
+    ab.legend(ncol=min(m + 1, 7), loc="upper right", fontsize=7)
     aa.set_title(title)
     fig.tight_layout()
     return fig

@@ -43,7 +43,10 @@ import control
 import numpy as np
 from scipy.linalg import null_space
 
-from .model import SAMPLE_TIME, bandwidth_hz, dc_gain, freqresp, paper_model, tf_polys
+from .defaults import DEFAULTS
+from .model import bandwidth_hz, dc_gain, freqresp, tf_polys
+
+_F = DEFAULTS["fit"]
 
 
 class FitError(RuntimeError):
@@ -73,7 +76,7 @@ class FitResult:
     A: np.ndarray
     iterations: int
     cost: np.ndarray
-    dt: float = SAMPLE_TIME
+    dt: float
 
     def tf(self) -> control.TransferFunction:
         """The model as a discrete-time ``control.TransferFunction``."""
@@ -198,8 +201,9 @@ def _flatten_data(freqs_hz, H, weights, pool: bool):
     return freqs_hz, H_avg, w_avg
 
 
-def fit_frf(freqs_hz, H, weights=None, n: int = 7, m: int = 5, dt: float = SAMPLE_TIME,
-            unity_dc: bool = True, pool: bool = False, max_iter: int = 50, tol: float = 1e-8,
+def fit_frf(freqs_hz, H, weights=None, *, dt: float, n: int = _F["n_poles"],
+            m: int = _F["n_zeros"], unity_dc: bool = _F["dc_constraint"], pool: bool = False,
+            max_iter: int = _F["max_iterations"], tol: float = _F["tolerance"],
             max_pole_radius: float = 1.0, cost_growth: float = 1.5) -> FitResult:
     """Sanathanan-Koerner weighted least-squares fit of ``B/A`` to frequency-response data.
 
@@ -211,10 +215,10 @@ def fit_frf(freqs_hz, H, weights=None, n: int = 7, m: int = 5, dt: float = SAMPL
         Measured frequency response(s) (track/track).
     weights : array_like, shape like ``H``, optional
         Measurement weights, e.g. ``1 / variance``; uniform if omitted.
-    n, m : int
-        Number of poles and zeros, ``n >= m >= 0``.
     dt : float
-        Sample time (s).
+        Sample time (s), keyword only.
+    n, m : int
+        Number of poles and zeros, ``n >= m >= 0`` (default: the schema's).
     unity_dc : bool
         Impose ``B(1) = A(1)`` exactly.
     pool : bool
@@ -327,8 +331,7 @@ def max_relative_error(H_model, H_data) -> np.ndarray:
     return np.max(np.abs(H_model - H_data) / np.abs(H_data), axis=-1)
 
 
-def fit_report(result: FitResult, freqs_hz, H_tracks, reference: control.TransferFunction | None = None,
-               nmp_tol: float = 0.0) -> dict:
+def fit_report(result: FitResult, freqs_hz, H_tracks, reference, nmp_tol: float = 0.0) -> dict:
     """Summary of a fit against the data and against a reference model.
 
     Parameters
@@ -338,8 +341,8 @@ def fit_report(result: FitResult, freqs_hz, H_tracks, reference: control.Transfe
         The excited lines (Hz); relative errors are taken over them.
     H_tracks : array_like of complex, shape (n_tracks, F) or (F,)
         Measured frequency response of every track.
-    reference : control.TransferFunction, optional
-        Default ``paper_model(normalise_dc=True)`` (DC-normalised eq. (10)).
+    reference : control.TransferFunction or (B, A)
+        The model the fit is compared with (the truth loop).
     nmp_tol : float
         Zeros with ``|z| > 1 + nmp_tol`` are marked nonminimum phase.
 
@@ -356,14 +359,14 @@ def fit_report(result: FitResult, freqs_hz, H_tracks, reference: control.Transfe
         (against the uniformly averaged track FRF), ``max_rel_error_reference``;
         ``iterations``, ``final_cost``.
     """
-    ref = paper_model(normalise_dc=True) if reference is None else reference
     B, A = result.B, result.A
     sys = result.tf()
     zeros, poles = np.asarray(sys.zeros(), complex), np.asarray(sys.poles(), complex)
     nmp = np.abs(zeros) > 1.0 + nmp_tol
     H_tracks = np.atleast_2d(np.asarray(H_tracks, complex))
     H_fit = freqresp(B, A, freqs_hz, result.dt)
-    H_ref = freqresp(*tf_polys(ref), freqs_hz, result.dt)
+    ref = tf_polys(reference) if hasattr(reference, "num") else reference
+    H_ref = freqresp(*ref, freqs_hz, result.dt)
     rel = np.abs(H_fit - H_tracks) / np.abs(H_tracks)
     return {
         **factored_form(B, A),
@@ -386,21 +389,23 @@ def fit_report(result: FitResult, freqs_hz, H_tracks, reference: control.Transfe
 
 def model_comparison(result: FitResult, printed: control.TransferFunction,
                      normalised: control.TransferFunction) -> dict:
-    """The fit next to eq. (10): a long table ``quantity, fitted, paper_printed, paper_normalised``.
+    """The fit next to the truth loop: a long table ``quantity, fitted, loop_as_written, loop_used``.
 
-    Poles and zeros of the fit are paired with the nearest ones of eq. (10)
-    (optimal assignment), so the rows line up root by root.
+    ``printed`` is the loop as written in its file (eq. 10 as printed, by
+    default), ``normalised`` the loop the synthetic STW uses (after any DC
+    rescaling).  Poles and zeros of the fit are paired with the nearest ones
+    of the loop (optimal assignment), so the rows line up root by root.
     """
     from scipy.optimize import linear_sum_assignment
 
     fit = result.tf()
-    rows = {"quantity": [], "fitted": [], "paper_printed": [], "paper_normalised": []}
+    rows = {"quantity": [], "fitted": [], "loop_as_written": [], "loop_used": []}
 
     def add(name, f, p, q):
         rows["quantity"].append(name)
         rows["fitted"].append(float(f))
-        rows["paper_printed"].append(float(p))
-        rows["paper_normalised"].append(float(q))
+        rows["loop_as_written"].append(float(p))
+        rows["loop_used"].append(float(q))
 
     Bf, Af = tf_polys(fit)
     Bp, Ap = tf_polys(printed)
@@ -428,12 +433,12 @@ def model_comparison(result: FitResult, printed: control.TransferFunction,
     return rows
 
 
-def fit_from_config(freqs_hz, H_tracks, variance, fit: dict) -> FitResult:
-    """:func:`fit_frf` as configured by the pipeline's ``fit`` section."""
+def fit_from_config(freqs_hz, H_tracks, variance, fit: dict, dt: float) -> FitResult:
+    """:func:`fit_frf` as configured by the pipeline's ``fit`` section, at sample time ``dt``."""
     if fit["method"] == "pooled":
         H, weights = H_tracks, 1.0 / np.asarray(variance)
     else:
         H, weights = compile_tracks(H_tracks, variance, fit["weighting"])
-    return fit_frf(freqs_hz, H, weights, n=int(fit["n_poles"]), m=int(fit["n_zeros"]),
+    return fit_frf(freqs_hz, H, weights, dt=dt, n=int(fit["n_poles"]), m=int(fit["n_zeros"]),
                    unity_dc=bool(fit["dc_constraint"]), pool=fit["method"] == "pooled",
                    max_iter=int(fit["max_iterations"]), tol=float(fit["tolerance"]))

@@ -14,8 +14,9 @@ analysis window are both exactly one period, there is no leakage: for a
 noise-free LTI system whose transient has died out the estimate equals the
 true frequency response on the excited lines.
 
-Units: positions in tracks, time in samples of ``dt`` seconds (default
-``T = 68e-6`` s), frequencies in Hz.
+Units: positions in tracks, time in samples of ``dt`` seconds (the loop's
+sample time), frequencies in Hz.  Defaults are the config schema's
+(``identification`` section).
 """
 from __future__ import annotations
 
@@ -23,13 +24,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model import SAMPLE_TIME
+from .defaults import DEFAULTS
 from .plant import Plant
 
-#: Default multisine period (samples): 14.4 Hz line spacing at T = 68 us.
-DEFAULT_PERIOD = 1024
-#: Default excitation rms (track).
-DEFAULT_RMS = 0.1
+_I = DEFAULTS["identification"]
+
+#: Fraction of the Nyquist frequency where the band ends when ``band_high_hz`` is null.
+BAND_HIGH_NYQUIST_FRACTION = 0.993
 
 
 @dataclass(frozen=True)
@@ -96,8 +97,18 @@ class TrackFRFs:
     variance: np.ndarray
 
 
-def excited_lines(period_samples: int, band_hz: tuple[float, float],
-                  dt: float = SAMPLE_TIME) -> np.ndarray:
+def band_hz(identification: dict, dt: float) -> tuple[float, float]:
+    """The excited band of the config's ``identification`` section at sample time ``dt``.
+
+    ``band_high_hz`` null means :data:`BAND_HIGH_NYQUIST_FRACTION` of Nyquist.
+    """
+    high = identification.get("band_high_hz")
+    if high is None:
+        high = BAND_HIGH_NYQUIST_FRACTION * 0.5 / dt
+    return float(identification["band_low_hz"]), float(high)
+
+
+def excited_lines(period_samples: int, band_hz: tuple[float, float], dt: float) -> np.ndarray:
     """FFT lines ``k`` with ``band_hz[0] <= k/(P dt) <= band_hz[1]``, excluding DC and Nyquist."""
     P = int(period_samples)
     k = np.arange(1, (P + 1) // 2)  # strictly between DC and Nyquist
@@ -111,8 +122,8 @@ def schroeder_phases(n_lines: int) -> np.ndarray:
     return -np.pi * k * (k - 1) / n_lines
 
 
-def multisine(period_samples: int = DEFAULT_PERIOD, band_hz: tuple[float, float] = (50.0, 7300.0),
-              dt: float = SAMPLE_TIME, rms: float = DEFAULT_RMS, phases: str = "schroeder",
+def multisine(period_samples: int, band_hz: tuple[float, float], dt: float,
+              rms: float = _I["rms"], phases: str = _I["phases"],
               rng: np.random.Generator | None = None) -> Multisine:
     """One period of a flat-spectrum multisine.
 
@@ -161,8 +172,7 @@ def multisine(period_samples: int = DEFAULT_PERIOD, band_hz: tuple[float, float]
     return Multisine(signal=x, lines=lines, freqs_hz=lines / (P * dt), dt=dt)
 
 
-def estimate_frf(r_period, y, n_periods: int, n_transient: int, lines,
-                 dt: float = SAMPLE_TIME) -> FRFEstimate:
+def estimate_frf(r_period, y, n_periods: int, n_transient: int, lines, dt: float) -> FRFEstimate:
     """Frequency response from the response to a periodic excitation.
 
     Parameters
@@ -205,7 +215,8 @@ def track_seeds(seed: int, n_tracks: int) -> list[np.random.SeedSequence]:
 
 
 def identify_tracks(plant: Plant, tracks, seed: int = 0, excitation: Multisine | None = None,
-                    n_periods: int = 16, n_transient: int = 2) -> TrackFRFs:
+                    n_periods: int = _I["n_periods"], n_transient: int = _I["n_transient"]
+                    ) -> TrackFRFs:
     """Identify the closed-loop frequency response at each track (Fig. 2).
 
     At every track the plant starts from rest, the multisine is injected for
@@ -222,8 +233,8 @@ def identify_tracks(plant: Plant, tracks, seed: int = 0, excitation: Multisine |
         from the ``i``-th child of ``numpy.random.SeedSequence(seed)``; the
         result is a deterministic function of ``seed``.
     excitation : Multisine, optional
-        Default ``multisine()`` (1024 samples, 50-7300 Hz, 0.1 track rms,
-        Schroeder phases).
+        Default: the schema's multisine (period, band, rms, phases) at the
+        plant's sample time.
     n_periods, n_transient : int
         See :func:`estimate_frf`.
 
@@ -233,7 +244,10 @@ def identify_tracks(plant: Plant, tracks, seed: int = 0, excitation: Multisine |
         ``H`` and ``variance`` of shape (n_tracks, F).
     """
     tracks = np.asarray(tracks, float)
-    ms = multisine(dt=plant.params.sample_time) if excitation is None else excitation
+    if excitation is None:
+        dt = plant.sample_time
+        excitation = multisine(int(_I["period_samples"]), band_hz(_I, dt), dt)
+    ms = excitation
     r = np.tile(ms.signal, n_transient + n_periods)
     H = np.empty((tracks.size, ms.lines.size), complex)
     variance = np.empty((tracks.size, ms.lines.size))
@@ -271,8 +285,8 @@ def magnitude_vs_track(freqs_hz, H, at_hz=(100.0, 1000.0, 3000.0)) -> np.ndarray
 def identify_from_config(plant: Plant, identification: dict, seed: int) -> TrackFRFs:
     """:func:`identify_tracks` as configured by the pipeline's ``identification`` section."""
     cfg = identification
-    excitation = multisine(int(cfg["period_samples"]), (cfg["band_low_hz"], cfg["band_high_hz"]),
-                           dt=plant.params.sample_time, rms=float(cfg["rms"]), phases=cfg["phases"],
+    excitation = multisine(int(cfg["period_samples"]), band_hz(cfg, plant.sample_time),
+                           dt=plant.sample_time, rms=float(cfg["rms"]), phases=cfg["phases"],
                            rng=np.random.default_rng(seed))
     tracks = int(cfg["first_track"]) + np.arange(int(cfg["n_tracks"]))
     return identify_tracks(plant, tracks, seed=seed, excitation=excitation,

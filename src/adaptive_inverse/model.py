@@ -1,8 +1,9 @@
 """The paper's closed-loop model, eq. (10), and polynomial helpers.
 
-Units: positions in tracks (1 track = 1 urad), time in samples of
-``T = 68e-6`` s.  Polynomials are numpy arrays of coefficients in ``z``,
-highest power first (the ``numpy.polyval`` / python-control convention).
+Units: positions in tracks (1 track = 1 urad), time in samples of the
+loop's sample time (the paper's is in ``data/paper_model.json``).
+Polynomials are numpy arrays of coefficients in ``z``, highest power first
+(the ``numpy.polyval`` / python-control convention).
 """
 from __future__ import annotations
 
@@ -13,10 +14,9 @@ from pathlib import Path
 import control
 import numpy as np
 
-#: Compensator sample time of the STW (s), Section III-A.
-SAMPLE_TIME = 68e-6
+from .loop import load_closed_loop
 
-#: ``data/paper_model.json`` in a source checkout.
+#: ``data/paper_model.json`` in a source checkout: eq. (10) as printed, with its sample time.
 DEFAULT_MODEL_FILE = Path(__file__).resolve().parents[2] / "data" / "paper_model.json"
 
 
@@ -58,23 +58,18 @@ def paper_model(normalise_dc: bool = False, path: str | Path = DEFAULT_MODEL_FIL
     normalise_dc : bool
         ``False`` returns the model exactly as printed (DC gain 0.98379);
         ``True`` rescales the numerator so that ``H(1) = 1``, the paper's
-        stated unity DC gain.  The DC-normalised model is the one used
-        everywhere a "true" closed loop is needed (the synthetic STW, the
-        ideal response); the printed one is kept for comparison tables.
+        stated unity DC gain.  The DC-normalised model is the default truth
+        loop (the synthetic STW, the ideal response); the printed one is kept
+        for comparison tables.
     path : path-like
-        The JSON file holding the printed factors.
+        The JSON file holding the printed factors and the sample time.
 
     Returns
     -------
     control.TransferFunction
-        Discrete-time, ``dt = 68e-6`` s, 5 zeros and 7 poles.
+        Discrete-time, with the file's sample time (Section III-A).
     """
-    data = load_paper_model_data(path)
-    num = data["gain"] * polymul(*data["numerator_factors"])
-    den = polymul(*data["denominator_factors"])
-    if normalise_dc:
-        num = num * np.polyval(den, 1.0) / np.polyval(num, 1.0)
-    return control.tf(num, den, data.get("sample_time_s", SAMPLE_TIME))
+    return load_closed_loop(path, normalise_dc=normalise_dc, honour_stated=False).tf()
 
 
 def tf_polys(sys: control.TransferFunction) -> tuple[np.ndarray, np.ndarray]:
@@ -90,7 +85,7 @@ def tf_polys(sys: control.TransferFunction) -> tuple[np.ndarray, np.ndarray]:
     return num / den[0], den / den[0]
 
 
-def theta_to_polys(theta, n: int = 7, m: int = 5) -> tuple[np.ndarray, np.ndarray]:
+def theta_to_polys(theta, n: int, m: int) -> tuple[np.ndarray, np.ndarray]:
     """Map the RLS parameter vector of eq. (13) to ``(B, A)``.
 
     ``theta = [a_1..a_n, b_0..b_m]`` describes
@@ -106,7 +101,7 @@ def theta_to_polys(theta, n: int = 7, m: int = 5) -> tuple[np.ndarray, np.ndarra
     return B, A
 
 
-def polys_to_theta(B, A, n: int = 7, m: int = 5) -> np.ndarray:
+def polys_to_theta(B, A, n: int, m: int) -> np.ndarray:
     """Inverse of :func:`theta_to_polys` (``A`` normalised to monic)."""
     A = np.asarray(A, float)
     B = np.asarray(B, float) / A[0]
@@ -121,13 +116,13 @@ def dc_gain(B, A) -> float:
     return float(np.polyval(B, 1.0) / np.polyval(A, 1.0))
 
 
-def freqresp(B, A, freqs_hz, dt: float = SAMPLE_TIME) -> np.ndarray:
+def freqresp(B, A, freqs_hz, dt: float) -> np.ndarray:
     """Complex frequency response ``B(e^{jwT})/A(e^{jwT})`` at ``freqs_hz``."""
     z = np.exp(2j * np.pi * np.asarray(freqs_hz, float) * dt)
     return np.polyval(B, z) / np.polyval(A, z)
 
 
-def bandwidth_hz(B, A, dt: float = SAMPLE_TIME, level_db: float = -3.0) -> float:
+def bandwidth_hz(B, A, dt: float, level_db: float = -3.0) -> float:
     """First frequency where ``|H|`` falls ``level_db`` below its DC value."""
     f = np.linspace(1.0, 0.5 / dt, 20001)
     mag = 20 * np.log10(np.abs(freqresp(B, A, f, dt)) / abs(dc_gain(B, A)))

@@ -1,7 +1,9 @@
 """The synthetic servo track writer: the "truth" closed loop of the study.
 
-The STW is not available, so its closed loop is synthesised from the paper's
-own model.  With ``H = B/A`` the DC-normalised eq. (10), the loop transfer
+The STW is not available, so its closed loop is synthesised from a closed-loop
+model: by default the paper's own, the DC-normalised eq. (10); any other
+stable, strictly proper loop from a file (:mod:`.loop`).  With ``H = B/A``
+that model, the loop transfer
 function is ``L = B/(A - B)`` (so ``L/(1+L) = H``; ``A - B`` has its root at
 ``z = 1``: the loop contains an integrator).  An optional unmodelled
 structural mode ``M(z)`` multiplies the loop, ``L' = L M``.
@@ -28,12 +30,20 @@ import control
 import numpy as np
 from scipy import linalg, signal
 
-from .model import SAMPLE_TIME, paper_model, polymul, tf_polys
+from .defaults import DEFAULTS
+from .loop import ClosedLoop, load_closed_loop
+from .model import paper_model, polymul, tf_polys
+
+_P = DEFAULTS["plant"]
+
+#: Config keys of the ``plant`` section that choose the loop rather than its variations.
+LOOP_KEYS = ("model_file", "normalise_dc")
 
 
 @dataclass(frozen=True)
 class PlantParams:
-    """Parameters of the synthetic STW (units: tracks, Hz, samples).
+    """Parameters of the synthetic STW (units: tracks, Hz, samples); defaults
+    from the config schema (``plant`` section).
 
     Attributes
     ----------
@@ -61,23 +71,23 @@ class PlantParams:
         Narrowband output disturbance (e.g. disk flutter / windage): white
         noise through a 2nd-order resonance at ``disturbance_freq_hz``,
         scaled to ``disturbance_rms`` (track).  ``0`` rms disables it.
-    sample_time : float
-        ``T`` in seconds.
+
+    The frequencies are checked against the loop's Nyquist frequency by
+    :class:`Plant`, which knows the sample time.
     """
 
-    encoder_gain_offset: float = 1.0
-    encoder_gain_variation: float = 0.05
-    encoder_period: float = 56.0
-    sensor_noise: float = 0.0075
-    quantisation: float = 5e-4
-    mode_freq_hz: float = 6800.0
-    mode_zero_freq_hz: float = 6900.0
-    mode_damping: float = 0.02
-    loop_gain_drift: float = 0.0
-    disturbance_rms: float = 0.0
-    disturbance_freq_hz: float = 3000.0
-    disturbance_damping: float = 0.05
-    sample_time: float = SAMPLE_TIME
+    encoder_gain_offset: float = _P["encoder_gain_offset"]
+    encoder_gain_variation: float = _P["encoder_gain_variation"]
+    encoder_period: float = _P["encoder_period"]
+    sensor_noise: float = _P["sensor_noise"]
+    quantisation: float = _P["quantisation"]
+    mode_freq_hz: float = _P["mode_freq_hz"]
+    mode_zero_freq_hz: float = _P["mode_zero_freq_hz"]
+    mode_damping: float = _P["mode_damping"]
+    loop_gain_drift: float = _P["loop_gain_drift"]
+    disturbance_rms: float = _P["disturbance_rms"]
+    disturbance_freq_hz: float = _P["disturbance_freq_hz"]
+    disturbance_damping: float = _P["disturbance_damping"]
 
     def __post_init__(self):
         checks = {
@@ -86,19 +96,26 @@ class PlantParams:
             "encoder_period": self.encoder_period > 0,
             "sensor_noise": self.sensor_noise >= 0,
             "quantisation": self.quantisation >= 0,
-            "mode_freq_hz": 0 <= self.mode_freq_hz < 0.5 / self.sample_time,
-            "mode_zero_freq_hz": 0 < self.mode_zero_freq_hz < 0.5 / self.sample_time
-            or self.mode_freq_hz == 0,
+            "mode_freq_hz": self.mode_freq_hz >= 0,
+            "mode_zero_freq_hz": self.mode_zero_freq_hz > 0 or self.mode_freq_hz == 0,
             "mode_damping": self.mode_damping > 0,
             "loop_gain_drift": -0.5 < self.loop_gain_drift < 0.5,
             "disturbance_rms": self.disturbance_rms >= 0,
-            "disturbance_freq_hz": 0 < self.disturbance_freq_hz < 0.5 / self.sample_time,
+            "disturbance_freq_hz": self.disturbance_freq_hz > 0,
             "disturbance_damping": 0 < self.disturbance_damping < 1,
-            "sample_time": self.sample_time > 0,
         }
         bad = [k for k, ok in checks.items() if not ok]
         if bad:
             raise ValueError(f"invalid plant parameters: {', '.join(f'{k}={getattr(self, k)!r}' for k in bad)}")
+
+    def frequencies_hz(self) -> dict:
+        """The frequency-valued parameters in use (each must lie below Nyquist)."""
+        out = {}
+        if self.mode_freq_hz > 0:
+            out.update(mode_freq_hz=self.mode_freq_hz, mode_zero_freq_hz=self.mode_zero_freq_hz)
+        if self.disturbance_rms > 0:
+            out["disturbance_freq_hz"] = self.disturbance_freq_hz
+        return out
 
 
 def encoder_gain(track, params: PlantParams) -> np.ndarray:
@@ -110,9 +127,8 @@ def encoder_gain(track, params: PlantParams) -> np.ndarray:
         2 * np.pi * x / params.encoder_period)
 
 
-def structural_mode(params: PlantParams) -> control.TransferFunction:
-    """Unity-DC-gain mode ``M(z)`` (Tustin, prewarped at the pole frequency)."""
-    dt = params.sample_time
+def structural_mode(params: PlantParams, dt: float) -> control.TransferFunction:
+    """Unity-DC-gain mode ``M(z)`` at sample time ``dt`` (Tustin, prewarped at the pole frequency)."""
     if params.mode_freq_hz == 0:
         return control.tf([1.0], [1.0], dt)
     wp = 2 * np.pi * params.mode_freq_hz
@@ -136,21 +152,51 @@ class SeekMaps:
     equilibrium: np.ndarray
 
 
+def _default_nominal():
+    return paper_model(normalise_dc=True)
+
+
 @dataclass(frozen=True)
 class Plant:
-    """The synthetic STW: loop polynomials plus :class:`PlantParams`."""
+    """The synthetic STW: a closed-loop model plus :class:`PlantParams`.
+
+    ``nominal`` is the closed loop it is built on (a :class:`ClosedLoop` or a
+    discrete-time ``control.TransferFunction``; default the DC-normalised
+    eq. 10); its sample time is the plant's.
+    """
 
     params: PlantParams = field(default_factory=PlantParams)
-    nominal: control.TransferFunction | None = None  # DC-normalised eq. (10) if None
+    nominal: ClosedLoop | control.TransferFunction = field(default_factory=_default_nominal)
+
+    def __post_init__(self):
+        dt = self.sample_time
+        if not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"the nominal loop needs a sample time > 0, got {dt!r}")
+        nyq = 0.5 / dt
+        bad = {k: f for k, f in self.params.frequencies_hz().items() if not f < nyq}
+        if bad:
+            raise ValueError("plant frequencies at or above the loop's Nyquist frequency "
+                             f"{nyq:.1f} Hz: " + ", ".join(f"{k}={f!r}" for k, f in bad.items()))
+
+    @property
+    def sample_time(self) -> float:
+        """``T`` (s), the nominal loop's."""
+        return float(self.nominal.dt)
+
+    @cached_property
+    def nominal_polys(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(B, A)`` of the nominal closed loop (``A`` monic)."""
+        if isinstance(self.nominal, ClosedLoop):
+            return self.nominal.num, self.nominal.den
+        return tf_polys(self.nominal)
 
     @cached_property
     def loop_polys(self) -> tuple[np.ndarray, np.ndarray]:
         """Numerator and denominator of ``L' = L M`` (descending powers)."""
-        H = self.nominal if self.nominal is not None else paper_model(normalise_dc=True)
-        B, A = tf_polys(H)
+        B, A = self.nominal_polys
         Bp = np.concatenate((np.zeros(A.size - B.size), B))
         Ln, Ld = B, A - Bp
-        M = structural_mode(self.params)
+        M = structural_mode(self.params, self.sample_time)
         Mn, Md = tf_polys(M)
         return polymul(Ln, Mn), polymul(Ld, Md)
 
@@ -177,12 +223,12 @@ class Plant:
     def closed_loop(self, track) -> control.TransferFunction:
         """``H_k`` at a track, as a python-control transfer function."""
         (num, den), _ = self.closed_loop_polys(float(self.gain(track)))
-        return control.tf(num, den, self.params.sample_time)
+        return control.tf(num, den, self.sample_time)
 
     def sensitivity(self, track) -> control.TransferFunction:
         """``S_k`` at a track: the path from sensor noise to measured position."""
         _, (num, den) = self.closed_loop_polys(float(self.gain(track)))
-        return control.tf(num, den, self.params.sample_time)
+        return control.tf(num, den, self.sample_time)
 
     @cached_property
     def loop_ss(self):
@@ -230,7 +276,7 @@ class Plant:
         if p.disturbance_rms > 0:
             v = v + narrowband_disturbance(rng, n_samples, p.disturbance_rms,
                                            p.disturbance_freq_hz, p.disturbance_damping,
-                                           p.sample_time)
+                                           self.sample_time)
         return v
 
     def quantise(self, y) -> np.ndarray:
@@ -254,6 +300,17 @@ class Plant:
 
     def with_params(self, **changes) -> "Plant":
         return Plant(params=replace(self.params, **changes), nominal=self.nominal)
+
+
+def plant_from_config(plant: dict, loop_file) -> Plant:
+    """The synthetic STW of the config's ``plant`` section, on the loop in ``loop_file``.
+
+    ``loop_file`` is passed explicitly (the rule's declared input), never
+    read from the config, so that every file a result depends on is declared.
+    """
+    loop = load_closed_loop(loop_file, normalise_dc=bool(plant.get("normalise_dc", False)))
+    params = PlantParams(**{k: v for k, v in plant.items() if k not in LOOP_KEYS})
+    return Plant(params=params, nominal=loop)
 
 
 def narrowband_disturbance(rng, n_samples, rms, freq_hz, damping, dt) -> np.ndarray:

@@ -36,8 +36,9 @@ from scipy import linalg
 from scipy.linalg import lapack
 
 
-def unity_gain_theta(n: int = 7, m: int = 5) -> np.ndarray:
-    """``theta0 = [0_n, 1, 0_m]``: the extremely poor initial estimate of V-A."""
+def unity_gain_theta(n: int, m: int) -> np.ndarray:
+    """``theta0 = [0_n, 1, 0_m]``: the extremely poor initial estimate of V-A,
+    ``y(j) = r(j - p)`` for relative degree ``p = n - m``."""
     th = np.zeros(n + m + 1)
     th[n] = 1.0
     return th
@@ -57,7 +58,7 @@ def _regressor_index(N: int, n: int, m: int, start: int):
     return idx, sign
 
 
-def regressors(r, y, n: int = 7, m: int = 5, start: int | None = None):
+def regressors(r, y, n: int, m: int, start: int | None = None):
     """Regressor matrix and targets over one seek, eq. (12).
 
     Parameters
@@ -89,7 +90,7 @@ def regressors(r, y, n: int = 7, m: int = 5, start: int | None = None):
     return stacked_regressors(np.concatenate((y, r)), N, n, m, start)
 
 
-def stacked_regressors(yr, N: int, n: int = 7, m: int = 5, start: int | None = None):
+def stacked_regressors(yr, N: int, n: int, m: int, start: int | None = None):
     """:func:`regressors` from ``concat(y, r)`` (length ``2N``), without checks."""
     start = n if start is None else start
     idx, sign = _regressor_index(N, n, m, start)

@@ -29,29 +29,41 @@ Regressor representation (``regressor``):
   ``(encoder_offset_tracks + position) * counts_per_track``, as a servo
   system logs them.  With the seeks far from the encoder origin this makes
   the equation-error fit pin the DC gain and absorb a free intercept, the
-  mechanism of the paper's baseline failure (shared/research).
+  mechanism of the paper's baseline failure (see the README, "Why the
+  baseline fails").
+
+The loop of :func:`run_seeks` reads like Fig. 6 and 7: per seek it takes
+``r`` from the :class:`SeekCommand` (the inverse held over the seek, with the
+carried tail), runs the :class:`PlantLoop`, and, if adaptive, hands the
+prefiltered signals in regressor units to the estimator
+(:mod:`.estimators`), then re-inverts its model for the next seek.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import json
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 from scipy import signal
 
-from .inversion import InversionError, taylor_inverse
-from .model import tf_polys, theta_to_polys
+from .defaults import DEFAULTS
+from .estimators import RLS_FORMS, FixedModel
+from .guards import GUARDS, structural_problem
+from .inversion import Inverse, InversionError, taylor_inverse
+from .model import tf_polys
 from .plant import Plant
-from .rls import (covariance_trace, rls_reference, rls_seek_update, stacked_regressors,
-                  unity_gain_theta)
+from .prefilter import ButterworthPrefilter, NoPrefilter, filter_maps  # noqa: F401 (re-export)
+from .rls import stacked_regressors
 from .settling import settling_time
 from .trajectory import desired_trajectory
 from .variants import VARIANTS
 
+_D = DEFAULTS
 
 
 @dataclass(frozen=True)
 class Variant:
-    """What one seek run does.
+    """What one seek run does (defaults: the config schema's).
 
     Attributes
     ----------
@@ -72,37 +84,65 @@ class Variant:
     regressor : {"relative", "absolute"}
     encoder_offset_tracks, counts_per_track : float
         Used by ``regressor="absolute"``.
+    guard : {"none", "structural"}
+        Check each new estimate before inverting it (:mod:`.guards`); an
+        estimate that fails keeps the held inverse.  The paper: none.
+    guard_pole_radius, guard_zero_margin, guard_cancellation : float
+        Thresholds of the structural check.
     """
 
     name: str
     adaptive: bool = True
     prefilter_order: int = 0
-    prefilter_corner_hz: float = 100.0
+    prefilter_corner_hz: float = _D["prefilter"]["corner_hz"]
     covariance_reset_seek: int | None = None
-    forgetting: float = 1.0
-    p0: float = 1.0
-    regressor: str = "absolute"
-    encoder_offset_tracks: float = 1000.0
-    counts_per_track: float = 2000.0
+    forgetting: float = _D["rls"]["forgetting"]
+    p0: float = _D["rls"]["p0"]
+    regressor: str = _D["rls"]["regressor"]
+    encoder_offset_tracks: float = _D["rls"]["encoder_offset_tracks"]
+    counts_per_track: float = _D["rls"]["counts_per_track"]
+    guard: str = _D["rls"]["guard"]
+    guard_pole_radius: float = _D["rls"]["guard_pole_radius"]
+    guard_zero_margin: float = _D["rls"]["guard_zero_margin"]
+    guard_cancellation: float = _D["rls"]["guard_cancellation"]
 
     def __post_init__(self):
+        if self.guard not in GUARDS:
+            raise ValueError(f"guard must be one of {GUARDS}, got {self.guard!r}")
         if not 0 < self.forgetting <= 1:
             raise ValueError(f"forgetting must be in (0, 1], got {self.forgetting}")
         if self.regressor not in ("relative", "absolute"):
             raise ValueError(f"regressor must be 'relative' or 'absolute', got {self.regressor!r}")
-        if self.p0 <= 0:
+        if not self.p0 > 0:
             raise ValueError(f"p0 must be > 0, got {self.p0}")
         if self.prefilter_order < 0:
             raise ValueError("prefilter_order must be >= 0")
+        if self.prefilter_order > 0 and not self.prefilter_corner_hz > 0:
+            raise ValueError(f"prefilter_corner_hz must be > 0, got {self.prefilter_corner_hz}")
+
+    def rejects(self, B, A) -> str | None:
+        """Why the guard keeps the held inverse instead of inverting ``B/A`` (None: invert)."""
+        if self.guard == "none":
+            return None
+        return structural_problem(B, A, self.guard_pole_radius, self.guard_zero_margin,
+                                  self.guard_cancellation)
+
+    def to_regressor_units(self, sig, start: float):
+        """Absolute positions (tracks) of one seek in the regressor's units."""
+        if self.regressor == "relative":
+            sig -= start
+            return sig
+        return (sig + self.encoder_offset_tracks) * self.counts_per_track
 
 
 def paper_variant(name: str, **overrides) -> Variant:
     """The four runs of the paper, by name (:data:`VARIANTS`)."""
+    lpf = dict(prefilter_order=_D["prefilter"]["order"])
     base = {
         "nonadaptive": dict(adaptive=False),
         "adaptive_baseline": dict(),
-        "adaptive_lpf": dict(prefilter_order=2),
-        "adaptive_lpf_reset": dict(prefilter_order=2, covariance_reset_seek=2),
+        "adaptive_lpf": lpf,
+        "adaptive_lpf_reset": dict(lpf, covariance_reset_seek=_D["covariance_reset"]["seek"]),
     }
     if name not in base:
         raise ValueError(f"unknown variant {name!r}; choose from {VARIANTS}")
@@ -111,27 +151,30 @@ def paper_variant(name: str, **overrides) -> Variant:
 
 @dataclass(frozen=True)
 class SeekSettings:
-    """Settings shared by all variants.
+    """Settings shared by all variants (defaults: the config schema's).
 
     ``n_seeks`` seeks of ``kf + 1`` samples; ``d`` of eq. (1); ``taylor_order``
-    ``m_T`` of eq. (8); settling ``window`` (track); model orders ``n, m``;
+    ``m_T`` of eq. (8); settling ``window`` (track); orders ``n, m`` of the RLS
+    estimate (eq. 12-13; the config's ``fit.n_poles``, ``fit.n_zeros``);
     ``tail_seeks``: how many seeks each seek's ``r`` contribution is carried.
     """
 
-    n_seeks: int = 1000
-    kf: int = 49
-    d: int = 3
-    taylor_order: int = 0
-    window: float = 0.05
-    n: int = 7
-    m: int = 5
-    tail_seeks: int = 8
+    n_seeks: int = _D["seeks"]["n_seeks"]
+    kf: int = _D["seeks"]["kf"]
+    d: int = _D["trajectory"]["d"]
+    taylor_order: int = _D["inverse"]["taylor_order"]
+    window: float = _D["settling"]["window"]
+    n: int = _D["fit"]["n_poles"]
+    m: int = _D["fit"]["n_zeros"]
+    tail_seeks: int = _D["seeks"]["tail_seeks"]
     first_track: int = 1
 
     def __post_init__(self):
+        if not 0 <= self.m < self.n:
+            raise ValueError(f"need 0 <= m < n, got n = {self.n}, m = {self.m}")
         if self.kf < self.n + 1:
             raise ValueError(f"kf must be > n = {self.n}, got {self.kf}")
-        if self.n_seeks < 1 or self.d < 1 or self.taylor_order < 0 or self.window <= 0:
+        if self.n_seeks < 1 or self.d < 1 or self.taylor_order < 0 or not self.window > 0:
             raise ValueError("n_seeks, d >= 1, taylor_order >= 0, window > 0 required")
         if self.tail_seeks < 1:
             raise ValueError("tail_seeks must be >= 1")
@@ -143,6 +186,7 @@ class SeekRun:
 
     Attributes
     ----------
+    variant : str
     track : (S,) int -- target track of each seek
     encoder_gain : (S,) float
     y, r : (S, N) float -- measured position and closed-loop input, relative
@@ -151,9 +195,12 @@ class SeekRun:
     n_nmp : (S,) int -- NMP zeros of the inverse used in the seek
     inverse_failed : (S,) bool -- the estimate could not be inverted after
         the previous seek, so the previous inverse was kept
+    estimate_rejected : (S,) bool -- the guard rejected the estimate after the
+        previous seek, so the previous inverse was kept
     theta : (S, n+m+1) float -- ``theta_hat(i, kf)`` (NaN if nonadaptive)
     p_trace : (S,) float -- trace of ``P(i, kf)`` in regressor units (NaN if
         nonadaptive): how much the estimator can still move
+    meta : dict -- seed, RLS form, orders, number of distinct seek maps
     """
 
     variant: str
@@ -165,32 +212,92 @@ class SeekRun:
     censored: np.ndarray
     n_nmp: np.ndarray
     inverse_failed: np.ndarray
+    estimate_rejected: np.ndarray
     theta: np.ndarray
     p_trace: np.ndarray
     meta: dict = field(default_factory=dict)
 
 
-def filter_maps(b, a, n_samples: int):
-    """``scipy.signal.lfilter`` over a block as two matrices.
+class SeekCommand:
+    """The closed-loop input ``r`` of consecutive seeks from the inverse held in each.
 
-    For ``u = [zi; x]`` (initial state of the transposed direct form II, then
-    ``n_samples`` inputs): ``lfilter(b, a, x, zi=zi) == (out @ u, state @ u)``.
-    A block of a fixed linear filter is one matrix-vector product.
+    Each seek's ``y_d`` (eq. 1) passes through the inverse held in that seek;
+    the unfinished transient of its contribution (its difference from the
+    inverse's DC gain) is carried into the next ``tail_seeks - 1`` seeks.
     """
-    nz = max(len(a), len(b)) - 1
-    dim = nz + n_samples
-    out = np.empty((n_samples, dim))
-    state = np.empty((nz, dim))
-    for c in range(dim):
-        e = np.zeros(dim)
-        e[c] = 1.0
-        yc, zc = signal.lfilter(b, a, e[nz:], zi=e[:nz])
-        out[:, c], state[:, c] = yc, zc
-    return out, state
+
+    def __init__(self, settings: SeekSettings):
+        self.N = settings.kf + 1
+        self.taylor_order = settings.taylor_order
+        self._yd = desired_trajectory(settings.d, self.N * settings.tail_seeks)
+        self._tail = np.zeros(self._yd.size)
+        self.inverse: Inverse | None = None
+
+    def hold(self, inverse: Inverse) -> None:
+        """Use ``inverse`` from the next seek on."""
+        self.inverse = inverse
+        self._contrib = signal.lfilter(inverse.num, inverse.den, self._yd)
+
+    def invert(self, B, A) -> None:
+        """Hold the Taylor inverse (eq. 7-8) of ``B/A``; :class:`InversionError` if impossible."""
+        self.hold(taylor_inverse(B, A, self.taylor_order))
+
+    def next_seek(self) -> np.ndarray:
+        """``r`` of the next seek (relative to its start track)."""
+        N, tail, contrib = self.N, self._tail, self._contrib
+        r = tail[:N] + contrib[:N]
+        tail[:-N] = tail[N:] + contrib[N:] - self.inverse.dc_gain
+        tail[-N:] = 0.0
+        return r
 
 
-def _inverse_step_response(inv, horizon_yd):
-    return signal.lfilter(inv.num, inv.den, horizon_yd)
+class PlantLoop:
+    """The synthetic STW over consecutive seeks: one linear map per encoder gain,
+    the loop state carried from seek to seek."""
+
+    def __init__(self, plant: Plant, n_samples: int):
+        self.plant = plant
+        self.N = n_samples
+        self.maps = {}
+        nx = plant.loop_ss[0].shape[0]
+        self._x = np.zeros(nx)
+        self._u = np.empty(nx + 2 * n_samples)
+        self._nx = nx
+
+    def seek(self, gain: float, r, v) -> np.ndarray:
+        """Measured position of one seek at encoder gain ``gain`` with input ``r``, noise ``v``."""
+        mp = self.maps.get(gain)
+        if mp is None:
+            mp = self.maps[gain] = self.plant.seek_maps(gain, self.N)
+        u, nx, N = self._u, self._nx, self.N
+        u[:nx] = self._x
+        u[nx:nx + N] = r
+        u[nx + N:] = v
+        y = self.plant.quantise(mp.out @ u)
+        self._x = mp.end @ u - mp.equilibrium
+        return y
+
+
+def _estimator(variant: Variant, settings: SeekSettings, model, theta0, rls, rls_dtype):
+    if not variant.adaptive:
+        if model is None:
+            raise ValueError("the nonadaptive run needs a model for its fixed inverse")
+        B, A = tf_polys(model) if hasattr(model, "num") else model
+        return FixedModel(B, A)
+    if rls not in RLS_FORMS:
+        raise ValueError(f"rls must be one of {tuple(RLS_FORMS)}, got {rls!r}")
+    kwargs = dict(p0=variant.p0, theta0=theta0, forgetting=variant.forgetting,
+                  reset_seek=variant.covariance_reset_seek)
+    if rls == "reference":
+        kwargs["dtype"] = rls_dtype
+    return RLS_FORMS[rls](settings.n, settings.m, **kwargs)
+
+
+def _prefilter(variant: Variant, settings: SeekSettings, dt: float):
+    if variant.prefilter_order > 0:
+        return ButterworthPrefilter(variant.prefilter_order, variant.prefilter_corner_hz, dt,
+                                    settings.kf + 1, rest=settings.first_track - 1)
+    return NoPrefilter()
 
 
 def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSettings(),
@@ -220,146 +327,61 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
     -------
     SeekRun
     """
-    if rls not in ("fast", "reference"):
-        raise ValueError(f"rls must be 'fast' or 'reference', got {rls!r}")
     s = settings
-    N = s.kf + 1
-    S = s.n_seeks
-    q = s.n + s.m + 1
-    H = N * s.tail_seeks
-    yd = desired_trajectory(s.d, H)
-    rng = np.random.default_rng(seed)
-    noise = plant.noise(rng, S * N).reshape(S, N)
-
+    estimator = _estimator(variant, s, model, theta0, rls, rls_dtype)
+    prefilter = _prefilter(variant, s, plant.sample_time) if estimator.adaptive else None
+    N, S = s.kf + 1, s.n_seeks
+    noise = plant.noise(np.random.default_rng(seed), S * N).reshape(S, N)
     tracks = s.first_track + np.arange(S)
     gains = plant.seek_gain(tracks)
-    maps = {}
-    nx = plant.loop_ss[0].shape[0]
-
-    # --- the inverse of the first seek
-    if variant.adaptive:
-        theta = unity_gain_theta(s.n, s.m) if theta0 is None else np.array(theta0, float)
-        # fast form carries the square-root information factor R (R^T R = P^-1),
-        # the reference carries P itself (in extended precision if asked)
-        if rls == "fast":
-            P = np.eye(q) / np.sqrt(variant.p0)
-        else:
-            P = variant.p0 * np.eye(q, dtype=rls_dtype)
-            theta = theta.astype(rls_dtype)
-        B, A = theta_to_polys(theta, s.n, s.m)
-    else:
-        if model is None:
-            raise ValueError("the nonadaptive run needs a model for its fixed inverse")
-        if hasattr(model, "num"):
-            B, A = tf_polys(model)
-        else:
-            B, A = (np.asarray(p, float) for p in model)
-        theta = None
-    inv = taylor_inverse(B, A, s.taylor_order)
-    contrib = _inverse_step_response(inv, yd)
-    contrib_final = inv.dc_gain
-
-    # --- prefilters (continuous, on absolute positions, at rest at track first-1)
-    use_lpf = variant.adaptive and variant.prefilter_order > 0
-    if use_lpf:
-        lb, la = signal.butter(variant.prefilter_order, variant.prefilter_corner_hz,
-                               fs=1.0 / plant.params.sample_time)
-        lpf_out, lpf_state = filter_maps(lb, la, N)
-        lpf_out_T, lpf_state_T = lpf_out.T.copy(), lpf_state.T.copy()
-        zi0 = signal.lfilter_zi(lb, la)
-        nz = zi0.size
-        z_lpf = np.vstack((zi0, zi0)) * (s.first_track - 1)  # at rest at the first start
-        lpf_in = np.empty((2, nz + N))
-    P_reset = None
+    command = SeekCommand(s)
+    command.invert(*estimator.model())
+    loop = PlantLoop(plant, N)
 
     y_rec = np.empty((S, N))
     r_rec = np.empty((S, N))
     n_nmp = np.empty(S, int)
     failed = np.zeros(S, bool)
-    thetas = np.full((S, q), np.nan)
-    p_trace = np.full(S, np.nan)
-    factors = np.full((S, q, q), np.nan) if (variant.adaptive and rls == "fast") else None
-    tail = np.zeros(H)
-    x = np.zeros(nx)
-    u = np.empty(nx + 2 * N)
-    update = rls_seek_update if rls == "fast" else rls_reference
-    offset_counts = variant.encoder_offset_tracks
-    cpt = variant.counts_per_track
+    rejected = np.zeros(S, bool)
+    thetas = np.full((S, s.n + s.m + 1), np.nan)
     for i in range(S):
-        k = gains[i]
-        mp = maps.get(k)
-        if mp is None:
-            mp = maps[k] = plant.seek_maps(k, N)
-        r = tail[:N] + contrib[:N]
-        u[:nx] = x
-        u[nx:nx + N] = r
-        u[nx + N:] = noise[i]
-        y = plant.quantise(mp.out @ u)
-        x = mp.end @ u - mp.equilibrium
-        r_rec[i] = r
-        y_rec[i] = y
-        n_nmp[i] = inv.n_nmp
-        # carry the unfinished tail of this seek's r contribution
-        tail[:-N] = tail[N:] + contrib[N:] - contrib_final
-        tail[-N:] = 0.0
-
-        if not variant.adaptive:
+        n_nmp[i] = command.inverse.n_nmp
+        r = r_rec[i] = command.next_seek()
+        y = y_rec[i] = loop.seek(gains[i], r, noise[i])
+        if not estimator.adaptive:
             continue
-        start = tracks[i] - 1.0  # absolute position of the seek start
-        # rows y and r of this seek, absolute, then prefiltered (one product
-        # for both signals and both filter states)
-        if use_lpf:
-            lpf_in[:, :nz] = z_lpf
-            lpf_in[0, nz:] = y + start
-            lpf_in[1, nz:] = r + start
-            sig = lpf_in @ lpf_out_T
-            z_lpf = lpf_in @ lpf_state_T
-        else:
-            sig = np.vstack((y, r)) + start
-        if variant.regressor == "relative":
-            sig -= start
-        else:
-            sig = (sig + offset_counts) * cpt
-        Phi, Yt = stacked_regressors(sig.ravel(), N, s.n, s.m)
-        if rls != "fast":
-            Phi, Yt = Phi.astype(rls_dtype), Yt.astype(rls_dtype)
-        if P_reset is not None and i + 1 > variant.covariance_reset_seek:
-            P = P_reset.copy()
-        theta, P = update(theta, P, Phi, Yt, variant.forgetting)
-        if variant.covariance_reset_seek is not None and i + 1 == variant.covariance_reset_seek:
-            P_reset = P.copy()
-        thetas[i] = theta
-        if rls == "fast":
-            factors[i] = P   # trace(P) from all factors at once, after the loop
-        else:
-            p_trace[i] = float(np.trace(P))
-        # re-invert for the next seek; keep the old inverse if impossible
+        start = tracks[i] - 1.0   # absolute position of the seek start
+        sig = variant.to_regressor_units(prefilter(y, r, start), start)
+        estimator.update(*stacked_regressors(sig.ravel(), N, s.n, s.m))
+        thetas[i] = estimator.estimate()
+        # re-invert for the next seek; keep the held inverse if impossible
         if i + 1 < S:
+            model = estimator.model()
+            if variant.rejects(*model):
+                rejected[i + 1] = True
+                continue
             try:
-                Bh, Ah = theta_to_polys(theta if rls == "fast" else np.asarray(theta, float),
-                                        s.n, s.m)
-                inv = taylor_inverse(Bh, Ah, s.taylor_order)
-                contrib = _inverse_step_response(inv, yd)
-                contrib_final = inv.dc_gain
+                command.invert(*model)
             except InversionError:
                 failed[i + 1] = True
 
-    if factors is not None:
-        p_trace = covariance_trace(factors)
+    p_trace = estimator.traces() if estimator.adaptive else np.full(S, np.nan)
     st = settling_time(y_rec, 1.0, s.window)
     return SeekRun(variant=variant.name, track=tracks, encoder_gain=gains, y=y_rec, r=r_rec,
                    settling=st.samples, censored=st.censored, n_nmp=n_nmp,
-                   inverse_failed=failed, theta=thetas, p_trace=p_trace,
-                   meta=dict(seed=seed, rls=rls, n_plants=len(maps)))
+                   inverse_failed=failed, estimate_rejected=rejected, theta=thetas,
+                   p_trace=p_trace, meta=dict(seed=seed, rls=rls, n=s.n, m=s.m, guard=variant.guard,
+                                              n_plants=len(loop.maps)))
 
 
-def settings_from_config(seeks: dict, trajectory: dict, inverse: dict, settling: dict
-                         ) -> SeekSettings:
+def settings_from_config(seeks: dict, trajectory: dict, inverse: dict, settling: dict,
+                         fit: dict) -> SeekSettings:
     """``SeekSettings`` from the pipeline config's ``seeks``, ``trajectory``,
-    ``inverse`` and ``settling`` sections (plain dicts)."""
+    ``inverse``, ``settling`` and ``fit`` (orders) sections (plain dicts)."""
     return SeekSettings(n_seeks=int(seeks["n_seeks"]), kf=int(seeks["kf"]),
                         d=int(trajectory["d"]), taylor_order=int(inverse["taylor_order"]),
-                        window=float(settling["window"]), tail_seeks=int(seeks["tail_seeks"]))
+                        window=float(settling["window"]), tail_seeks=int(seeks["tail_seeks"]),
+                        n=int(fit["n_poles"]), m=int(fit["n_zeros"]))
 
 
 def variant_from_config(name: str, rls: dict | None = None, prefilter: dict | None = None,
@@ -371,13 +393,21 @@ def variant_from_config(name: str, rls: dict | None = None, prefilter: dict | No
         overrides.update(p0=float(rls["p0"]), forgetting=float(rls["forgetting"]),
                          regressor=rls["regressor"],
                          encoder_offset_tracks=float(rls["encoder_offset_tracks"]),
-                         counts_per_track=float(rls["counts_per_track"]))
+                         counts_per_track=float(rls["counts_per_track"]), guard=rls["guard"],
+                         guard_pole_radius=float(rls["guard_pole_radius"]),
+                         guard_zero_margin=float(rls["guard_zero_margin"]),
+                         guard_cancellation=float(rls["guard_cancellation"]))
     if prefilter is not None:
         overrides.update(prefilter_order=int(prefilter["order"]),
                          prefilter_corner_hz=float(prefilter["corner_hz"]))
     if covariance_reset is not None:
         overrides.update(covariance_reset_seek=int(covariance_reset["seek"]))
     return paper_variant(name, **overrides)
+
+
+def theta_names(n: int, m: int) -> list[str]:
+    """Names of the components of ``theta`` (eq. 13): ``a1..an``, ``b0..bm``."""
+    return [f"a{i}" for i in range(1, n + 1)] + [f"b{i}" for i in range(m + 1)]
 
 
 def seek_table(run: SeekRun):
@@ -392,35 +422,40 @@ def seek_table(run: SeekRun):
         "censored": run.censored,
         "nmp_zeros": run.n_nmp,
         "inverse_failed": run.inverse_failed,
+        **({"estimate_rejected": run.estimate_rejected} if run.meta.get("guard", "none") != "none"
+           else {}),
         "y_final": run.y[:, -1],
         "y_peak": run.y.max(axis=1),
     }
     if np.isfinite(run.theta).any():
-        names = [f"a{i}" for i in range(1, 8)] + [f"b{i}" for i in range(6)]
-        for j, nm in enumerate(names[: run.theta.shape[1]]):
+        for j, nm in enumerate(theta_names(run.meta["n"], run.meta["m"])):
             cols[f"theta_{nm}"] = run.theta[:, j]
         cols["p_trace"] = run.p_trace
     return pd.DataFrame(cols)
 
 
+_ARRAYS = [f.name for f in fields(SeekRun) if f.name not in ("variant", "meta")]
+
+
 def save_run(path, run: SeekRun) -> None:
-    """Write a run's arrays to ``.npz`` (see :func:`load_run`)."""
+    """Write a run to ``.npz``: every field of :class:`SeekRun`, ``meta`` as JSON."""
     from .io import save_npz
 
-    save_npz(path, track=run.track, encoder_gain=run.encoder_gain, y=run.y, r=run.r,
-             settling=run.settling, censored=run.censored, n_nmp=run.n_nmp,
-             inverse_failed=run.inverse_failed, theta=run.theta, p_trace=run.p_trace,
-             variant=np.array(run.variant), seed=np.array(run.meta.get("seed", -1)))
+    save_npz(path, variant=np.array(run.variant), meta=np.array(json.dumps(run.meta, sort_keys=True)),
+             **{name: getattr(run, name) for name in _ARRAYS})
 
 
 def load_run(path) -> SeekRun:
+    """Read a run written by :func:`save_run`."""
     from .io import load_npz
 
     d = load_npz(path)
-    return SeekRun(variant=str(d["variant"]), track=d["track"], encoder_gain=d["encoder_gain"],
-                   y=d["y"], r=d["r"], settling=d["settling"], censored=d["censored"],
-                   n_nmp=d["n_nmp"], inverse_failed=d["inverse_failed"], theta=d["theta"],
-                   p_trace=d["p_trace"], meta={"seed": int(d["seed"])})
+    missing = [f.name for f in fields(SeekRun) if f.name not in d]
+    if missing:
+        raise ValueError(f"{path}: not a seek run (missing {', '.join(missing)}); "
+                         "delete it and rerun its rule")
+    return SeekRun(variant=str(d["variant"]), meta=json.loads(str(d["meta"])),
+                   **{name: d[name] for name in _ARRAYS})
 
 
 def ideal_response(B, A, settings: SeekSettings = SeekSettings()) -> np.ndarray:

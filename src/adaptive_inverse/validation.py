@@ -57,18 +57,60 @@ def schema_problems(config: dict, schema: dict) -> list[str]:
     return lines
 
 
-def cross_problems(config: dict) -> list[str]:
-    """Checks that involve several keys (run after the schema passed)."""
+#: Unity DC gain to this tolerance counts as unity.
+DC_TOL = 1e-6
+
+
+def load_loop(config: dict):
+    """The closed loop of ``plant.model_file``; :class:`ConfigError` naming the file if unusable."""
+    from .loop import LoopFileError, load_closed_loop
+
+    plant = config["plant"]
+    try:
+        return load_closed_loop(plant["model_file"], normalise_dc=bool(plant["normalise_dc"]))
+    except LoopFileError as exc:
+        raise ConfigError(f"invalid configuration:\n  {exc}") from None
+
+
+def cross_problems(config: dict, loop=None) -> list[str]:
+    """Checks that involve several keys (run after the schema passed).
+
+    ``loop`` (a :class:`.loop.ClosedLoop`) gives the sample time that every
+    frequency is checked against, and the DC gain the fit constraint needs.
+    """
     lines = []
     fit, seeks, ident = config["fit"], config["seeks"], config["identification"]
-    if not fit["n_zeros"] < fit["n_poles"]:
-        lines.append(f"fit.n_zeros = {fit['n_zeros']}: must be < fit.n_poles = {fit['n_poles']}")
-    if not seeks["kf"] > fit["n_poles"]:
-        lines.append(f"seeks.kf = {seeks['kf']}: must be > fit.n_poles = {fit['n_poles']} "
+    n, m = fit["n_poles"], fit["n_zeros"]
+    if not m < n:
+        lines.append(f"fit.n_zeros = {m}: must be < fit.n_poles = {n} (relative degree >= 1)")
+    if not seeks["kf"] > n:
+        lines.append(f"seeks.kf = {seeks['kf']}: must be > fit.n_poles = {n} "
                      "(RLS skips the first n samples of every seek)")
-    if not ident["band_low_hz"] < ident["band_high_hz"]:
+    high = ident.get("band_high_hz")
+    if high is not None and not ident["band_low_hz"] < high:
         lines.append(f"identification.band_low_hz = {ident['band_low_hz']}: must be < "
-                     f"identification.band_high_hz = {ident['band_high_hz']}")
+                     f"identification.band_high_hz = {high}")
+    if loop is None:
+        return lines
+    nyq = loop.nyquist_hz
+    where = f"the Nyquist frequency {nyq:.1f} Hz of plant.model_file (T = {loop.dt:.6g} s)"
+    plant, prefilter = config["plant"], config["prefilter"]
+    freqs = {"identification.band_low_hz": ident["band_low_hz"],
+             "identification.band_high_hz": high,
+             "prefilter.corner_hz": prefilter["corner_hz"]}
+    if plant["mode_freq_hz"] > 0:
+        freqs.update({"plant.mode_freq_hz": plant["mode_freq_hz"],
+                      "plant.mode_zero_freq_hz": plant["mode_zero_freq_hz"]})
+    if plant["disturbance_rms"] > 0:
+        freqs["plant.disturbance_freq_hz"] = plant["disturbance_freq_hz"]
+    for key, f in freqs.items():
+        if f is not None and not f < nyq:
+            lines.append(f"{key} = {f}: must be below {where}")
+    dc = loop.dc_gain
+    if fit["dc_constraint"] and abs(dc - 1.0) > DC_TOL:
+        lines.append(f"plant.model_file {config['plant']['model_file']}: DC gain {dc:.6g}, but "
+                     "fit.dc_constraint imposes unity DC gain -- set plant.normalise_dc: true to "
+                     "rescale the loop to unity, or fit.dc_constraint: false to fit it as it is")
     return lines
 
 
@@ -84,6 +126,6 @@ def check_schema(config: dict, schema_path) -> None:
     _raise(schema_problems(config, schema))
 
 
-def check_consistency(config: dict) -> None:
+def check_consistency(config: dict, loop=None) -> None:
     """Raise :class:`ConfigError` for inconsistent keys (config with defaults set)."""
-    _raise(cross_problems(config))
+    _raise(cross_problems(config, loop))

@@ -1,18 +1,24 @@
-# Shared helpers: config sections for params, source dependencies for inputs.
+# Shared helpers: config sections for params, source dependencies for inputs,
+# and the one place that names every per-seed file.
 import ast
+from functools import lru_cache
 from pathlib import Path
 
 from adaptive_inverse.variants import VARIANT_SECTIONS
 
 PACKAGE = Path(workflow.basedir) / "src" / "adaptive_inverse"
 VARIANTS = list(config["seeks"]["variants"])
+ADAPTIVE_VARIANTS = [v for v in VARIANTS if v != "nonadaptive"]
 MAIN_SEED = int(config["seeks"]["seed"])
 ID_SEED = int(config["identification"]["seed"])
 SEEK_KEYS = ("n_seeks", "kf", "tail_seeks")
+# the closed loop the synthetic STW is built on: an input of every rule that simulates it
+LOOP_FILE = config["plant"]["model_file"]
 
 
 wildcard_constraints:
-    variant="|".join(VARIANTS),
+    variant="|".join(ADAPTIVE_VARIANTS) or "none",
+    anyvariant="|".join(VARIANTS),
     seed=r"\d+",
     iseed=r"\d+",
 
@@ -27,6 +33,12 @@ def seek_config():
     return {key: config["seeks"][key] for key in SEEK_KEYS}
 
 
+def model_orders():
+    """The model orders n, m: of the fit and of the RLS estimate."""
+    return {key: config["fit"][key] for key in ("n_poles", "n_zeros")}
+
+
+@lru_cache(maxsize=None)
 def _module_imports(mod):
     """adaptive_inverse modules imported by one module (relative imports)."""
     tree = ast.parse((PACKAGE / f"{mod}.py").read_text())
@@ -46,8 +58,13 @@ def src(*mods):
     """Source files of the given package modules and everything they import.
 
     Declared as a rule's inputs, so a code change reruns exactly the rules
-    whose scripts use that code.
+    whose scripts use that code.  The schema is read by ``defaults``.
     """
+    return list(_src(tuple(sorted(mods))))
+
+
+@lru_cache(maxsize=None)
+def _src(mods):
     todo, seen = list(mods) + ["__init__"], set()
     while todo:
         mod = todo.pop()
@@ -55,15 +72,27 @@ def src(*mods):
             continue
         seen.add(mod)
         todo.extend(_module_imports(mod))
-    return sorted(str(PACKAGE.relative_to(workflow.basedir) / f"{m}.py") for m in seen)
+    files = [str(PACKAGE.relative_to(workflow.basedir) / f"{m}.py") for m in seen]
+    if "defaults" in seen:
+        files.append(str(PACKAGE.relative_to(workflow.basedir) / "schemas" / "config.schema.yaml"))
+    return tuple(sorted(files))
 
 
 def figure_files(stem):
     return [f"results/figures/{stem}.pdf", f"results/figures/{stem}.png"]
 
 
-def seek_run(variant, seed=MAIN_SEED):
+def seek_run(variant, seed=MAIN_SEED, iseed=ID_SEED):
+    """A run's file.  The nonadaptive run's path names the identification (and
+    fit) its fixed inverse comes from; the adaptive runs do not use the fit."""
+    if variant == "nonadaptive":
+        return f"results/seeks/nonadaptive/id{iseed}/seed{seed}.npz"
     return f"results/seeks/{variant}/seed{seed}.npz"
+
+
+def main_run(wildcards):
+    """The main run (main noise seed, main identification) of ``{anyvariant}``."""
+    return seek_run(wildcards.anyvariant)
 
 
 def frf_file(seed=ID_SEED):
@@ -79,16 +108,46 @@ def identification_config():
     return {k: v for k, v in config["identification"].items() if k != "seed"}
 
 
-def seek_inputs(wildcards):
-    inputs = {"code": src("seeks", "io"), "paper": "data/paper_model.json"}
-    if wildcards.variant == "nonadaptive":
-        # the fixed inverse comes from the pipeline's own fitted model, as in the paper
-        inputs["model"] = model_file()
-    return inputs
-
-
-def seek_params(wildcards):
+def seek_params(variant):
+    """Everything that sets a run of ``variant`` apart from its seed and its files."""
     return {
-        **sections("plant", "trajectory", "inverse", "settling", *VARIANT_SECTIONS[wildcards.variant]),
+        "variant": variant,
+        **sections("plant", "trajectory", "inverse", "settling", *VARIANT_SECTIONS[variant]),
         "seeks": seek_config(),
+        "fit": model_orders(),
+    }
+
+
+def adaptive_seek_params(wildcards):
+    return seek_params(wildcards.variant)
+
+
+def example_seeks(wildcards):
+    """Fig. 5 highlights the configured individual seeks; the other figures none."""
+    return config["figures"]["example_seeks"] if wildcards.stem.startswith("fig05") else []
+
+
+def seek_figure_run(wildcards):
+    """The main run drawn by a seek figure."""
+    return seek_run(SEEK_FIGURES[wildcards.stem][1])
+
+
+def seek_figure_kind(wildcards):
+    return SEEK_FIGURES[wildcards.stem][0]
+
+
+def seek_figure_caption(wildcards):
+    return SEEK_FIGURES[wildcards.stem][2]
+
+
+def diagram_caption(wildcards):
+    return DIAGRAM_CAPTIONS[wildcards.diagram]
+
+
+def scenario_params(wildcards):
+    return {
+        **sections("plant", "identification", "fit", "trajectory", "inverse", "settling", "rls",
+                   "prefilter", "covariance_reset", "sensitivity"),
+        "seeks": seek_config(),
+        "variants": VARIANTS,
     }

@@ -8,10 +8,12 @@ FIDELITY_TABLE = "results/tables/fidelity.csv"
 rule fidelity:
     """Fidelity table: every behaviour of the paper over the fidelity seeds."""
     input:
-        src("fidelity", "seeks", "io"),
-        runs=expand("results/seeks/{variant}/seed{seed}.npz", variant=VARIANTS, seed=FIDELITY_SEEDS),
+        src("fidelity", "seeks", "loop", "io"),
+        # each fidelity seed: its own identification, fit and seek noise
+        runs=[seek_run(v, seed=s, iseed=s) for v in VARIANTS for s in FIDELITY_SEEDS],
         models=[model_file(s) for s in FIDELITY_SEEDS],
         targets="data/fidelity_targets.csv",
+        loop=LOOP_FILE,
     output:
         table=FIDELITY_TABLE,
         per_seed="results/tables/fidelity_per_seed.csv",
@@ -22,6 +24,9 @@ rule fidelity:
         seeks=seek_config(),
         trajectory=config["trajectory"],
         inverse=config["inverse"],
+        fit=model_orders(),
+        normalise_dc=config["plant"]["normalise_dc"],
+        encoder_period=config["plant"]["encoder_period"],
     log:
         "results/logs/fidelity.log",
     benchmark:

@@ -40,6 +40,12 @@ wildcard_constraints:
     diagram="fig01_block_diagram|fig06_block_diagram",
 
 
+DIAGRAM_CAPTIONS = {
+    "fig01_block_diagram": "Fig. 1. NMP dynamic inversion for settling time reduction.",
+    "fig06_block_diagram": "Fig. 6. Indirect adaptive dynamic inversion.",
+}
+
+
 rule block_diagram:
     """Fig. 1 and Fig. 6, drawn from code."""
     input:
@@ -49,8 +55,7 @@ rule block_diagram:
         png=report("results/figures/{diagram}.png", caption="../report/figure.rst",
                    category="Block diagrams"),
     params:
-        caption=lambda wc: {"fig01_block_diagram": "Fig. 1. NMP dynamic inversion for settling time reduction.",
-                            "fig06_block_diagram": "Fig. 6. Indirect adaptive dynamic inversion."}[wc.diagram],
+        caption=diagram_caption,
     log:
         "results/logs/figures/{diagram}.log",
     benchmark:
@@ -62,17 +67,19 @@ rule block_diagram:
 rule figure_frf:
     """Fig. 2: FRFs of all tracks with the fitted model (and eq. 10)."""
     input:
-        src("figures", "identification", "io"),
+        src("figures", "identification", "loop", "io"),
         frf=frf_file(),
         model=model_file(),
-        paper="data/paper_model.json",
+        loop=LOOP_FILE,
     output:
         pdf="results/figures/fig02_frf.pdf",
         png=report("results/figures/fig02_frf.png", caption="../report/figure.rst",
                    category="Identification"),
     params:
         caption="Fig. 2. Identified frequency responses of the synthetic STW closed loop at every "
-        "track (grey), the weighted least-squares 7/5 model fit, and the paper's eq. (10).",
+        "track (grey), the weighted least-squares model fit, and the true loop it is built on "
+        "(plant.model_file; by default the paper's eq. 10).",
+        normalise_dc=config["plant"]["normalise_dc"],
     log:
         "results/logs/figures/fig02_frf.log",
     benchmark:
@@ -105,20 +112,20 @@ rule seek_figure:
     """Settling time, trajectories or parameter estimates of one variant's run."""
     input:
         src("figures", "seeks", "io"),
-        run=lambda wc: seek_run(SEEK_FIGURES[wc.stem][1]),
+        run=seek_figure_run,
         model=model_file(),
     output:
         pdf="results/figures/{stem}.pdf",
         png=report("results/figures/{stem}.png", caption="../report/figure.rst", category="Seeks"),
     params:
-        kind=lambda wc: SEEK_FIGURES[wc.stem][0],
-        caption=lambda wc: SEEK_FIGURES[wc.stem][2],
+        kind=seek_figure_kind,
+        caption=seek_figure_caption,
         window=config["settling"]["window"],
-        example_seeks=lambda wc: (config["figures"]["example_seeks"]
-                                  if wc.stem.startswith("fig05") else []),
+        example_seeks=example_seeks,
         seeks=seek_config(),
         trajectory=config["trajectory"],
         inverse=config["inverse"],
+        fit=model_orders(),
     log:
         "results/logs/figures/{stem}.log",
     benchmark:
@@ -131,7 +138,8 @@ rule figure_identified_vs_true:
     """Fig. S4 (diagnostic): final RLS models of the adaptive variants vs the true loop."""
     input:
         src("figures", "seeks", "plant", "io"),
-        runs=[seek_run(v) for v in VARIANTS if v != "nonadaptive"],
+        runs=[seek_run(v) for v in ADAPTIVE_VARIANTS],
+        loop=LOOP_FILE,
     output:
         pdf="results/figures/figS4_identified_vs_true.pdf",
         png=report("results/figures/figS4_identified_vs_true.png", caption="../report/figure.rst",

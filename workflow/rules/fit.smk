@@ -1,17 +1,19 @@
-# Section III-A, eq. (10): weighted least-squares fit of the 7th-order closed loop.
+# Section III-A, eq. (10): weighted least-squares fit of the closed loop
+# (fit.n_poles poles, fit.n_zeros zeros; the paper: 7 and 5).
 
 
 rule fit_model:
-    """Weighted least-squares (Sanathanan-Koerner) fit of the 7-pole, 5-zero model."""
+    """Weighted least-squares (Sanathanan-Koerner) fit of the closed-loop model."""
     input:
-        src("fitting", "io"),
+        src("fitting", "loop", "io"),
         frf="results/identification/seed{iseed}/frf.npz",
-        paper="data/paper_model.json",
+        loop=LOOP_FILE,
     output:
         model="results/model/seed{iseed}/fitted_model.json",
         table="results/model/seed{iseed}/fitted_model.csv",
     params:
         fit=config["fit"],
+        normalise_dc=config["plant"]["normalise_dc"],
     log:
         "results/logs/fit_model/seed{iseed}.log",
     benchmark:
@@ -23,7 +25,7 @@ rule fit_model:
 rule fitted_model_table:
     """The main fit next to eq. (10), as the study's table."""
     input:
-        lambda wc: model_file().replace(".json", ".csv"),
+        model_file().replace(".json", ".csv"),
     output:
         "results/tables/fitted_model.csv",
     log:

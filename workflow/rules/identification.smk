@@ -5,7 +5,7 @@ rule identify:
     """Identify the closed-loop frequency response of the synthetic STW at every track."""
     input:
         src("identification", "plant", "io"),
-        "data/paper_model.json",
+        loop=LOOP_FILE,
     output:
         "results/identification/seed{iseed}/frf.npz",
     params:

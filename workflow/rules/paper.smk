@@ -16,8 +16,9 @@ rule paper:
     """Execute the paper notebook and render it to HTML and PDF."""
     input:
         **PAPER_INPUTS,
-        code=src("paper", "seeks", "io"),
+        code=src("paper", "seeks", "identification", "io"),
         paper_model="data/paper_model.json",
+        loop=LOOP_FILE,
         paper_data="data/paper_reported.csv",
     output:
         html="results/paper/paper.html",

@@ -7,16 +7,11 @@ rule sensitivity:
     """Each scenario of the config through identification, fit and the four variants."""
     input:
         src("fidelity", "fitting", "identification", "seeks", "io"),
-        "data/paper_model.json",
+        loop=LOOP_FILE,
     output:
         table=SENSITIVITY_TABLE,
     params:
-        cfg=lambda wc: {
-            **sections("plant", "identification", "fit", "trajectory", "inverse", "settling", "rls",
-                       "prefilter", "covariance_reset", "sensitivity"),
-            "seeks": seek_config(),
-            "variants": VARIANTS,
-        },
+        cfg=scenario_params,
     log:
         "results/logs/sensitivity.log",
     benchmark:

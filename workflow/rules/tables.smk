@@ -23,6 +23,7 @@ rule settling_summary:
         seeks=seek_config(),
         trajectory=config["trajectory"],
         inverse=config["inverse"],
+        fit=model_orders(),
     log:
         "results/logs/settling_summary.log",
     benchmark:

@@ -3,17 +3,23 @@ import pandas as pd
 
 from adaptive_inverse.fitting import fit_from_config, fit_report, model_comparison
 from adaptive_inverse.io import load_npz, log_to, save_csv, save_json
-from adaptive_inverse.model import paper_model
+from adaptive_inverse.loop import load_closed_loop
 
 cfg = snakemake.params.fit  # noqa: F821
 with log_to(snakemake.log[0]) as log:  # noqa: F821
     frf = load_npz(snakemake.input.frf)  # noqa: F821
-    result = fit_from_config(frf["freqs_hz"], frf["H"], frf["variance"], cfg)
-    report = fit_report(result, frf["freqs_hz"], frf["H"])
+    dt = float(frf["dt"])
+    truth = load_closed_loop(snakemake.input.loop, normalise_dc=snakemake.params.normalise_dc)  # noqa: F821
+    as_written = load_closed_loop(snakemake.input.loop, honour_stated=False)  # noqa: F821
+    result = fit_from_config(frf["freqs_hz"], frf["H"], frf["variance"], cfg, dt)
+    report = fit_report(result, frf["freqs_hz"], frf["H"], (truth.num, truth.den))
     log.info("fit converged in %d iterations; NMP zeros %s; DC gain %.6f",
              result.iterations, report["nmp_zeros"], report["dc_gain"])
     save_json(snakemake.output.model, {"B": result.B, "A": result.A,  # noqa: F821
                                        "iterations": result.iterations, "cost": result.cost,
-                                       "dt": result.dt, "report": report, "config": cfg})
-    table = model_comparison(result, paper_model(), paper_model(normalise_dc=True))
+                                       "dt": result.dt, "report": report, "config": cfg,
+                                       "truth": {**truth.to_json(),
+                                                 "dc_gain_as_written": truth.dc_gain_file,
+                                                 "nmp_zeros": truth.nmp_zeros()}})
+    table = model_comparison(result, as_written.tf(), truth.tf())
     save_csv(snakemake.output.table, pd.DataFrame(table))  # noqa: F821

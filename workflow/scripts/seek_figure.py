@@ -1,17 +1,17 @@
 """Rule seek_figure: settling time, trajectories or theta of one variant (Figs. 4, 5, 8-13)."""
 import re
 
-
 from adaptive_inverse import figures
-from adaptive_inverse.io import load_model, log_to, save_figure
+from adaptive_inverse.io import load_json, load_model, log_to, save_figure
 from adaptive_inverse.seeks import ideal_response, load_run, settings_from_config
 from adaptive_inverse.settling import settling_time
 
 p = snakemake.params  # noqa: F821
 with log_to(snakemake.log[0]):  # noqa: F821
     run = load_run(snakemake.input.run)  # noqa: F821
-    settings = settings_from_config(p.seeks, p.trajectory, p.inverse, {"window": p.window})
+    settings = settings_from_config(p.seeks, p.trajectory, p.inverse, {"window": p.window}, p.fit)
     ideal = ideal_response(*load_model(snakemake.input.model), settings)  # noqa: F821
+    dt = float(load_json(snakemake.input.model)["dt"])  # noqa: F821
     number = re.match(r"Fig\. (\w+)\.", p.caption)
     title = f"Fig. {number.group(1)}. {run.variant.replace('_', ' ')}" if number else run.variant
     if p.kind == "settling":
@@ -19,7 +19,7 @@ with log_to(snakemake.log[0]):  # noqa: F821
         fig = figures.fig_settling_vs_seek(run.settling, run.censored, title, ideal=ideal_ts)
     elif p.kind == "trajectories":
         highlight = {s: run.y[s - 1] for s in p.example_seeks if s <= run.y.shape[0]}
-        fig = figures.fig_trajectories(run.y, ideal, p.window, title, highlight=highlight)
+        fig = figures.fig_trajectories(run.y, ideal, p.window, title, highlight=highlight, dt=dt)
     else:
-        fig = figures.fig_theta(run.theta, title)
+        fig = figures.fig_theta(run.theta, run.meta["n"], title)
     save_figure(fig, [snakemake.output.pdf, snakemake.output.png])  # noqa: F821

@@ -14,7 +14,7 @@ with log_to(snakemake.log[0]):  # noqa: F821
         hit = paper[(paper.quantity == quantity) & (paper.variant == variant)]
         return float(hit.value.iloc[0]) if len(hit) else np.nan
 
-    settings = settings_from_config(p.seeks, p.trajectory, p.inverse, {"window": p.window})
+    settings = settings_from_config(p.seeks, p.trajectory, p.inverse, {"window": p.window}, p.fit)
     ideal_ts = int(settling_time(ideal_response(*load_model(snakemake.input.model), settings),  # noqa: F821
                                  1.0, p.window).samples)
     rows, nmp_rows = [], []

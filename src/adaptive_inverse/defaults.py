@@ -1,0 +1,69 @@
+"""The one source of every default: the config schema's ``default:`` values.
+
+``schemas/config.schema.yaml`` documents each key (units, range, physics)
+and gives its default.  The pipeline fills a config from it (Snakemake's
+``validate(..., set_default=True)``); the library's dataclasses and function
+signatures take their defaults from :data:`DEFAULTS`, so the library and the
+pipeline cannot disagree.  Kept light (``yaml`` only): the workflow imports it
+while building the DAG.
+"""
+from __future__ import annotations
+
+import copy
+from functools import lru_cache
+from pathlib import Path
+
+import yaml
+
+#: The config schema (also ``workflow/schemas/config.schema.yaml``, a link to it).
+SCHEMA_FILE = Path(__file__).resolve().parent / "schemas" / "config.schema.yaml"
+
+
+@lru_cache(maxsize=1)
+def schema() -> dict:
+    """The parsed config schema."""
+    with open(SCHEMA_FILE) as fh:
+        return yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+
+
+def _defaults(node: dict):
+    if node.get("type") == "object" and "properties" in node:
+        out = {}
+        for key, sub in node["properties"].items():
+            if "default" in sub or sub.get("type") == "object":
+                value = _defaults(sub)
+                if value is not None:
+                    out[key] = value
+        return out
+    return copy.deepcopy(node.get("default"))
+
+
+@lru_cache(maxsize=1)
+def _all_defaults() -> dict:
+    return _defaults(schema())
+
+
+def defaults() -> dict:
+    """Every section of the config with its schema defaults (a fresh copy)."""
+    return copy.deepcopy(_all_defaults())
+
+
+#: ``DEFAULTS[section][key]``: the schema default of every config key.
+DEFAULTS = defaults()
+
+
+def with_defaults(config: dict) -> dict:
+    """``config`` (possibly partial) completed with the schema defaults, section by section.
+
+    Lists and scalars are taken from ``config`` as they are; nested sections
+    are merged key by key.
+    """
+    def merge(base, over):
+        if isinstance(base, dict) and isinstance(over, dict):
+            out = dict(base)
+            for k, v in over.items():
+                out[k] = merge(base.get(k), v) if k in base else copy.deepcopy(v)
+            return out
+        return copy.deepcopy(over)
+
+    return merge(defaults(), config or {})

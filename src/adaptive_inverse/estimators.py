@@ -1,0 +1,112 @@
+"""What supplies the model behind each seek's inverse (Fig. 6, Section IV).
+
+One small object per kind, each owning its own state, so that the seek loop
+only asks for a model after a seek and hands over the seek's regressors:
+
+* :class:`FixedModel` -- the nonadaptive inverse of an off-line model (III-B);
+* :class:`FastRLS` -- RLS over a whole seek as one square-root least-squares
+  update (:func:`.rls.rls_seek_update`), carrying the square-root
+  information factor ``R`` (``R^T R = P^{-1}``);
+* :class:`ReferenceRLS` -- eq. (14)-(16) sample by sample
+  (:func:`.rls.rls_reference`), carrying ``P`` itself, optionally in
+  extended precision.
+
+Both RLS forms implement covariance resetting (Section V-C): ``P`` at the
+start of every seek after ``reset_seek`` is preloaded to ``P`` at the end of
+seek ``reset_seek`` (the paper: ``P(i, 6) = P(2, k_f)``, ``i > 2``).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .model import theta_to_polys
+from .rls import covariance_trace, rls_reference, rls_seek_update, unity_gain_theta
+
+
+class FixedModel:
+    """A fixed model ``(B, A)``: the nonadaptive inverse (no estimation)."""
+
+    adaptive = False
+
+    def __init__(self, B, A):
+        self._B, self._A = np.asarray(B, float), np.asarray(A, float)
+
+    def model(self):
+        return self._B, self._A
+
+
+class _RLS:
+    """State and covariance resetting shared by the two RLS forms."""
+
+    adaptive = True
+
+    def __init__(self, n: int, m: int, theta0=None, forgetting: float = 1.0,
+                 reset_seek: int | None = None):
+        self.n, self.m = n, m
+        self.theta = unity_gain_theta(n, m) if theta0 is None else np.array(theta0, float)
+        if self.theta.shape != (n + m + 1,):
+            raise ValueError(f"theta0 must have shape ({n + m + 1},), got {self.theta.shape}")
+        self.forgetting = forgetting
+        self.reset_seek = reset_seek
+        self._reset_state = None
+        self._seek = 0
+
+    def update(self, Phi, Y) -> None:
+        """RLS over one seek's regressors (the seeks counted from 1 as they come)."""
+        self._seek += 1
+        if self._reset_state is not None and self._seek > self.reset_seek:
+            self.state = self._reset_state.copy()
+        self._update(Phi, Y)
+        if self.reset_seek is not None and self._seek == self.reset_seek:
+            self._reset_state = self.state.copy()
+
+    def model(self):
+        """``(B, A)`` of the current estimate (eq. 13)."""
+        return theta_to_polys(np.asarray(self.theta, float), self.n, self.m)
+
+    def estimate(self) -> np.ndarray:
+        """``theta_hat`` in float64."""
+        return np.asarray(self.theta, float)
+
+
+class FastRLS(_RLS):
+    """Per-seek square-root RLS (:func:`.rls.rls_seek_update`)."""
+
+    def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None):
+        super().__init__(n, m, theta0, forgetting, reset_seek)
+        self.state = np.eye(n + m + 1) / np.sqrt(p0)    # R with R^T R = P0^-1
+        self._factors = []
+
+    def _update(self, Phi, Y):
+        self.theta, self.state = rls_seek_update(self.theta, self.state, Phi, Y, self.forgetting)
+        self._factors.append(self.state)
+
+    def traces(self) -> np.ndarray:
+        """``trace P(i, k_f)`` of every seek so far, from all factors at once."""
+        if not self._factors:
+            return np.zeros(0)
+        return covariance_trace(np.stack(self._factors))
+
+
+class ReferenceRLS(_RLS):
+    """Eq. (14)-(16) sample by sample, ``P`` kept, in ``dtype`` arithmetic."""
+
+    def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None,
+                 dtype=np.float64):
+        super().__init__(n, m, theta0, forgetting, reset_seek)
+        self.dtype = dtype
+        self.theta = self.theta.astype(dtype)
+        self.state = p0 * np.eye(n + m + 1, dtype=dtype)
+        self._traces = []
+
+    def _update(self, Phi, Y):
+        self.theta, self.state = rls_reference(self.theta, self.state, Phi.astype(self.dtype),
+                                               Y.astype(self.dtype), self.forgetting)
+        self._traces.append(float(np.trace(self.state)))
+
+    def traces(self) -> np.ndarray:
+        return np.array(self._traces, float)
+
+
+#: ``run_seeks(rls=...)``: the RLS form of the adaptive variants.
+RLS_FORMS = {"fast": FastRLS, "reference": ReferenceRLS}

@@ -1,0 +1,357 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: Configuration of the adaptive-inverse settling study
+description: >
+  Every parameter of the pipeline, grouped by stage.  Units: positions in
+  tracks (1 track = 1 urad on the STW), time in samples of the closed loop's
+  sample time T (read from plant.model_file; the paper's T = 68 us, Nyquist
+  7352.9 Hz), frequencies in Hz.  Every frequency is checked against the
+  loop's Nyquist frequency before any job runs.  Unknown keys are errors.
+  These defaults are the one source of defaults: the library's dataclasses
+  and functions take theirs from this file (adaptive_inverse.defaults).
+type: object
+additionalProperties: false
+properties:
+  plant:
+    description: The synthetic servo track writer that stands in for the hardware.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      model_file:
+        description: >
+          The closed loop H_CL = B/A the synthetic STW is built on: a JSON file,
+          either {"num": [...], "den": [...], "dt": seconds} (coefficients in
+          descending powers of z, as python-control and scipy.signal take them)
+          or the factored form of data/paper_model.json (eq. 10 as printed).
+          Its order and sample time set everything else (the fit orders go in
+          fit.n_poles / fit.n_zeros).  It must be stable, strictly proper
+          (a sampled loop has at least one sample of delay) and finite.
+          Relative paths are relative to the working directory.  The encoder
+          ripple, noise, quantisation, unmodelled mode and disturbance below
+          apply on top of it.
+        type: string
+        minLength: 1
+        default: data/paper_model.json
+      normalise_dc:
+        description: >
+          Rescale the loop's numerator so that H_CL(1) = 1.  A loop with
+          integral action has exactly unity DC gain; a file whose DC gain
+          differs is kept as it is unless this is true (the factor is written
+          to the identification log).  A file may also state the DC gain its
+          rounded coefficients stand for ("stated": {"dc_gain": 1}, as the
+          paper's text does for eq. 10), which is then honoured.
+        type: boolean
+        default: false
+      encoder_gain_offset:
+        description: >
+          Mean optical-encoder gain k0 (dimensionless).  1 = calibrated
+          encoder: the loop then is exactly the DC-normalised eq. (10) on average.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 2
+        default: 1.0
+      encoder_gain_variation:
+        description: >
+          Amplitude delta of the periodic encoder-gain fluctuation
+          k(x) = k0 + delta sin(2 pi x / 56) (Section III-A: the optical
+          grating's fringe spacing modulates the gain).  Calibrated: 0.05
+          (+-5 %, a typical interpolation-gain ripple of an optical encoder).
+          It gives the 56-track periodicity of t_s (Fig. 4) while the
+          closed-loop magnitude moves by about +-0.1 at 1 kHz and much less
+          at 100 and 3000 Hz, so the 100 FRFs of Fig. 2 nearly coincide and
+          Fig. 3's fluctuation peaks near the 1 kHz bandwidth.  (0.10 alone,
+          without gain drift, also matches the t_s spread but gives no
+          average overshoot and twice the Fig. 3 fluctuation.)
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.05
+      encoder_period:
+        description: Period of the encoder-gain fluctuation in tracks (56, Section III-A).
+        type: number
+        exclusiveMinimum: 0
+        default: 56
+      sensor_noise:
+        description: >
+          Standard deviation of white position-sensor noise (track), fed back
+          by the loop.  0.0075 track = 7.5 nrad, i.e. 15 encoder counts of
+          0.5 nrad: electronic and mechanical measurement noise of a precision
+          optical encoder well above its resolution.  With it the seemingly
+          random large t_s of Fig. 4 appear (noise pushing near-boundary
+          trajectories across the 5 % band).
+        type: number
+        minimum: 0
+        maximum: 0.1
+        default: 0.0075
+      quantisation:
+        description: Encoder resolution (track); 0.5 nrad = 5e-4 track (Section III-A). 0 disables.
+        type: number
+        minimum: 0
+        maximum: 0.05
+        default: 0.0005
+      mode_freq_hz:
+        description: >
+          Poles of an unmodelled structural mode in the loop (Hz); 0
+          disables it.  A lightly damped arm/suspension mode at 6.8 kHz (antiresonance 6.9 kHz), above
+          the 5.3 kHz mode that eq. (10) does capture: dynamics a 7th-order
+          model cannot represent.
+        type: number
+        minimum: 0
+        default: 6800.0
+      mode_zero_freq_hz:
+        description: Zeros of the structural mode (Hz), the antiresonance paired with it.
+        type: number
+        exclusiveMinimum: 0
+        default: 6900.0
+      mode_damping:
+        description: Damping ratio of the structural mode's poles and zeros.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.02
+      loop_gain_drift:
+        description: >
+          Relative change of the loop gain during the seek runs with respect
+          to the identification experiment.  Calibrated: -0.055.  Physics: a
+          VCM's torque constant falls with coil and magnet temperature (NdFeB
+          flux about -0.1 %/K), and hundreds of thousands of back-to-back
+          seeks heat the coil by tens of kelvin, while the low-level
+          identification does not; the paper's Introduction names such
+          slowly time- and position-variant dynamics.  It makes the fixed
+          inverse misjudge the dominant 2nd-order dynamics, which is the
+          low-frequency average overshoot of Fig. 5, and raises the
+          nonadaptive mean to the paper's 10.1 samples; the adaptive runs
+          identify the drifted loop and are unaffected.
+        type: number
+        exclusiveMinimum: -0.5
+        exclusiveMaximum: 0.5
+        default: -0.055
+      disturbance_rms:
+        description: >
+          RMS (track) of an optional narrowband output disturbance (disk
+          flutter / windage); 0 disables it (the default: not needed to
+          reproduce the paper).
+        type: number
+        minimum: 0
+        maximum: 0.1
+        default: 0.0
+      disturbance_freq_hz:
+        description: Centre frequency of the narrowband disturbance (Hz).
+        type: number
+        exclusiveMinimum: 0
+        default: 3000.0
+      disturbance_damping:
+        description: Damping ratio of the disturbance's resonance (bandwidth).
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.05
+  identification:
+    description: Section III-A, pseudo-random sinusoidal injection at n_tracks tracks 1 track apart.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_tracks: {type: integer, minimum: 2, maximum: 10000, default: 100, description: Number of tracks identified (100 in the paper).}
+      first_track: {type: integer, minimum: 0, default: 0, description: First identified track.}
+      seed: {type: integer, minimum: 0, default: 1, description: Seed of the identification noise streams.}
+      period_samples: {type: integer, minimum: 64, maximum: 65536, default: 2048, description: "Samples per multisine period (frequency resolution 1/(period T))."}
+      n_periods: {type: integer, minimum: 2, maximum: 1000, default: 8, description: Steady-state periods averaged (>= 2 for a variance estimate).}
+      n_transient: {type: integer, minimum: 0, maximum: 100, default: 2, description: Periods discarded as transient.}
+      band_low_hz: {type: number, exclusiveMinimum: 0, default: 50.0, description: "Lowest excited frequency (Hz), below band_high_hz."}
+      band_high_hz:
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+        description: >
+          Highest excited frequency (Hz), below the loop's Nyquist frequency.
+          null (default): 99.3 % of Nyquist, which follows the loop's sample
+          time (7301.5 Hz at the paper's T = 68 us; the line set equals that
+          of 7300 Hz with 2048-sample periods).
+      rms:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 0.2
+        description: >
+          RMS of the injected reference (track).  0.2 track: small against the
+          1-track seeks, yet each of the ~900 excited lines then carries about
+          0.01 track, so the 56-track variation of |H| near 1 kHz (about +-0.1)
+          stands well above the noise in Fig. 3 (at 0.05 track the line-by-line
+          noise is as large as the variation).
+      phases: {enum: [schroeder, random], default: schroeder, description: Multisine phases.}
+  fit:
+    description: Weighted least-squares (Sanathanan-Koerner) fit of the closed-loop model, eq. (10).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_poles: {type: integer, minimum: 1, maximum: 20, default: 7, description: "Model order n of the fit and of the RLS estimate (eq. 6, 12-13); the paper: 7."}
+      n_zeros: {type: integer, minimum: 0, maximum: 19, default: 5, description: "Number of zeros m (< n) of the fit and of the RLS estimate (eq. 3, 13); relative degree p = n - m; the paper: 5."}
+      dc_constraint: {type: boolean, default: true, description: Constrain the fit to unity DC gain.}
+      method: {enum: [averaged, pooled], default: averaged, description: "Fit the track-averaged FRF (robust) or all tracks pooled (can diverge: a pole walks to the unit circle; the fit then stops with an error)."}
+      weighting:
+        enum: [track_scatter, measurement, uniform]
+        default: track_scatter
+        description: >
+          Weights of the averaged fit: the inverse scatter of the tracks about
+          their mean (noise plus position-dependent dynamics: how well one
+          model can describe all data sets at each line), the inverse
+          measurement variance, or uniform.  With measurement weights the
+          fit trusts lines where the tracks disagree and its NMP zeros move
+          about 0.02 from eq. (10).
+      max_iterations: {type: integer, minimum: 1, maximum: 1000, default: 30, description: Sanathanan-Koerner iterations at most.}
+      tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 1.0e-10, description: Relative parameter change that stops the iteration.}
+  trajectory:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      d: {type: integer, minimum: 1, maximum: 24, default: 3, description: "Half-length d of the bang-bang y_d of eq. (1), samples (the paper: 3)."}
+  inverse:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      taylor_order: {type: integer, minimum: 0, maximum: 10, default: 0, description: "Order m_T of the Taylor NMP inverse, eq. (8) (the paper: 0)."}
+  settling:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      window: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.05, description: Half-width w of the settling band (track).}
+  seeks:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_seeks: {type: integer, minimum: 1, maximum: 1000000, default: 1000, description: Consecutive single-track seeks per run.}
+      kf: {type: integer, minimum: 8, maximum: 10000, default: 49, description: "Final sample k_f of each seek (kf+1 samples per seek; must exceed n)."}
+      seed: {type: integer, minimum: 0, default: 2, description: Seed of the seek runs' noise stream (the same for every variant).}
+      tail_seeks: {type: integer, minimum: 1, maximum: 100, default: 8, description: How many seeks each seek's r contribution is carried.}
+      variants:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset]}
+        default: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset]
+  rls:
+    description: Section IV, eq. (11)-(16).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      p0:
+        description: >
+          P0 = p0 I, in units of 1/regressor^2.  The paper's P(1,6) = I is a
+          weak prior only with regressors in encoder counts (I in counts =
+          4e6 I in tracks).
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+      forgetting: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0, description: "Forgetting factor lambda in (0, 1] (the paper: 1)."}
+      regressor:
+        description: >
+          absolute: encoder counts from an origin encoder_offset_tracks away, as
+          the STW logs them (reproduces the baseline failure of Fig. 8);
+          relative: tracks from the seek start.
+        enum: [absolute, relative]
+        default: absolute
+      encoder_offset_tracks:
+        description: >
+          Distance (tracks) from the encoder origin to the seek region.  1000
+          tracks (1 mrad of arm rotation): the seeks of a servo-writing pass sit
+          far from the absolute encoder's zero.
+        type: number
+        minimum: 0
+        maximum: 1.0e+5
+        default: 1000.0
+      counts_per_track: {type: number, exclusiveMinimum: 0, default: 2000.0, description: "Encoder counts per track (1 urad / 0.5 nrad = 2000)."}
+      guard:
+        description: >
+          Check each new estimate before inverting it (not in the paper: none).
+          structural: keep the held inverse when the estimate has a pole with
+          |p| >= guard_pole_radius, a zero within guard_zero_margin of the unit
+          circle, or a pole-zero pair closer than guard_cancellation.  Such an
+          estimate claims an undamped mode, an inverse pole that barely decays
+          (or an NMP count that flips from seek to seek), or a nearly cancelled
+          pair the data cannot identify.  Measured on an HDD-like loop with a
+          slow integrator dipole (README, "Other loops").
+        enum: [none, structural]
+        default: none
+      guard_pole_radius: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.995, description: "structural guard: largest admissible pole modulus of an estimate."}
+      guard_zero_margin: {type: number, minimum: 0, maximum: 0.5, default: 0.005, description: "structural guard: smallest admissible distance | |z| - 1 | of an estimate's zeros from the unit circle."}
+      guard_cancellation: {type: number, minimum: 0, maximum: 0.5, default: 0.001, description: "structural guard: smallest admissible distance between a pole and a zero of an estimate."}
+  prefilter:
+    description: Section V-B, Butterworth low-pass prefilters on r and y.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      order: {type: integer, minimum: 1, maximum: 8, default: 2, description: Filter order.}
+      corner_hz: {type: number, exclusiveMinimum: 0, default: 100.0, description: "Corner frequency (Hz), below the loop's Nyquist frequency."}
+  covariance_reset:
+    description: Section V-C.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seek: {type: integer, minimum: 1, default: 2, description: "P at the start of every later seek is preloaded to P at the end of this seek."}
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      example_seeks:
+        type: array
+        items: {type: integer, minimum: 1}
+        default: [552, 572]
+        description: Individual seeks drawn in Fig. 5 (1-based).
+  fidelity:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
+        default: [101, 102, 103, 104, 105, 106, 107, 108, 109, 110]
+        description: Noise seeds of the multi-seed fidelity runs.
+  sensitivity:
+    description: >
+      Alternative settings, each run through the whole study (identification,
+      fit, the four variants) with a few seeds, to show what each mechanism
+      does to the paper's behaviours.  A scenario overrides keys of the plant
+      and rls sections only.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
+        default: [101, 102]
+      scenarios:
+        type: array
+        default: []
+        items:
+          type: object
+          additionalProperties: false
+          required: [name]
+          properties:
+            name: {type: string, minLength: 1}
+            plant:
+              type: object
+              propertyNames:
+                enum: [normalise_dc, encoder_gain_offset, encoder_gain_variation, encoder_period, sensor_noise,
+                       quantisation, mode_freq_hz, mode_zero_freq_hz, mode_damping, loop_gain_drift,
+                       disturbance_rms, disturbance_freq_hz, disturbance_damping]
+            rls:
+              type: object
+              propertyNames:
+                enum: [p0, forgetting, regressor, encoder_offset_tracks, counts_per_track, guard,
+                       guard_pole_radius, guard_zero_margin, guard_cancellation]
