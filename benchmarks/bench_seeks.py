@@ -8,7 +8,7 @@ Prints the best-of-``repeat`` wall time of the per-seek square-root
 least-squares form and of the per-sample eq. (14)-(16) reference, their
 ratio, the throughput in seeks/s, and ends with the line
 ``seconds_per_1000_seeks FAST REFERENCE``.  Real time of 1000 seeks of 50
-samples at T = 68 us is 3.4 s.
+samples at the paper's sample time is 3.4 s.
 """
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ def main(argv=None) -> None:
     fast = best_time(lambda: run_seeks(plant, variant, settings, seed=0, rls="fast"), args.repeat)
     ref = best_time(lambda: run_seeks(plant, variant, settings, seed=0, rls="reference"),
                     max(1, args.repeat // 2))
-    real = args.seeks * (settings.kf + 1) * plant.params.sample_time
+    real = args.seeks * (settings.kf + 1) * plant.sample_time
     scale = 1000.0 / args.seeks
     print(f"variant {args.variant}, {args.seeks} seeks of {settings.kf + 1} samples "
           f"(real time {real:.2f} s)")

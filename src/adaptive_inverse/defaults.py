@@ -30,10 +30,10 @@ def _defaults(node: dict):
     if node.get("type") == "object" and "properties" in node:
         out = {}
         for key, sub in node["properties"].items():
-            if "default" in sub or sub.get("type") == "object":
-                value = _defaults(sub)
-                if value is not None:
-                    out[key] = value
+            if sub.get("type") == "object" and "properties" in sub:
+                out[key] = _defaults(sub)
+            elif "default" in sub:
+                out[key] = copy.deepcopy(sub["default"])   # null defaults included
         return out
     return copy.deepcopy(node.get("default"))
 

@@ -1,0 +1,54 @@
+"""One source of defaults: the schema; the library and config/config.yaml agree with it."""
+import inspect
+from dataclasses import fields
+
+import yaml
+
+from adaptive_inverse.defaults import DEFAULTS, with_defaults
+from adaptive_inverse.fitting import fit_frf
+from adaptive_inverse.identification import identify_tracks, multisine
+from adaptive_inverse.plant import LOOP_KEYS, PlantParams
+from adaptive_inverse.seeks import SeekSettings, Variant, paper_variant
+
+
+def test_config_file_states_the_defaults(root):
+    config = yaml.safe_load((root / "config" / "config.yaml").read_text())
+    assert set(config) == set(DEFAULTS)
+    for section, values in config.items():
+        for key, value in values.items():
+            if (section, key) == ("sensitivity", "scenarios"):
+                continue          # the scenarios are the study's, the schema's default is none
+            assert DEFAULTS[section][key] == value, f"{section}.{key}"
+        assert set(values) == set(DEFAULTS[section]), section   # every key stated
+    assert with_defaults({"plant": {"sensor_noise": 0.01}})["plant"]["quantisation"] == \
+        DEFAULTS["plant"]["quantisation"]
+
+
+def test_library_defaults_are_the_schemas():
+    p = PlantParams()
+    for key, value in DEFAULTS["plant"].items():
+        if key not in LOOP_KEYS:
+            assert getattr(p, key) == value, key
+    s = SeekSettings()
+    assert (s.n_seeks, s.kf, s.tail_seeks) == tuple(DEFAULTS["seeks"][k] for k in ("n_seeks", "kf", "tail_seeks"))
+    assert (s.d, s.taylor_order, s.window) == (DEFAULTS["trajectory"]["d"], DEFAULTS["inverse"]["taylor_order"],
+                                               DEFAULTS["settling"]["window"])
+    assert (s.n, s.m) == (DEFAULTS["fit"]["n_poles"], DEFAULTS["fit"]["n_zeros"])
+    v = paper_variant("adaptive_lpf_reset")
+    for f in fields(Variant):
+        if f.name in DEFAULTS["rls"]:
+            assert getattr(v, f.name) == DEFAULTS["rls"][f.name], f.name
+    assert v.prefilter_order == DEFAULTS["prefilter"]["order"]
+    assert v.prefilter_corner_hz == DEFAULTS["prefilter"]["corner_hz"]
+    assert v.covariance_reset_seek == DEFAULTS["covariance_reset"]["seek"]
+    fit = inspect.signature(fit_frf).parameters
+    assert fit["n"].default == DEFAULTS["fit"]["n_poles"] and fit["m"].default == DEFAULTS["fit"]["n_zeros"]
+    assert fit["max_iter"].default == DEFAULTS["fit"]["max_iterations"]
+    assert fit["tol"].default == DEFAULTS["fit"]["tolerance"]
+    assert fit["unity_dc"].default == DEFAULTS["fit"]["dc_constraint"]
+    ms = inspect.signature(multisine).parameters
+    assert ms["rms"].default == DEFAULTS["identification"]["rms"]
+    assert ms["phases"].default == DEFAULTS["identification"]["phases"]
+    it = inspect.signature(identify_tracks).parameters
+    assert it["n_periods"].default == DEFAULTS["identification"]["n_periods"]
+    assert it["n_transient"].default == DEFAULTS["identification"]["n_transient"]
