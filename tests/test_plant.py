@@ -104,3 +104,18 @@ def test_loop_gain_drift_acts_on_seeks_only():
     np.testing.assert_allclose(drift.seek_gain(x), 0.95 * base.gain(x))  # seek runs
     r = np.ones(200)
     np.testing.assert_array_equal(drift.simulate(5, r), base.simulate(5, r))
+
+
+def test_structural_mode_is_python_controls_prewarped_tustin_bit_for_bit():
+    import control
+
+    from adaptive_inverse.plant import structural_mode
+
+    p = PlantParams()
+    wp, wz, z = 2 * np.pi * p.mode_freq_hz, 2 * np.pi * p.mode_zero_freq_hz, p.mode_damping
+    Mc = control.tf([1 / wz**2, 2 * z / wz, 1], [1 / wp**2, 2 * z / wp, 1])
+    for dt in (DT, 37.9e-6):
+        ref = tf_polys(control.sample_system(Mc, dt, method="tustin", prewarp_frequency=wp))
+        got = structural_mode(p, dt)
+        assert got[0].tobytes() == ref[0].tobytes() and got[1].tobytes() == ref[1].tobytes()
+    assert [c.tolist() for c in structural_mode(PlantParams(mode_freq_hz=0.0), DT)] == [[1.0], [1.0]]

@@ -38,8 +38,8 @@ iterations) raises :class:`FitError`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 from scipy.linalg import null_space
 
@@ -47,6 +47,9 @@ from .defaults import DEFAULTS
 from .model import bandwidth_hz, dc_gain, freqresp, tf_polys
 
 _F = DEFAULTS["fit"]
+
+if TYPE_CHECKING:  # python-control only where a TransferFunction is made
+    import control
 
 
 class FitError(RuntimeError):
@@ -78,8 +81,10 @@ class FitResult:
     cost: np.ndarray
     dt: float
 
-    def tf(self) -> control.TransferFunction:
+    def tf(self) -> "control.TransferFunction":
         """The model as a discrete-time ``control.TransferFunction``."""
+        import control
+
         return control.tf(self.B, self.A, self.dt)
 
 
@@ -360,8 +365,7 @@ def fit_report(result: FitResult, freqs_hz, H_tracks, reference, nmp_tol: float 
         ``iterations``, ``final_cost``.
     """
     B, A = result.B, result.A
-    sys = result.tf()
-    zeros, poles = np.asarray(sys.zeros(), complex), np.asarray(sys.poles(), complex)
+    zeros, poles = np.roots(B).astype(complex), np.roots(A).astype(complex)
     nmp = np.abs(zeros) > 1.0 + nmp_tol
     H_tracks = np.atleast_2d(np.asarray(H_tracks, complex))
     H_fit = freqresp(B, A, freqs_hz, result.dt)
@@ -387,18 +391,16 @@ def fit_report(result: FitResult, freqs_hz, H_tracks, reference, nmp_tol: float 
     }
 
 
-def model_comparison(result: FitResult, printed: control.TransferFunction,
-                     normalised: control.TransferFunction) -> dict:
+def model_comparison(result: FitResult, printed, normalised) -> dict:
     """The fit next to the truth loop: a long table ``quantity, fitted, loop_as_written, loop_used``.
 
     ``printed`` is the loop as written in its file (eq. 10 as printed, by
     default), ``normalised`` the loop the synthetic STW uses (after any DC
-    rescaling).  Poles and zeros of the fit are paired with the nearest ones
+    rescaling); each a ``(B, A)`` pair or a transfer function.  Poles and zeros of the fit are paired with the nearest ones
     of the loop (optimal assignment), so the rows line up root by root.
     """
     from scipy.optimize import linear_sum_assignment
 
-    fit = result.tf()
     rows = {"quantity": [], "fitted": [], "loop_as_written": [], "loop_used": []}
 
     def add(name, f, p, q):
@@ -407,16 +409,18 @@ def model_comparison(result: FitResult, printed: control.TransferFunction,
         rows["loop_as_written"].append(float(p))
         rows["loop_used"].append(float(q))
 
-    Bf, Af = tf_polys(fit)
-    Bp, Ap = tf_polys(printed)
-    Bq, Aq = tf_polys(normalised)
+    def polys(model):
+        return tf_polys(model) if hasattr(model, "num") else tuple(np.asarray(p, float) for p in model)
+
+    Bf, Af = result.B, result.A
+    Bp, Ap = polys(printed)
+    Bq, Aq = polys(normalised)
     add("leading_gain_b0", Bf[0], Bp[0], Bq[0])
     add("dc_gain", dc_gain(Bf, Af), dc_gain(Bp, Ap), dc_gain(Bq, Aq))
     add("bandwidth_hz", bandwidth_hz(Bf, Af, result.dt), bandwidth_hz(Bp, Ap, result.dt),
         bandwidth_hz(Bq, Aq, result.dt))
-    for kind, get in (("zero", lambda s: np.asarray(s.zeros(), complex)),
-                      ("pole", lambda s: np.asarray(s.poles(), complex))):
-        rf, rp = get(fit), get(printed)
+    for kind, rf, rp in (("zero", np.roots(Bf).astype(complex), np.roots(Bp).astype(complex)),
+                         ("pole", np.roots(Af).astype(complex), np.roots(Ap).astype(complex))):
         if rf.size == rp.size:
             cost = np.abs(rf[:, None] - rp[None, :])
             i, j = linear_sum_assignment(cost)

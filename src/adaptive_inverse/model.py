@@ -10,11 +10,14 @@ from __future__ import annotations
 import json
 from functools import reduce
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from .loop import load_closed_loop
+
+if TYPE_CHECKING:  # python-control is imported only where a TransferFunction is made
+    import control
 
 #: ``data/paper_model.json`` in a source checkout: eq. (10) as printed, with its sample time.
 DEFAULT_MODEL_FILE = Path(__file__).resolve().parents[2] / "data" / "paper_model.json"
@@ -50,7 +53,7 @@ def load_paper_model_data(path: str | Path = DEFAULT_MODEL_FILE) -> dict:
 
 
 def paper_model(normalise_dc: bool = False, path: str | Path = DEFAULT_MODEL_FILE
-                ) -> control.TransferFunction:
+                ) -> "control.TransferFunction":
     """The paper's weighted least-squares closed-loop model, eq. (10).
 
     Parameters
@@ -72,7 +75,7 @@ def paper_model(normalise_dc: bool = False, path: str | Path = DEFAULT_MODEL_FIL
     return load_closed_loop(path, normalise_dc=normalise_dc, honour_stated=False).tf()
 
 
-def tf_polys(sys: control.TransferFunction) -> tuple[np.ndarray, np.ndarray]:
+def tf_polys(sys: "control.TransferFunction") -> tuple[np.ndarray, np.ndarray]:
     """Numerator ``B`` and monic denominator ``A`` of a SISO transfer function.
 
     Returns

@@ -26,13 +26,17 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
-import control
+from typing import TYPE_CHECKING
+
 import numpy as np
 from scipy import linalg, signal
 
 from .defaults import DEFAULTS
 from .loop import ClosedLoop, load_closed_loop
-from .model import paper_model, polymul, tf_polys
+from .model import DEFAULT_MODEL_FILE, polymul, tf_polys, trim_leading_zeros
+
+if TYPE_CHECKING:  # python-control only where a TransferFunction is returned
+    import control
 
 _P = DEFAULTS["plant"]
 
@@ -127,15 +131,25 @@ def encoder_gain(track, params: PlantParams) -> np.ndarray:
         2 * np.pi * x / params.encoder_period)
 
 
-def structural_mode(params: PlantParams, dt: float) -> control.TransferFunction:
-    """Unity-DC-gain mode ``M(z)`` at sample time ``dt`` (Tustin, prewarped at the pole frequency)."""
+def structural_mode(params: PlantParams, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(num, den)`` of the unity-DC-gain mode ``M(z)`` at sample time ``dt``.
+
+    Tustin, prewarped at the pole frequency: ``scipy.signal.cont2discrete`` at
+    the warped sample time ``2 tan(w_p T/2)/w_p``, the arithmetic of
+    ``control.sample_system(..., method="tustin", prewarp_frequency=w_p)``
+    (tested equal), without importing python-control.  ``den`` is monic.
+    """
     if params.mode_freq_hz == 0:
-        return control.tf([1.0], [1.0], dt)
+        return np.ones(1), np.ones(1)
     wp = 2 * np.pi * params.mode_freq_hz
     wz = 2 * np.pi * params.mode_zero_freq_hz
     z = params.mode_damping
-    Mc = control.tf([1 / wz**2, 2 * z / wz, 1], [1 / wp**2, 2 * z / wp, 1])
-    return control.sample_system(Mc, dt, method="tustin", prewarp_frequency=wp)
+    num_c = np.array([1 / wz**2, 2 * z / wz, 1.0])
+    den_c = np.array([1 / wp**2, 2 * z / wp, 1.0])
+    t_warp = 2 * np.tan(wp * dt / 2) / wp
+    numd, dend, _ = signal.cont2discrete((num_c, den_c), t_warp, method="bilinear")
+    num, den = trim_leading_zeros(numd[0, :]), trim_leading_zeros(dend)
+    return num / den[0], den / den[0]
 
 
 @dataclass(frozen=True)
@@ -153,7 +167,7 @@ class SeekMaps:
 
 
 def _default_nominal():
-    return paper_model(normalise_dc=True)
+    return load_closed_loop(DEFAULT_MODEL_FILE)   # eq. (10), its stated unity DC gain
 
 
 @dataclass(frozen=True)
@@ -166,7 +180,7 @@ class Plant:
     """
 
     params: PlantParams = field(default_factory=PlantParams)
-    nominal: ClosedLoop | control.TransferFunction = field(default_factory=_default_nominal)
+    nominal: "ClosedLoop | control.TransferFunction" = field(default_factory=_default_nominal)
 
     def __post_init__(self):
         dt = self.sample_time
@@ -196,8 +210,7 @@ class Plant:
         B, A = self.nominal_polys
         Bp = np.concatenate((np.zeros(A.size - B.size), B))
         Ln, Ld = B, A - Bp
-        M = structural_mode(self.params, self.sample_time)
-        Mn, Md = tf_polys(M)
+        Mn, Md = structural_mode(self.params, self.sample_time)
         return polymul(Ln, Mn), polymul(Ld, Md)
 
     def gain(self, track) -> np.ndarray:
@@ -220,13 +233,17 @@ class Plant:
         den = Ld + k * Lnp
         return (k * Lnp, den), (Ld, den)
 
-    def closed_loop(self, track) -> control.TransferFunction:
+    def closed_loop(self, track) -> "control.TransferFunction":
         """``H_k`` at a track, as a python-control transfer function."""
+        import control
+
         (num, den), _ = self.closed_loop_polys(float(self.gain(track)))
         return control.tf(num, den, self.sample_time)
 
-    def sensitivity(self, track) -> control.TransferFunction:
+    def sensitivity(self, track) -> "control.TransferFunction":
         """``S_k`` at a track: the path from sensor noise to measured position."""
+        import control
+
         _, (num, den) = self.closed_loop_polys(float(self.gain(track)))
         return control.tf(num, den, self.sample_time)
 

@@ -21,5 +21,5 @@ with log_to(snakemake.log[0]) as log:  # noqa: F821
                                        "truth": {**truth.to_json(),
                                                  "dc_gain_as_written": truth.dc_gain_file,
                                                  "nmp_zeros": truth.nmp_zeros()}})
-    table = model_comparison(result, as_written.tf(), truth.tf())
+    table = model_comparison(result, (as_written.num, as_written.den), (truth.num, truth.den))
     save_csv(snakemake.output.table, pd.DataFrame(table))  # noqa: F821
