@@ -265,3 +265,64 @@ def test_other_loop_runs_the_whole_study(other_loop_study):
     assert summary.loc["nonadaptive", "n_seeks"] == 60
     log = (res / "logs" / "identify" / "seed1.log").read_text()
     assert "HDD-like 9th-order loop" in log and "9 poles, 8 zeros, T = 3.79e-05 s" in log
+
+
+# --- the paper a reader sees
+
+def _paper_markdown(study):
+    """The executed notebook's Markdown outputs, as the renderers get them."""
+    nb = json.loads((study / "results" / "paper" / "paper.ipynb").read_text())
+    parts = []
+    for cell in nb["cells"]:
+        if cell["cell_type"] == "markdown":
+            parts.append("".join(cell["source"]))
+        for out in cell.get("outputs", []):
+            parts.append("".join(out.get("data", {}).get("text/markdown", "")))
+    return "\n".join(parts)
+
+
+def test_paper_has_no_nan_tabs_or_broken_symbols(study):
+    import html as html_lib
+
+    md = _paper_markdown(study)
+    assert "\t" not in md
+    text = re.sub(r"<[^>]+>", " ", (study / "results" / "paper" / "paper.html").read_text())
+    text = html_lib.unescape(re.sub(r"data:[^\s\"]+", "", text))
+    assert not re.search(r"\bnan\b", text, re.I), re.findall(r".{40}\bnan\b.{20}", text, re.I)[:3]
+    assert "\t" not in text and "ĥeta" not in text
+
+
+def test_every_table_row_has_its_columns(study):
+    md = _paper_markdown(study)
+    tables = re.findall(r"((?:^\|.*\|[ \t]*\n)+)", md + "\n", re.M)
+    assert len(tables) >= 4                                   # Tables I-IV
+    for tbl in tables:
+        rows = [r for r in tbl.strip().splitlines()]
+        widths = {len(re.findall(r"(?<!\\)\|", r)) for r in rows}
+        assert len(widths) == 1, rows[:3]
+
+
+def test_every_figure_the_text_names_is_drawn(study):
+    md = _paper_markdown(study)
+    named = {int(n) for n in re.findall(r"Fig\. (\d+)", md)}
+    assert set(range(1, 14)) <= named                         # the paper's Figs. 1-13, Fig. 7 included
+    drawn = {int(m) for m in re.findall(r"!\[Fig\. (\d+)\.", md)}
+    assert named <= drawn, sorted(named - drawn)
+    figures = {p.name for p in (study / "results" / "figures").glob("fig*.png")}
+    for n in named:
+        assert any(f.startswith(f"fig{n:02d}_") for f in figures), n
+
+
+def test_paper_builds_without_system_pandoc_or_tex(study, tmp_path):
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    for tool in ("pandoc", "xelatex", "pdflatex", "typst"):
+        (fake / tool).write_text("#!/bin/sh\necho \"$0 must not be used\" >&2\nexit 97\n")
+        (fake / tool).chmod(0o755)
+    env = dict(os.environ, PATH=f"{fake}:{os.environ['PATH']}", PYTHONPATH=str(study / "src"))
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", "--configfile", TEST_CONFIG,
+                           "--forcerun", "paper", "results/paper/paper.pdf"], cwd=study, env=env,
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
+    pdf = (study / "results" / "paper" / "paper.pdf").read_bytes()
+    assert pdf[:4] == b"%PDF" and b"typst" in pdf.lower()

@@ -24,6 +24,13 @@ def theta_labels(n: int, m: int) -> list[str]:
     return [f"$\\hat a_{{{i}}}$" for i in range(1, n + 1)] + [f"$\\hat b_{{{i}}}$" for i in range(m + 1)]
 
 
+def _title(ax, title: str, width: int = 66) -> None:
+    """A figure title wrapped to the axes' width."""
+    import textwrap
+
+    ax.set_title(textwrap.fill(title, width))
+
+
 def _db(x):
     return 20 * np.log10(np.abs(x))
 
@@ -65,6 +72,38 @@ def fig1_block_diagram():
     ax.set_xlim(0, 8.6)
     ax.set_ylim(-0.1, 1.1)
     ax.set_title("Fig. 1. NMP dynamic inversion for settling time reduction")
+    return fig
+
+
+def fig7_timing_diagram(n: int, kf: int):
+    """Fig. 7: when phi(i, j) is measured and theta_hat, theta_hat_inv are updated (Section IV)."""
+    fig, ax = _diagram_axes(7.5, 2.8)
+    w, xs = 3.6, (0.3, 4.3)
+
+    def band(x0, y, width, text, color):
+        ax.add_patch(FancyBboxPatch((x0, y), width, 0.42, boxstyle="square,pad=0", fc=color,
+                                    ec="black", lw=0.8))
+        ax.text(x0 + width / 2, y + 0.21, text, ha="center", va="center", fontsize=8)
+
+    for x0, label in zip(xs, ("seek $i$", "seek $i+1$")):
+        band(x0, 1.6, w, f"{label}: $r$, $y$ measured and cached", "#dde8f5")
+        xn = x0 + w * n / (kf + 1)
+        ax.plot([xn, xn], [1.5, 2.1], color="C3", lw=1)
+        ax.text(xn, 2.16, f"$j = n = {n}$", ha="center", fontsize=8, color="C3")
+        ax.text(x0, 1.4, "$j = 0$", ha="left", va="center", fontsize=8)
+        ax.text(x0 + w, 1.4, f"$j = k_f = {kf}$", ha="right", va="center", fontsize=8)
+    xn = xs[0] + w * n / (kf + 1)
+    band(xn, 0.85, xs[0] + w - xn, r"RLS: $\hat\theta(i, j)$, $j = n..k_f$", "#e3f0dc")
+    band(xs[1], 0.2, w, r"inverse of $\hat\theta(i, k_f)$ held over seek $i+1$", "#f5e6d3")
+    _arrow(ax, (xs[0] + w, 1.06), (xs[1] + 0.3, 0.62))
+    ax.text(xs[1] + 0.45, 0.95, "after seek $i$: re-invert (eq. 7-8)", ha="left", va="center",
+            fontsize=8)
+    ax.text(xs[0], 0.41, r"starts from $\theta(i-1, k_f)$, $P(i-1, k_f)$", ha="left",
+            va="center", fontsize=8)
+    ax.set_xlim(0, 8.2)
+    ax.set_ylim(0.0, 2.45)
+    ax.set_title(r"Fig. 7. Timing: when $\phi(i, j)$ is measured and $\hat\theta$, "
+                 r"$\hat\theta_{inv}$ are updated")
     return fig
 
 
@@ -154,7 +193,7 @@ def fig_settling_vs_seek(settling, censored, title, ideal=None, ylim_max=None):
     ax.set_ylabel("settling time $t_s$ (samples)")
     ax.set_ylim(0, ylim_max or max(10, settling.max() + 2))
     ax.legend(loc="upper right")
-    ax.set_title(title)
+    _title(ax, title)
     fig.tight_layout()
     return fig
 
@@ -179,7 +218,7 @@ def fig_trajectories(y, ideal, window, title, highlight=None, show_all=True, *, 
     ax.set_ylabel("position (tracks)")
     ax.set_ylim(-0.1, 1.35)
     ax.legend(loc="lower right", ncol=2)
-    ax.set_title(title)
+    _title(ax, title)
     fig.tight_layout()
     return fig
 
@@ -200,7 +239,7 @@ def fig_theta(theta, n, title):
     ab.set_xlabel("seek number")
     aa.legend(ncol=min(n, 7), loc="upper right", fontsize=7)
     ab.legend(ncol=min(m + 1, 7), loc="upper right", fontsize=7)
-    aa.set_title(title)
+    _title(aa, title)
     fig.tight_layout()
     return fig
 
@@ -218,6 +257,6 @@ def fig_identified_vs_true(freqs_hz, H_true, models, title):
     ap.set_xlabel("frequency (Hz)")
     am.set_ylim(-40, 30)
     am.legend(loc="lower left")
-    am.set_title(title)
+    _title(am, title)
     fig.tight_layout()
     return fig

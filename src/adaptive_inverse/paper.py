@@ -1,11 +1,15 @@
-"""Build the paper: execute ``paper/paper.md`` (jupytext) and render HTML and PDF.
+"""Build the paper: execute ``paper/paper.md`` (jupytext) and render HTML and PDF, from PyPI alone.
 
-Route: jupytext reads the MyST/markdown notebook, nbclient executes it with
+Route: jupytext reads the Markdown notebook, nbclient executes it with
 ``PAPER_RESULTS`` pointing at the results folder, nbconvert exports Markdown
-(code hidden, outputs kept), and pandoc renders a self-contained HTML
-(maths as MathML, so it renders offline with no CDN) and a PDF through
-xelatex.  Every number in the paper is printed by a code cell from
-``results/``.
+(code hidden, outputs kept), and the pandoc bundled in the ``pypandoc-binary``
+wheel renders a self-contained HTML (maths as MathML, so it renders offline
+with no CDN) and typst markup, which the ``typst`` wheel compiles to PDF with
+its own embedded fonts.  No system pandoc, TeX or fonts are used.  The build
+assets are in ``paper/build/``: a Lua filter (table captions kept with their
+tables, column widths by content, wide tables on a landscape page), a typst
+header (table type size) and the page metadata.  Every number in the paper is
+printed by a code cell from ``results/``.
 """
 from __future__ import annotations
 
@@ -14,6 +18,9 @@ import shutil
 import subprocess
 import tempfile
 from pathlib import Path
+
+#: Lua filter, typst header and page metadata of the build.
+ASSETS = Path(__file__).resolve().parents[2] / "paper" / "build"
 
 
 class PaperBuildError(RuntimeError):
@@ -56,31 +63,48 @@ def export_markdown(nb, build_dir) -> Path:
 
 
 def _pandoc(args, cwd):
-    pandoc = shutil.which("pandoc")
-    if pandoc is None:
-        raise PaperBuildError("pandoc not found: install the Debian packages listed in the README "
-                              "(bash run.sh does it when run as root)")
+    """Run the pandoc bundled in the pypandoc-binary wheel (never one on PATH)."""
+    import pypandoc
+
+    pandoc = pypandoc.get_pandoc_path()
     proc = subprocess.run([pandoc, *args], cwd=cwd, capture_output=True, text=True)
     if proc.returncode != 0:
         raise PaperBuildError(f"pandoc {' '.join(args)} failed:\n{proc.stderr[-4000:]}")
+    if proc.stderr.strip():
+        raise PaperBuildError(f"pandoc {' '.join(args)} warned:\n{proc.stderr[-4000:]}")
 
 
-def render(md: Path, html_out, pdf_out, title: str) -> None:
-    """Markdown -> self-contained HTML (MathML) and PDF (xelatex)."""
+def render(md: Path, html_out, pdf_out, assets: Path = ASSETS) -> None:
+    """Markdown -> self-contained HTML (MathML) and typst -> PDF.
+
+    The notebook's own first heading becomes the document title.  Figures
+    carry the paper's numbers in their captions, so pandoc does not number
+    them.
+    """
+    import typst
+
     cwd = md.parent
-    meta = ["--metadata", f"title={title}", "--resource-path", str(cwd)]
-    # figures carry the paper's own numbers in their captions: no pandoc numbering
-    md_in = ["-f", "markdown-implicit_figures"]
-    _pandoc([md.name, *md_in, "--standalone", "--self-contained", "--mathml", *meta,
-             "-o", str(Path(html_out).resolve())], cwd)
-    if shutil.which("xelatex") is None:
-        raise PaperBuildError("xelatex not found: install the Debian packages listed in the README")
-    _pandoc([md.name, *md_in, "--pdf-engine=xelatex", "-V", "geometry:margin=2cm", "-V", "fontsize=10pt",
-             *meta, "-o", str(Path(pdf_out).resolve())], cwd)
+    assets = Path(assets).resolve()
+    common = ["-f", "markdown-implicit_figures", "--shift-heading-level-by=-1",
+              "--lua-filter", str(assets / "tables.lua")]
+    _pandoc([md.name, *common, "--standalone", "--embed-resources", "--mathml",
+             "--resource-path", str(cwd), "-o", str(Path(html_out).resolve())], cwd)
+    typ = md.with_suffix(".typ")
+    _pandoc([md.name, *common, "-t", "typst", "--standalone",
+             "--metadata-file", str(assets / "meta.yaml"),
+             "--include-in-header", str(assets / "header.typ"), "-o", str(typ)], cwd)
+    # root "/": the exported Markdown links the figures by absolute path;
+    # timestamp 0: no creation date, the same PDF bytes for the same inputs
+    try:
+        _, warnings = typst.compile_with_warnings(str(typ), output=str(Path(pdf_out).resolve()),
+                                                  root="/", ignore_system_fonts=True, timestamp=0)
+    except Exception as exc:  # typst raises its own TypstError
+        raise PaperBuildError(f"typst could not compile {typ.name}: {exc}") from exc
+    if warnings:
+        raise PaperBuildError("typst warned: " + "; ".join(map(str, warnings)))
 
 
-def build_paper(source, results_dir, html_out, pdf_out, notebook_out,
-                title: str = "Adaptive inverse control for settling performance: a reproduction"):
+def build_paper(source, results_dir, html_out, pdf_out, notebook_out, assets: Path = ASSETS):
     """The whole build: execute, export, render.  Outputs appear only on success."""
     import nbformat
 
@@ -88,7 +112,7 @@ def build_paper(source, results_dir, html_out, pdf_out, notebook_out,
     with tempfile.TemporaryDirectory() as tmp:
         md = export_markdown(nb, tmp)
         html_tmp, pdf_tmp = Path(tmp) / "out.html", Path(tmp) / "out.pdf"
-        render(md, html_tmp, pdf_tmp, title)
+        render(md, html_tmp, pdf_tmp, Path(assets))
         for path in (html_out, pdf_out, notebook_out):
             Path(path).parent.mkdir(parents=True, exist_ok=True)
         shutil.move(html_tmp, html_out)

@@ -7,6 +7,14 @@ Kept free of heavy imports: the workflow reads it while building the DAG.
 #: prefilters (V-B), and with covariance resetting as well (V-C).
 VARIANTS = ("nonadaptive", "adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset")
 
+#: How figures and tables name each variant (words, not identifiers).
+VARIANT_LABELS = {
+    "nonadaptive": "fixed inverse of the fitted model",
+    "adaptive_baseline": "baseline adaptive inverse (RLS)",
+    "adaptive_lpf": "adaptive inverse with low-pass prefilters",
+    "adaptive_lpf_reset": "adaptive inverse with prefilters and covariance resetting",
+}
+
 #: Config sections each variant depends on, beyond plant/seeks/trajectory/inverse/settling.
 VARIANT_SECTIONS = {
     "nonadaptive": (),

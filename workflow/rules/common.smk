@@ -144,6 +144,13 @@ def diagram_caption(wildcards):
     return DIAGRAM_CAPTIONS[wildcards.diagram]
 
 
+def diagram_sizes(wildcards):
+    """The timing diagram (Fig. 7) is drawn with the model order and k_f; the others need nothing."""
+    if wildcards.diagram == "fig07_timing_diagram":
+        return {"n": config["fit"]["n_poles"], "kf": config["seeks"]["kf"]}
+    return {}
+
+
 def scenario_params(wildcards):
     return {
         **sections("plant", "identification", "fit", "trajectory", "inverse", "settling", "rls",

@@ -1,5 +1,13 @@
 # Every figure of the paper, numbered as in the paper (figS*: beyond the paper).
 
+DIAGRAM_CAPTIONS = {
+    "fig01_block_diagram": "Fig. 1. NMP dynamic inversion for settling time reduction.",
+    "fig06_block_diagram": "Fig. 6. Indirect adaptive dynamic inversion.",
+    "fig07_timing_diagram": "Fig. 7. Timing diagram: when phi(i, j) is measured (cached during "
+    "the seek), when theta-hat(i, j) is computed (samples n..kf, after the seek) and when "
+    "theta-hat_inv is updated (once, held over the next seek).",
+}
+
 # figure stem -> (kind, variant, caption); the paper's number where it has one
 SEEK_FIGURES = {
     "fig04_settling_nonadaptive": ("settling", "nonadaptive",
@@ -29,7 +37,8 @@ SEEK_FIGURES = {
 }
 SEEK_FIGURES = {stem: spec for stem, spec in SEEK_FIGURES.items() if spec[1] in VARIANTS}
 
-OTHER_FIGURES = ["fig01_block_diagram", "fig06_block_diagram", "fig02_frf", "fig03_magnitude_vs_track"]
+OTHER_FIGURES = ["fig01_block_diagram", "fig06_block_diagram", "fig07_timing_diagram", "fig02_frf",
+                 "fig03_magnitude_vs_track"]
 if "adaptive_baseline" in VARIANTS:
     OTHER_FIGURES.append("figS4_identified_vs_true")
 ALL_FIGURES = [f for stem in [*OTHER_FIGURES, *SEEK_FIGURES] for f in figure_files(stem)]
@@ -37,17 +46,13 @@ ALL_FIGURES = [f for stem in [*OTHER_FIGURES, *SEEK_FIGURES] for f in figure_fil
 
 wildcard_constraints:
     stem="|".join(SEEK_FIGURES) or "none",
-    diagram="fig01_block_diagram|fig06_block_diagram",
+    diagram="|".join(DIAGRAM_CAPTIONS),
 
 
-DIAGRAM_CAPTIONS = {
-    "fig01_block_diagram": "Fig. 1. NMP dynamic inversion for settling time reduction.",
-    "fig06_block_diagram": "Fig. 6. Indirect adaptive dynamic inversion.",
-}
 
 
 rule block_diagram:
-    """Fig. 1 and Fig. 6, drawn from code."""
+    """Fig. 1, Fig. 6 and Fig. 7, drawn from code (Fig. 7 with the model order and k_f)."""
     input:
         src("figures", "io"),
     output:
@@ -56,6 +61,7 @@ rule block_diagram:
                    category="Block diagrams"),
     params:
         caption=diagram_caption,
+        sizes=diagram_sizes,
     log:
         "results/logs/figures/{diagram}.log",
     benchmark:

@@ -17,6 +17,7 @@ rule paper:
     input:
         **PAPER_INPUTS,
         code=src("paper", "seeks", "identification", "io"),
+        assets=["paper/build/tables.lua", "paper/build/header.typ", "paper/build/meta.yaml"],
         paper_model="data/paper_model.json",
         loop=LOOP_FILE,
         paper_data="data/paper_reported.csv",

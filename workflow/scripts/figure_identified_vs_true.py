@@ -6,6 +6,7 @@ from adaptive_inverse.io import log_to, save_figure
 from adaptive_inverse.model import freqresp, theta_to_polys
 from adaptive_inverse.plant import plant_from_config
 from adaptive_inverse.seeks import load_run
+from adaptive_inverse.variants import VARIANT_LABELS
 
 with log_to(snakemake.log[0]):  # noqa: F821
     plant = plant_from_config(snakemake.params.plant, snakemake.input.loop)  # noqa: F821
@@ -14,7 +15,7 @@ with log_to(snakemake.log[0]):  # noqa: F821
     runs = [load_run(path) for path in snakemake.input.runs]  # noqa: F821
     track = int(runs[0].track[-1])
     (num, den), _ = plant.closed_loop_polys(float(plant.seek_gain(track)))
-    models = {r.variant.replace("_", " "): freqresp(*theta_to_polys(r.theta[-1], r.meta["n"], r.meta["m"]),
+    models = {VARIANT_LABELS[r.variant]: freqresp(*theta_to_polys(r.theta[-1], r.meta["n"], r.meta["m"]),
                                                     f, dt) for r in runs}
     fig = fig_identified_vs_true(f, freqresp(num, den, f, dt), models,
                                  f"Fig. S4. Final RLS models vs the true loop at track {track}")

@@ -8,5 +8,6 @@ with log_to(snakemake.log[0]) as log:  # noqa: F821
     out = snakemake.output  # noqa: F821
     results = Path(out.html).parents[1]  # results/paper/paper.html -> results
     save_json(out.config, snakemake.params.config)  # noqa: F821  (the config the paper states)
-    build_paper(snakemake.input.source, results, out.html, out.pdf, out.notebook)  # noqa: F821
+    assets = Path(snakemake.input.assets[0]).parent  # noqa: F821
+    build_paper(snakemake.input.source, results, out.html, out.pdf, out.notebook, assets)  # noqa: F821
     log.info("paper built from %s", results)

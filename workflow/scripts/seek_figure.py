@@ -5,6 +5,10 @@ from adaptive_inverse import figures
 from adaptive_inverse.io import load_json, load_model, log_to, save_figure
 from adaptive_inverse.seeks import ideal_response, load_run, settings_from_config
 from adaptive_inverse.settling import settling_time
+from adaptive_inverse.variants import VARIANT_LABELS
+
+KIND_TITLES = {"settling": "Settling time per seek", "trajectories": "Output trajectories",
+               "theta": "Parameter estimates at the end of each seek"}
 
 p = snakemake.params  # noqa: F821
 with log_to(snakemake.log[0]):  # noqa: F821
@@ -13,7 +17,8 @@ with log_to(snakemake.log[0]):  # noqa: F821
     ideal = ideal_response(*load_model(snakemake.input.model), settings)  # noqa: F821
     dt = float(load_json(snakemake.input.model)["dt"])  # noqa: F821
     number = re.match(r"Fig\. (\w+)\.", p.caption)
-    title = f"Fig. {number.group(1)}. {run.variant.replace('_', ' ')}" if number else run.variant
+    title = f"{KIND_TITLES[p.kind]}, {VARIANT_LABELS[run.variant]}"
+    title = f"Fig. {number.group(1)}. {title[0].upper()}{title[1:]}" if number else title
     if p.kind == "settling":
         ideal_ts = int(settling_time(ideal, 1.0, p.window).samples)
         fig = figures.fig_settling_vs_seek(run.settling, run.censored, title, ideal=ideal_ts)
