@@ -42,16 +42,25 @@ def snakemake(workdir: Path, *args, check=True):
     return proc.returncode, out
 
 
+#: the rules that write seek runs (main and fidelity)
+SEEK_RULES = {"seek_runs", "seek_run_nonadaptive", "fidelity_runs_nonadaptive"}
+
+
 def planned_jobs(workdir: Path, *extra_configs) -> list[tuple[str, str]]:
-    """(rule, first output) of every job a dry run would execute."""
+    """(rule, output) for every output of every job a dry run would execute."""
     _, out = snakemake(workdir, "--dry-run", "--configfile", TEST_CONFIG, *extra_configs)
     jobs = []
     for block in re.split(r"\n(?=(?:local)?rule \w+:)", out):
         m = re.match(r"(?:local)?rule (\w+):", block)
         if m:
-            o = re.search(r"^\s+output: (\S+?),?$", block, re.M) or re.search(r"^\s+output: (\S+)", block, re.M)
-            jobs.append((m.group(1), o.group(1).rstrip(",") if o else ""))
+            o = re.search(r"^\s+output: (.+)$", block, re.M)
+            outputs = [x.strip() for x in o.group(1).split(",")] if o else [""]
+            jobs += [(m.group(1), x) for x in outputs]
     return jobs
+
+
+def seek_runs(jobs):
+    return {out for rule, out in jobs if rule in SEEK_RULES}
 
 
 @pytest.fixture(scope="module")
@@ -110,10 +119,11 @@ def _with_config(study, tmp_path, text):
 
 def test_lpf_corner_change_reruns_only_the_lpf_runs(study, tmp_path):
     jobs = _with_config(study, tmp_path, "prefilter:\n  corner_hz: 80.0\n")
-    runs = {out for rule, out in jobs if rule.startswith("seek_run")}
+    runs = seek_runs(jobs)
     # the main runs and the fidelity runs (seeds 101, 102) of the two LPF variants
-    assert runs == {f"results/seeks/{v}/seed{s}.npz" for v in ("adaptive_lpf", "adaptive_lpf_reset")
-                    for s in (2, 101, 102)}
+    lpf = ("adaptive_lpf", "adaptive_lpf_reset")
+    assert runs == ({f"results/seeks/{v}/seed2.npz" for v in lpf}
+                    | {f"results/fidelity/{v}/seed{s}.npz" for v in lpf for s in (101, 102)})
     rules = {rule for rule, _ in jobs}
     assert not rules & {"identify", "fit_model", "figure_frf", "figure_magnitude_vs_track", "block_diagram"}
     outs = " ".join(out for _, out in jobs)
@@ -125,7 +135,7 @@ def test_identification_seed_change_reruns_identification_onward(study, tmp_path
     jobs = _with_config(study, tmp_path, "identification:\n  seed: 7\n")
     rules = {rule for rule, _ in jobs}
     assert {"identify", "fit_model", "figure_frf", "figure_magnitude_vs_track", "paper"} <= rules
-    runs = {out for rule, out in jobs if rule.startswith("seek_run")}
+    runs = seek_runs(jobs)
     # the adaptive runs start from the unity-gain estimate: they do not use the fit; the
     # fidelity seeds' nonadaptive runs use their own seeds' fits, which did not change
     assert runs == {"results/seeks/nonadaptive/id7/seed2.npz"}
@@ -140,14 +150,14 @@ def test_code_change_reruns_exactly_its_users(study, tmp_path):
     rls.write_text(rls.read_text() + "\n# a change\n")
     jobs = planned_jobs(work)
     rules = {rule for rule, _ in jobs}
-    runs = {out for rule, out in jobs if rule.startswith("seek_run")}
+    runs = seek_runs(jobs)
     assert len(runs) == 4 * 3        # seeks.py imports rls.py: every seek run (3 seeds) uses it
     assert not rules & {"identify", "fit_model", "figure_frf", "block_diagram"}
     shutil.copytree(study, tmp_path / "copy2", symlinks=True)
     fig = tmp_path / "copy2" / "src" / "adaptive_inverse" / "figures.py"
     fig.write_text(fig.read_text() + "\n# a change\n")
     rules2 = {rule for rule, _ in planned_jobs(tmp_path / "copy2")}
-    assert not {r for r in rules2 if r.startswith("seek_run")} and "identify" not in rules2
+    assert not rules2 & SEEK_RULES and "identify" not in rules2
     assert {"block_diagram", "figure_frf", "seek_figure", "paper"} <= rules2
 
 

@@ -166,19 +166,29 @@ def run_scenario(plant: dict, loop_file, identification: dict, fit: dict, settin
     list of dict
         :func:`run_metrics` per seed, with ``seed`` and ``nmp_zero_distance``.
     """
-    from .fitting import fit_from_config
-    from .identification import identify_from_config
     from .plant import plant_from_config
     from .seeks import run_seeks
 
     truth = plant_from_config(plant, loop_file)
-    frf = identify_from_config(truth, identification, id_seed)
-    model = fit_from_config(frf.freqs_hz, frf.H, frf.variance, fit, truth.sample_time)
-    distance = nmp_zero_distance(model.B, truth.nominal_polys[0])
+    B, A, distance = scenario_fit(truth, identification, fit, id_seed)
     out = []
     for seed in seeds:
-        runs = {name: run_seeks(truth, v, settings, seed=int(seed), model=(model.B, model.A))
+        runs = {name: run_seeks(truth, v, settings, seed=int(seed), model=(B, A))
                 for name, v in variants.items()}
-        out.append({"seed": int(seed), "nmp_zero_distance": distance,
-                    **run_metrics(runs, window, truth.params.encoder_period)})
+        out.append(scenario_metrics(runs, seed, distance, window, truth.params.encoder_period))
     return out
+
+
+def scenario_fit(truth, identification: dict, fit: dict, id_seed: int):
+    """Identification and fit of one scenario's plant: ``(B, A, nmp_zero_distance)``."""
+    from .fitting import fit_from_config
+    from .identification import identify_from_config
+
+    frf = identify_from_config(truth, identification, id_seed)
+    model = fit_from_config(frf.freqs_hz, frf.H, frf.variance, fit, truth.sample_time)
+    return model.B, model.A, nmp_zero_distance(model.B, truth.nominal_polys[0])
+
+
+def scenario_metrics(runs: dict, seed: int, distance: float, window: float, period: float) -> dict:
+    """One row of a scenario: the seed, the fit's NMP-zero distance and :func:`run_metrics`."""
+    return {"seed": int(seed), "nmp_zero_distance": distance, **run_metrics(runs, window, period)}

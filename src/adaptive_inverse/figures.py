@@ -204,9 +204,12 @@ def fig_trajectories(y, ideal, window, title, highlight=None, show_all=True, *, 
     k = np.arange(y.shape[1])
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
     if show_all:
-        for i, yi in enumerate(y):
-            ax.plot(k, yi, color="0.75", lw=0.3, alpha=0.35,
-                    label="individual seeks" if i == 0 else None)
+        # one collection, rasterised in vector outputs: 1000 seeks draw in a fraction of the time
+        from matplotlib.collections import LineCollection
+
+        segments = np.stack((np.broadcast_to(k, y.shape), y), axis=-1)
+        ax.add_collection(LineCollection(segments, colors="0.75", linewidths=0.3, alpha=0.35,
+                                         label="individual seeks", rasterized=True))
     ax.plot(k, ideal, "k--", lw=1.5, label="simulated, ideal model")
     ax.plot(k, y.mean(axis=0), "C0", lw=2, label=f"average of {y.shape[0]} seeks")
     for n, (seek, yi) in enumerate((highlight or {}).items()):

@@ -11,6 +11,7 @@ import json
 import logging
 import os
 import sys
+import time
 import zipfile
 from pathlib import Path
 
@@ -109,7 +110,12 @@ def save_figure(fig, paths) -> None:
 
 @contextlib.contextmanager
 def log_to(path):
-    """Send ``logging`` (INFO), stdout and stderr of a pipeline step to ``path``."""
+    """Send ``logging`` (INFO), stdout and stderr of a pipeline step to ``path``.
+
+    The last line of a successful step is ``compute <seconds> s``: the time
+    spent inside the block, i.e. the step's work without the interpreter's
+    start-up and imports (``benchmarks/bench_pipeline.py`` sums these).
+    """
     if path is None:
         yield logging.getLogger("adaptive_inverse")
         return
@@ -122,8 +128,10 @@ def log_to(path):
         root.setLevel(logging.INFO)
         old_out, old_err = sys.stdout, sys.stderr
         sys.stdout = sys.stderr = fh
+        start = time.perf_counter()
         try:
             yield logging.getLogger("adaptive_inverse")
+            logging.getLogger("adaptive_inverse").info("compute %.3f s", time.perf_counter() - start)
         except BaseException:
             logging.getLogger("adaptive_inverse").exception("step failed")
             raise

@@ -12,6 +12,7 @@ ADAPTIVE_VARIANTS = [v for v in VARIANTS if v != "nonadaptive"]
 MAIN_SEED = int(config["seeks"]["seed"])
 ID_SEED = int(config["identification"]["seed"])
 SEEK_KEYS = ("n_seeks", "kf", "tail_seeks")
+FIDELITY_SEEDS = [int(s) for s in config["fidelity"]["seeds"]]
 # the closed loop the synthetic STW is built on: an input of every rule that simulates it
 LOOP_FILE = config["plant"]["model_file"]
 
@@ -90,6 +91,13 @@ def seek_run(variant, seed=MAIN_SEED, iseed=ID_SEED):
     return f"results/seeks/{variant}/seed{seed}.npz"
 
 
+def fidelity_run(variant, seed):
+    """A fidelity run: noise seed ``seed``; the nonadaptive one uses the fit of identification ``seed``."""
+    if variant == "nonadaptive":
+        return f"results/fidelity/nonadaptive/id{seed}_seed{seed}.npz"
+    return f"results/fidelity/{variant}/seed{seed}.npz"
+
+
 def main_run(wildcards):
     """The main run (main noise seed, main identification) of ``{anyvariant}``."""
     return seek_run(wildcards.anyvariant)
@@ -116,6 +124,10 @@ def seek_params(variant):
         "seeks": seek_config(),
         "fit": model_orders(),
     }
+
+
+def seed_wildcard(wildcards):
+    return [int(wildcards.seed)]
 
 
 def adaptive_seek_params(wildcards):
@@ -151,10 +163,41 @@ def diagram_sizes(wildcards):
     return {}
 
 
-def scenario_params(wildcards):
+def scenario_section(scenario, section):
+    """A config section with a sensitivity scenario's overrides."""
+    return {**config[section], **scenario.get(section, {})}
+
+
+def sensitivity_fit_params(wildcards):
+    """What the scenario fits depend on: each scenario's plant, the identification and the fit."""
     return {
-        **sections("plant", "identification", "fit", "trajectory", "inverse", "settling", "rls",
-                   "prefilter", "covariance_reset", "sensitivity"),
+        "plants": [scenario_section(sc, "plant") for sc in SCENARIOS],
+        **sections("identification", "fit"),
+    }
+
+
+def sensitivity_runs(variant):
+    """The run files of one variant over every scenario and sensitivity seed."""
+    return [f"results/sensitivity/{variant}/scenario{k}_seed{s}.npz"
+            for k in range(len(SCENARIOS)) for s in SENSITIVITY_SEEDS]
+
+
+def sensitivity_run_inputs(wildcards):
+    inputs = {"code": src("seeks", "plant", "io"), "loop": LOOP_FILE}
+    if wildcards.anyvariant == "nonadaptive":
+        inputs["fits"] = "results/sensitivity/fits.json"   # the adaptive runs do not use the fits
+    return inputs
+
+
+def sensitivity_run_params(wildcards):
+    """Per scenario, the sections the variant's runs use (with the scenario's overrides)."""
+    variant = wildcards.anyvariant
+    used = ("plant", *VARIANT_SECTIONS[variant])
+    return {
+        "variant": variant,
+        "seeds": SENSITIVITY_SEEDS,
+        "scenarios": [{sec: scenario_section(sc, sec) for sec in used} for sc in SCENARIOS],
+        "sections": sections("trajectory", "inverse", "settling", *VARIANT_SECTIONS[variant]),
         "seeks": seek_config(),
-        "variants": VARIANTS,
+        "fit": model_orders(),
     }

@@ -1,7 +1,6 @@
 # The paper's behaviours as metrics, each the mean over several noise seeds
 # (seek noise and identification noise), checked against its acceptance band.
 
-FIDELITY_SEEDS = [int(s) for s in config["fidelity"]["seeds"]]
 FIDELITY_TABLE = "results/tables/fidelity.csv"
 
 
@@ -10,7 +9,7 @@ rule fidelity:
     input:
         src("fidelity", "seeks", "loop", "io"),
         # each fidelity seed: its own identification, fit and seek noise
-        runs=[seek_run(v, seed=s, iseed=s) for v in VARIANTS for s in FIDELITY_SEEDS],
+        runs=[fidelity_run(v, s) for v in VARIANTS for s in FIDELITY_SEEDS],
         models=[model_file(s) for s in FIDELITY_SEEDS],
         targets="data/fidelity_targets.csv",
         loop=LOOP_FILE,

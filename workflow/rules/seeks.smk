@@ -1,37 +1,62 @@
 # Sections III-B, IV, V: 1000 consecutive single-track seeks per variant.
+# One job runs every noise seed of an adaptive variant (the main one and the
+# fidelity seeds: they share every parameter, so they rerun together anyway);
+# the nonadaptive runs are split by the fit they use.
 
 
-rule seek_run:
-    """Run the seeks of one adaptive variant with one noise seed on the synthetic STW."""
+rule seek_runs:
+    """All runs of one adaptive variant: the main noise seed and the fidelity seeds."""
     input:
         src("seeks", "plant", "io"),
         loop=LOOP_FILE,
     output:
-        "results/seeks/{variant}/seed{seed}.npz",
+        seek_run("{variant}"),
+        [fidelity_run("{variant}", s) for s in FIDELITY_SEEDS],
     params:
         cfg=adaptive_seek_params,
+        seeds=[MAIN_SEED, *FIDELITY_SEEDS],
     log:
-        "results/logs/seek_run/{variant}_seed{seed}.log",
+        "results/logs/seek_runs/{variant}.log",
     benchmark:
-        "results/benchmarks/seek_run/{variant}_seed{seed}.tsv"
+        "results/benchmarks/seek_runs/{variant}.tsv"
     script:
         "../scripts/seek_run.py"
 
 
 rule seek_run_nonadaptive:
-    """Run the seeks with the fixed inverse of the model fitted to identification {iseed}."""
+    """The main run with the fixed inverse of the model fitted to identification {iseed}."""
     input:
         src("seeks", "plant", "io"),
         loop=LOOP_FILE,
-        model="results/model/seed{iseed}/fitted_model.json",
+        models="results/model/seed{iseed}/fitted_model.json",
     output:
         "results/seeks/nonadaptive/id{iseed}/seed{seed}.npz",
     params:
         cfg=seek_params("nonadaptive"),
+        seeds=seed_wildcard,
     log:
         "results/logs/seek_run/nonadaptive_id{iseed}_seed{seed}.log",
     benchmark:
         "results/benchmarks/seek_run/nonadaptive_id{iseed}_seed{seed}.tsv"
+    script:
+        "../scripts/seek_run.py"
+
+
+rule fidelity_runs_nonadaptive:
+    """The fidelity seeds' nonadaptive runs, each with the fit of its own identification."""
+    input:
+        src("seeks", "plant", "io"),
+        loop=LOOP_FILE,
+        models=[model_file(s) for s in FIDELITY_SEEDS],
+    output:
+        [fidelity_run("nonadaptive", s) for s in FIDELITY_SEEDS],
+    params:
+        cfg=seek_params("nonadaptive"),
+        seeds=FIDELITY_SEEDS,
+    log:
+        "results/logs/seek_runs/nonadaptive_fidelity.log",
+    benchmark:
+        "results/benchmarks/seek_runs/nonadaptive_fidelity.tsv"
     script:
         "../scripts/seek_run.py"
 

@@ -1,20 +1,64 @@
-# What else was tried: the whole study under alternative settings.
+# What else was tried: the whole study under alternative settings.  Each
+# scenario changes a few plant or rls keys; its identification and fit are one
+# job for all scenarios (they depend on the plant keys only), its seek runs one
+# job per variant (an rls or prefilter change reruns only the variants that use
+# it), and one job turns the runs into the table.
 
 SENSITIVITY_TABLE = "results/tables/sensitivity.csv"
+SCENARIOS = [{"name": "calibrated (config)"}, *config["sensitivity"]["scenarios"]]
+SENSITIVITY_SEEDS = [int(s) for s in config["sensitivity"]["seeds"]]
+
+
+rule sensitivity_fits:
+    """Identification and fit of every scenario's plant."""
+    input:
+        src("fidelity", "fitting", "identification", "plant", "io"),
+        loop=LOOP_FILE,
+    output:
+        "results/sensitivity/fits.json",
+    params:
+        cfg=sensitivity_fit_params,
+    log:
+        "results/logs/sensitivity/fits.log",
+    benchmark:
+        "results/benchmarks/sensitivity/fits.tsv"
+    script:
+        "../scripts/sensitivity_fits.py"
+
+
+rule sensitivity_runs:
+    """Every scenario's seek runs of one variant (the sensitivity seeds)."""
+    input:
+        unpack(sensitivity_run_inputs),
+    output:
+        sensitivity_runs("{anyvariant}"),
+    params:
+        cfg=sensitivity_run_params,
+    log:
+        "results/logs/sensitivity/{anyvariant}.log",
+    benchmark:
+        "results/benchmarks/sensitivity/{anyvariant}.tsv"
+    script:
+        "../scripts/sensitivity_runs.py"
 
 
 rule sensitivity:
-    """Each scenario of the config through identification, fit and the four variants."""
+    """The sensitivity table: the paper's behaviours under each scenario, means over the seeds."""
     input:
-        src("fidelity", "fitting", "identification", "seeks", "io"),
-        loop=LOOP_FILE,
+        src("fidelity", "seeks", "io"),
+        fits="results/sensitivity/fits.json",
+        runs=[run for v in VARIANTS for run in sensitivity_runs(v)],
     output:
         table=SENSITIVITY_TABLE,
     params:
-        cfg=scenario_params,
+        scenarios=SCENARIOS,
+        seeds=SENSITIVITY_SEEDS,
+        variants=VARIANTS,
+        window=config["settling"]["window"],
+        periods=[{**config["plant"], **sc.get("plant", {})}["encoder_period"] for sc in SCENARIOS],
     log:
-        "results/logs/sensitivity.log",
+        "results/logs/sensitivity/table.log",
     benchmark:
-        "results/benchmarks/sensitivity.tsv"
+        "results/benchmarks/sensitivity/table.tsv"
     script:
         "../scripts/sensitivity.py"

@@ -1,28 +1,26 @@
-"""Rule sensitivity: the study under each alternative setting of the config."""
+"""Rule sensitivity: the paper's behaviours under each scenario, means over the seeds."""
 import pandas as pd
 
-from adaptive_inverse.fidelity import run_scenario
-from adaptive_inverse.io import log_to, save_csv
-from adaptive_inverse.seeks import settings_from_config, variant_from_config
-from adaptive_inverse.variants import VARIANT_SECTIONS
+from adaptive_inverse.fidelity import scenario_metrics
+from adaptive_inverse.io import load_json, log_to, save_csv
+from adaptive_inverse.seeks import load_run
 
-cfg = snakemake.params.cfg  # noqa: F821
+p = snakemake.params  # noqa: F821
 with log_to(snakemake.log[0]) as log:  # noqa: F821
-    settings = settings_from_config(cfg["seeks"], cfg["trajectory"], cfg["inverse"], cfg["settling"],
-                                    cfg["fit"])
-    scenarios = [{"name": "calibrated (config)"}] + list(cfg["sensitivity"]["scenarios"])
+    fits = load_json(snakemake.input.fits)  # noqa: F821
+    # each run says its variant, scenario and seed: no reliance on the order of the inputs
+    runs = {}
+    for path in snakemake.input.runs:  # noqa: F821
+        run = load_run(path)
+        runs[(int(run.meta["scenario"]), int(run.meta["seed"]), run.variant)] = run
     rows = []
-    for sc in scenarios:
-        plant = {**cfg["plant"], **sc.get("plant", {})}
-        rls = {**cfg["rls"], **sc.get("rls", {})}
-        sections = {"rls": rls, "prefilter": cfg["prefilter"], "covariance_reset": cfg["covariance_reset"]}
-        variants = {v: variant_from_config(v, **{k: sections[k] for k in VARIANT_SECTIONS[v]})
-                    for v in cfg["variants"]}
-        per_seed = run_scenario(plant, snakemake.input.loop, cfg["identification"], cfg["fit"],  # noqa: F821
-                                settings, variants, cfg["sensitivity"]["seeds"],
-                                int(cfg["identification"]["seed"]), float(cfg["settling"]["window"]))
+    for k, sc in enumerate(p.scenarios):
+        per_seed = [scenario_metrics({v: runs[(k, int(seed), v)] for v in p.variants}, seed,
+                                     fits[k]["nmp_zero_distance"], p.window, p.periods[k])
+                    for seed in p.seeds]
         mean = pd.DataFrame(per_seed).drop(columns="seed").mean()
-        changes = "; ".join(f"{sec}.{k} = {v}" for sec in ("plant", "rls") for k, v in sc.get(sec, {}).items())
+        changes = "; ".join(f"{sec}.{key} = {v}" for sec in ("plant", "rls")
+                            for key, v in sc.get(sec, {}).items())
         rows.append({"scenario": sc["name"], "changes": changes or "-", **mean.to_dict()})
         log.info("%s: %s", sc["name"], mean.to_dict())
     save_csv(snakemake.output.table, pd.DataFrame(rows))  # noqa: F821

@@ -1,0 +1,94 @@
+"""What a question costs: the whole study from clean, a no-op rerun, one parameter change.
+
+Run on demand (not a test), from the repository root with the project's venv::
+
+    .venv/bin/python benchmarks/bench_pipeline.py [--cores 2] [--configfile C]
+
+In a scratch copy of the working tree (so ``results/`` here is untouched) it
+times, as whole ``snakemake`` processes, set-up excluded:
+
+* ``CLEAN``: the default study from an empty ``results/``;
+* ``NOOP``: the rerun with nothing to do (best of three);
+* ``LPF``: the rerun after ``prefilter.corner_hz`` 100 -> 80 Hz;
+* ``COMPUTE``: the summed compute of the clean run's jobs, from the in-job
+  timers (the ``compute ... s`` line each step's log ends with: the work
+  inside the step, without interpreter start-up and imports).
+
+It also prints the jobs of each run and wall / compute.  The last line is
+``pipeline_seconds CLEAN NOOP LPF COMPUTE``.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+COPY = ["Snakefile", "workflow", "config", "src", "data", "paper", ".test"]
+
+
+def copy_tree(dst: Path) -> Path:
+    for name in COPY:
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dst / name, symlinks=True,
+                            ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(src, dst / name)
+    return dst
+
+
+def snakemake(work: Path, cores: int, *args) -> tuple[float, int]:
+    """Wall time of one snakemake process and the number of jobs it ran."""
+    env = dict(os.environ, PYTHONPATH=str(work / "src"))
+    t0 = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", str(cores), *args],
+                          cwd=work, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        raise SystemExit(f"snakemake {' '.join(args)} failed:\n{(proc.stdout + proc.stderr)[-3000:]}")
+    done = re.findall(r"(\d+) of (\d+) steps \(100%\) done", proc.stdout + proc.stderr)
+    return wall, int(done[-1][1]) if done else 0
+
+
+def summed_compute(results: Path) -> float:
+    total = 0.0
+    for log in results.glob("logs/**/*.log"):
+        hits = re.findall(r"compute ([0-9.]+) s", log.read_text(errors="replace"))
+        if hits:
+            total += float(hits[-1])
+    return total
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--configfile", help="an extra config (e.g. .test/config/config.yaml)")
+    args = ap.parse_args(argv)
+    extra = ["--configfile", args.configfile] if args.configfile else []
+    with tempfile.TemporaryDirectory(prefix="bench_pipeline_") as tmp:
+        work = copy_tree(Path(tmp))
+        clean, n_clean = snakemake(work, args.cores, *extra)
+        compute = summed_compute(work / "results")
+        noops = [snakemake(work, args.cores, *extra)[0] for _ in range(3)]
+        lpf_cfg = work / "lpf80.yaml"
+        lpf_cfg.write_text("prefilter:\n  corner_hz: 80.0\n")
+        configs = ["--configfile", *(extra[1:] if extra else []), str(lpf_cfg)]
+        lpf, n_lpf = snakemake(work, args.cores, *configs)
+    noop = min(noops)
+    print(f"clean run      {clean:7.1f} s  {n_clean} jobs")
+    print(f"no-op rerun    {noop:7.2f} s  (runs: {', '.join(f'{t:.2f}' for t in noops)})")
+    print(f"LPF 100->80 Hz {lpf:7.1f} s  {n_lpf} jobs")
+    print(f"summed compute {compute:7.1f} s  (in-job timers of the clean run)")
+    print(f"wall / compute {clean / compute:7.2f}   ({args.cores} cores)")
+    print(f"pipeline_seconds {clean:.1f} {noop:.2f} {lpf:.1f} {compute:.1f}")
+
+
+if __name__ == "__main__":
+    main()
