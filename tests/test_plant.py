@@ -81,7 +81,7 @@ def test_noise_is_seeded_and_quantised():
 
 def test_narrowband_disturbance_rms_and_frequency():
     rng = np.random.default_rng(0)
-    d = narrowband_disturbance(rng, 200000, 0.01, 3000.0, 0.05, 68e-6)
+    d = narrowband_disturbance(rng, 200000, 0.01, 3000.0, 0.05, DT)
     assert np.std(d) == pytest.approx(0.01, rel=0.05)
     f, p = signal.welch(d, fs=1 / DT, nperseg=4096)
     assert abs(f[np.argmax(p)] - 3000) < 100
