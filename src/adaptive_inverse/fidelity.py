@@ -142,43 +142,6 @@ def fidelity_table(per_seed, targets):
     return pd.DataFrame(rows)
 
 
-def run_scenario(plant: dict, loop_file, identification: dict, fit: dict, settings, variants: dict,
-                 seeds, id_seed: int, window: float) -> list[dict]:
-    """The whole study (identification, fit, seek runs) for one set of parameters.
-
-    Parameters
-    ----------
-    plant : dict
-        The config's ``plant`` section (its loop read from ``loop_file``).
-    loop_file : path-like
-        The closed-loop file (declared input of the calling rule).
-    identification, fit : dict
-        The pipeline's config sections.
-    settings : SeekSettings
-    variants : dict of name -> Variant
-    seeds : sequence of int
-        Noise seeds of the seek runs.
-    id_seed : int
-        Seed of the identification.
-
-    Returns
-    -------
-    list of dict
-        :func:`run_metrics` per seed, with ``seed`` and ``nmp_zero_distance``.
-    """
-    from .plant import plant_from_config
-    from .seeks import run_seeks
-
-    truth = plant_from_config(plant, loop_file)
-    B, A, distance = scenario_fit(truth, identification, fit, id_seed)
-    out = []
-    for seed in seeds:
-        runs = {name: run_seeks(truth, v, settings, seed=int(seed), model=(B, A))
-                for name, v in variants.items()}
-        out.append(scenario_metrics(runs, seed, distance, window, truth.params.encoder_period))
-    return out
-
-
 def scenario_fit(truth, identification: dict, fit: dict, id_seed: int):
     """Identification and fit of one scenario's plant: ``(B, A, nmp_zero_distance)``."""
     from .fitting import fit_from_config

@@ -52,7 +52,7 @@ from .guards import GUARDS, structural_problem
 from .inversion import Inverse, InversionError, taylor_inverse
 from .model import tf_polys
 from .plant import Plant
-from .prefilter import ButterworthPrefilter, NoPrefilter, filter_maps  # noqa: F401 (re-export)
+from .prefilter import ButterworthPrefilter, NoPrefilter
 from .rls import stacked_regressors
 from .settling import settling_time
 from .trajectory import desired_trajectory
