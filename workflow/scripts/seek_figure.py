@@ -16,7 +16,7 @@ with log_to(snakemake.log[0]):  # noqa: F821
     settings = settings_from_config(p.seeks, p.trajectory, p.inverse, {"window": p.window}, p.fit)
     ideal = ideal_response(*load_model(snakemake.input.model), settings)  # noqa: F821
     dt = float(load_json(snakemake.input.model)["dt"])  # noqa: F821
-    number = re.match(r"Fig\. (\w+)\.", p.caption)
+    number = re.match(r"Fig\. (\w+)[. ]", p.caption)
     title = f"{KIND_TITLES[p.kind]}, {VARIANT_LABELS[run.variant]}"
     title = f"Fig. {number.group(1)}. {title[0].upper()}{title[1:]}" if number else title
     if p.kind == "settling":
