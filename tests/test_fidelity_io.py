@@ -67,8 +67,10 @@ def test_npz_and_figures_are_byte_reproducible(tmp_path):
 
 
 def test_cross_key_checks_name_both_keys():
-    cfg = {"fit": {"n_poles": 7, "n_zeros": 7, "dc_constraint": True}, "seeks": {"kf": 7},
-           "identification": {"band_low_hz": 500.0, "band_high_hz": 100.0}}
+    from adaptive_inverse.defaults import with_defaults
+
+    cfg = with_defaults({"fit": {"n_poles": 7, "n_zeros": 7}, "seeks": {"kf": 7},
+                         "identification": {"band_low_hz": 500.0, "band_high_hz": 100.0}})
     with pytest.raises(ConfigError) as err:
         check_consistency(cfg)
     msg = str(err.value)

@@ -186,3 +186,24 @@ def test_periodicity_peak_ratio_detects_56():
     x = np.sin(2 * np.pi * k / 56) + 0.3 * rng.standard_normal(1000)
     assert periodicity_peak_ratio(x, 56) > 50
     assert periodicity_peak_ratio(rng.standard_normal(1000), 56) < 20
+
+
+def test_nan_is_outside_the_band_and_empty_input_is_refused():
+    from adaptive_inverse.settling import summarise
+
+    st = settling_time(np.full((1, 10), np.nan), 1.0, 0.05)
+    assert st.samples[0] == 9 and st.censored[0]               # all NaN: never settled
+    y = np.r_[np.zeros(3), np.ones(5), np.nan, np.nan]          # settled, then went NaN
+    st = settling_time(y, 1.0, 0.05)
+    assert st.samples == 9 and st.censored
+    with pytest.raises(ValueError, match="at least one sample"):
+        settling_time(np.zeros((3, 0)), 1.0, 0.05)
+    with pytest.raises(ValueError, match="at least one"):
+        summarise([], [])
+
+
+def test_non_finite_models_are_refused():
+    from adaptive_inverse.inversion import InversionError, taylor_inverse
+
+    with pytest.raises(InversionError, match="non-finite"):
+        taylor_inverse([1.0, np.nan], [1.0, -0.5, 0.1])

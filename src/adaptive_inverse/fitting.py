@@ -256,6 +256,8 @@ def fit_frf(freqs_hz, H, weights=None, *, dt: float, n: int = _F["n_poles"],
     """
     if not (n >= 1 and 0 <= m <= n):
         raise ValueError(f"need n >= 1 and 0 <= m <= n, got n={n}, m={m}")
+    if not (np.all(np.isfinite(np.asarray(freqs_hz, float))) and np.all(np.isfinite(np.asarray(H)))):
+        raise ValueError("freqs_hz and H must be finite: the frequency-response data hold NaN or inf")
     if max_iter < 1:
         raise ValueError(f"max_iter must be >= 1, got {max_iter}")
     if np.any(np.asarray(freqs_hz) <= 0) or np.any(np.asarray(freqs_hz) >= 0.5 / dt):

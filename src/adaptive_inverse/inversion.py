@@ -186,6 +186,8 @@ def taylor_inverse(B, A, taylor_order: int = 0, unit_circle_tol: float = 1e-9,
     """
     if taylor_order < 0:
         raise InversionError(f"taylor_order must be >= 0, got {taylor_order}")
+    if not (np.all(np.isfinite(B)) and np.all(np.isfinite(A))):
+        raise InversionError("the model has non-finite coefficients (NaN or inf): nothing to invert")
     try:
         B = trim_leading_zeros(B)
     except ValueError as exc:

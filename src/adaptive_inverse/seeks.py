@@ -60,6 +60,10 @@ from .variants import VARIANTS
 
 _D = DEFAULTS
 
+#: A run fails when more than this fraction of its seeks could not re-invert
+#: their estimate: its numbers would describe the held inverses, not the method.
+MAX_INVERSE_FAILURES = 0.05
+
 
 @dataclass(frozen=True)
 class Variant:
@@ -348,12 +352,18 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         n_nmp[i] = command.inverse.n_nmp
         r = r_rec[i] = command.next_seek()
         y = y_rec[i] = loop.seek(gains[i], r, noise[i])
+        if not np.all(np.isfinite(y)):
+            raise FloatingPointError(f"{variant.name}: seek {i + 1}: the measured position is not "
+                                     "finite (the loop or the inverse diverged)")
         if not estimator.adaptive:
             continue
         start = tracks[i] - 1.0   # absolute position of the seek start
         sig = variant.to_regressor_units(prefilter(y, r, start), start)
         estimator.update(*stacked_regressors(sig.ravel(), N, s.n, s.m))
         thetas[i] = estimator.estimate()
+        if not np.all(np.isfinite(thetas[i])):
+            raise FloatingPointError(f"{variant.name}: seek {i + 1}: the RLS estimate is not finite "
+                                     "(check rls.p0 and the regressor units)")
         # re-invert for the next seek; keep the held inverse if impossible
         if i + 1 < S:
             model = estimator.model()
@@ -365,6 +375,10 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
             except InversionError:
                 failed[i + 1] = True
 
+    if failed.mean() > MAX_INVERSE_FAILURES:
+        raise FloatingPointError(f"{variant.name}: {int(failed.sum())} of {S} estimates could not be "
+                                 f"inverted (more than {MAX_INVERSE_FAILURES:.0%}): the run would "
+                                 "describe held inverses, not the method")
     p_trace = estimator.traces() if estimator.adaptive else np.full(S, np.nan)
     st = settling_time(y_rec, 1.0, s.window)
     return SeekRun(variant=variant.name, track=tracks, encoder_gain=gains, y=y_rec, r=r_rec,

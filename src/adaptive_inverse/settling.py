@@ -45,8 +45,11 @@ def settling_time(y, target=1.0, window: float = 0.05) -> Settling:
     if not window > 0:
         raise ValueError(f"settling window must be > 0, got {window}")
     y = np.asarray(y, float)
+    if y.ndim == 0 or y.shape[-1] == 0:
+        raise ValueError(f"settling_time needs responses with at least one sample, got shape {y.shape}")
     N = y.shape[-1]
-    outside = np.abs(y - np.asarray(target, float)[..., None]) > window
+    # NaN is outside the band: "not (inside)", since every comparison with NaN is False
+    outside = ~(np.abs(y - np.asarray(target, float)[..., None]) <= window)
     any_out = outside.any(axis=-1)
     last = N - 1 - np.argmax(outside[..., ::-1], axis=-1)
     samples = np.where(any_out, last, -1).astype(int)
@@ -95,6 +98,8 @@ def summarise(settling, censored) -> dict:
     counted in ``censored``.
     """
     ts = np.asarray(settling, float)
+    if ts.size == 0:
+        raise ValueError("summarise needs at least one settling time")
     return {
         "n_seeks": int(ts.size),
         "mean": float(ts.mean()),

@@ -6,6 +6,8 @@ that involve several keys.
 """
 from __future__ import annotations
 
+import math
+
 import jsonschema
 import yaml
 
@@ -36,10 +38,27 @@ def _where(path) -> str:
     return ".".join(str(p) for p in path) or "(top level)"
 
 
+def nonfinite_problems(config, path=()) -> list[str]:
+    """Every NaN or infinite number in ``config``, by key path.
+
+    JSON-schema ranges are always satisfied by NaN (every comparison with it
+    is false), so non-finite numbers are refused here, before the schema.
+    """
+    if isinstance(config, dict):
+        return [line for k, v in config.items() for line in nonfinite_problems(v, (*path, k))]
+    if isinstance(config, (list, tuple)):
+        return [line for i, v in enumerate(config) for line in nonfinite_problems(v, (*path, i))]
+    if isinstance(config, float) and not math.isfinite(config):
+        return [f"{_where(path)} = {config!r}: must be a finite number"]
+    return []
+
+
 def schema_problems(config: dict, schema: dict) -> list[str]:
-    """One line per schema violation: key, value, allowed range."""
+    """One line per schema violation: key, value, allowed range (non-finite numbers first)."""
+    lines = nonfinite_problems(config)
+    if lines:
+        return lines
     validator = jsonschema.Draft202012Validator(schema)
-    lines = []
     for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.path))):
         if err.validator == "additionalProperties":
             allowed = ", ".join(sorted(err.schema.get("properties", {})))
@@ -90,6 +109,25 @@ def cross_problems(config: dict, loop=None) -> list[str]:
     if high is not None and not ident["band_low_hz"] < high:
         lines.append(f"identification.band_low_hz = {ident['band_low_hz']}: must be < "
                      f"identification.band_high_hz = {high}")
+    plant, seek_count = config["plant"], seeks["n_seeks"]
+    if not plant["encoder_gain_variation"] < plant["encoder_gain_offset"]:
+        lines.append(f"plant.encoder_gain_variation = {plant['encoder_gain_variation']}: must be < "
+                     f"plant.encoder_gain_offset = {plant['encoder_gain_offset']} (the encoder gain "
+                     "must stay positive)")
+    if "adaptive_lpf_reset" in seeks["variants"] and not config["covariance_reset"]["seek"] < seek_count:
+        lines.append(f"covariance_reset.seek = {config['covariance_reset']['seek']}: must be < "
+                     f"seeks.n_seeks = {seek_count}, or adaptive_lpf_reset never resets and equals "
+                     "adaptive_lpf")
+    late = [s for s in config["figures"]["example_seeks"] if s > seek_count]
+    if late:
+        lines.append(f"figures.example_seeks = {config['figures']['example_seeks']}: seek(s) {late} "
+                     f"beyond seeks.n_seeks = {seek_count}")
+    d, m_t = config["trajectory"]["d"], config["inverse"]["taylor_order"]
+    need = 2 * d + n + m_t + n      # y_d's 2d samples, k_p <= n + m_T, and n samples to settle
+    if not seeks["kf"] >= need:
+        lines.append(f"seeks.kf = {seeks['kf']}: must be >= 2 trajectory.d + fit.n_poles + "
+                     f"inverse.taylor_order + fit.n_poles = {need}: the seek ends before a response to "
+                     "its y_d can settle, and every seek would be censored")
     if loop is None:
         return lines
     nyq = loop.nyquist_hz
@@ -106,11 +144,58 @@ def cross_problems(config: dict, loop=None) -> list[str]:
     for key, f in freqs.items():
         if f is not None and not f < nyq:
             lines.append(f"{key} = {f}: must be below {where}")
+    P = ident["period_samples"]
+    lo, hi = ident["band_low_hz"], high if high is not None else 0.993 * nyq
+    if not any(lo <= k / (P * loop.dt) <= hi for k in range(1, (P + 1) // 2)):
+        lines.append(f"identification.band_low_hz/band_high_hz = {lo:g}-{hi:g} Hz: no FFT line of a "
+                     f"{P}-sample period (spacing {1 / (P * loop.dt):.4g} Hz) lies in the band")
+    lines += _seek_map_memory(config, loop)
     dc = loop.dc_gain
     if fit["dc_constraint"] and abs(dc - 1.0) > DC_TOL:
         lines.append(f"plant.model_file {config['plant']['model_file']}: DC gain {dc:.6g}, but "
                      "fit.dc_constraint imposes unity DC gain -- set plant.normalise_dc: true to "
                      "rescale the loop to unity, or fit.dc_constraint: false to fit it as it is")
+    return lines
+
+
+#: Largest memory the cached seek maps of one run may take (bytes).
+SEEK_MAP_LIMIT = 4 * 2**30
+
+
+def _seek_map_memory(config: dict, loop) -> list[str]:
+    """The seek loop caches one (N + nx) x (nx + 2N) map per distinct encoder gain."""
+    plant, seeks = config["plant"], config["seeks"]
+    period = plant["encoder_period"]
+    n = int(seeks["n_seeks"])
+    if plant["encoder_gain_variation"] == 0:
+        distinct = 1
+    elif float(period).is_integer():
+        distinct = min(n, int(period))
+    else:
+        distinct = n
+    nx = loop.order + (2 if plant["mode_freq_hz"] > 0 else 0)
+    N = int(seeks["kf"]) + 1
+    need = distinct * 8 * (N + nx) * (nx + 2 * N)
+    if need > SEEK_MAP_LIMIT:
+        return [f"seeks.kf = {seeks['kf']}: the seek maps of one run need {need / 2**30:.1f} GiB "
+                f"({distinct} distinct encoder gains x {8 * (N + nx) * (nx + 2 * N) / 2**20:.0f} MiB), "
+                f"more than the {SEEK_MAP_LIMIT / 2**30:.0f} GiB allowed; shorten the seeks"]
+    return []
+
+
+def scenario_problems(config: dict, loop=None) -> list[str]:
+    """Every sensitivity scenario's merged config checked like the config itself."""
+    schema = None
+    lines = []
+    for k, sc in enumerate(config.get("sensitivity", {}).get("scenarios", [])):
+        merged = {**config, **{sec: {**config[sec], **sc.get(sec, {})} for sec in ("plant", "rls")},
+                  "sensitivity": {**config["sensitivity"], "scenarios": []}}
+        where = f"sensitivity.scenarios[{k}] ({sc.get('name', '?')})"
+        if schema is None:
+            from .defaults import schema as load_schema
+            schema = load_schema()
+        problems = schema_problems(merged, schema) or cross_problems(merged, loop)
+        lines += [f"{where}: {p}" for p in problems]
     return lines
 
 
@@ -127,5 +212,7 @@ def check_schema(config: dict, schema_path) -> None:
 
 
 def check_consistency(config: dict, loop=None) -> None:
-    """Raise :class:`ConfigError` for inconsistent keys (config with defaults set)."""
-    _raise(cross_problems(config, loop))
+    """Raise :class:`ConfigError` for inconsistent keys (config with defaults set), the
+    sensitivity scenarios' merged configs included."""
+    problems = cross_problems(config, loop)
+    _raise(problems or scenario_problems(config, loop))

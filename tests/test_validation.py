@@ -1,0 +1,68 @@
+"""Bad input gets a clear error before any work: non-finite values, cross-key conflicts, scenarios."""
+import math
+
+import pytest
+
+from adaptive_inverse.defaults import schema, with_defaults
+from adaptive_inverse.loop import load_closed_loop
+from adaptive_inverse.model import DEFAULT_MODEL_FILE
+from adaptive_inverse.validation import (ConfigError, check_consistency, cross_problems,
+                                         nonfinite_problems, schema_problems)
+
+LOOP = load_closed_loop(DEFAULT_MODEL_FILE)
+
+
+def problems(overrides):
+    cfg = with_defaults(overrides)
+    return schema_problems(cfg, schema()) or cross_problems(cfg, LOOP)
+
+
+def test_the_default_config_has_no_problems():
+    assert problems({}) == []
+
+
+@pytest.mark.parametrize("key,section", [("counts_per_track", "rls"), ("encoder_offset_tracks", "rls"),
+                                         ("corner_hz", "prefilter"), ("window", "settling"),
+                                         ("sensor_noise", "plant"), ("loop_gain_drift", "plant"),
+                                         ("forgetting", "rls"), ("tolerance", "fit")])
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+def test_non_finite_values_are_refused_by_key(key, section, value):
+    lines = problems({section: {key: value}})
+    assert lines == [f"{section}.{key} = {value!r}: must be a finite number"]
+
+
+def test_non_finite_inside_lists_is_found():
+    assert nonfinite_problems({"a": [1.0, {"b": math.nan}]}) == ["a.1.b = nan: must be a finite number"]
+
+
+@pytest.mark.parametrize("overrides,expected", [
+    ({"covariance_reset": {"seek": 5000}}, "covariance_reset.seek = 5000: must be < seeks.n_seeks = 1000"),
+    ({"trajectory": {"d": 24}, "seeks": {"kf": 49}}, "seeks.kf = 49: must be >= 2 trajectory.d"),
+    ({"figures": {"example_seeks": [400, 4000]}}, "seek(s) [4000] beyond seeks.n_seeks = 1000"),
+    ({"plant": {"encoder_gain_offset": 0.4, "encoder_gain_variation": 0.45}},
+     "plant.encoder_gain_variation = 0.45: must be < plant.encoder_gain_offset = 0.4"),
+    ({"identification": {"band_low_hz": 7000.0, "band_high_hz": 7001.0}}, "no FFT line"),
+    ({"seeks": {"kf": 10000}}, "GiB"),
+    ({"prefilter": {"corner_hz": 7400.0}}, "prefilter.corner_hz = 7400.0: must be below the Nyquist"),
+])
+def test_cross_key_conflicts_are_refused(overrides, expected):
+    lines = problems(overrides)
+    assert any(expected in line for line in lines), lines
+
+
+def test_reset_check_only_when_the_reset_variant_runs():
+    assert problems({"covariance_reset": {"seek": 5000},
+                     "seeks": {"variants": ["nonadaptive", "adaptive_lpf"]}}) == []
+
+
+def test_every_sensitivity_scenario_is_checked_before_anything_runs():
+    cfg = with_defaults({"sensitivity": {"scenarios": [
+        {"name": "fine", "plant": {"sensor_noise": 0.01}},
+        {"name": "too much ripple", "plant": {"encoder_gain_variation": 1.5}},
+        {"name": "corner", "rls": {"p0": math.nan}}]}})
+    with pytest.raises(ConfigError) as err:
+        check_consistency(cfg, LOOP)
+    msg = str(err.value)
+    assert "sensitivity.scenarios[1] (too much ripple): plant.encoder_gain_variation = 1.5" in msg
+    assert "sensitivity.scenarios[2] (corner): rls.p0 = nan: must be a finite number" in msg
+    assert "scenarios[0]" not in msg
