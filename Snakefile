@@ -3,13 +3,18 @@
 #
 #   snakemake --cores all                 # everything
 #   snakemake --cores all --configfile .test/config/config.yaml   # small test study
+import os
 import sys
 from pathlib import Path
 
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
-sys.path.insert(0, str(Path(workflow.basedir) / "src"))
+# the workflow's own package, for the DAG and (through PYTHONPATH, which comes
+# before any installed copy) for every job's script
+SRC = str(Path(workflow.basedir) / "src")
+sys.path.insert(0, SRC)
+os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (SRC, os.environ.get("PYTHONPATH")) if p)
 from adaptive_inverse.validation import check_consistency, check_schema, load_loop  # noqa: E402
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"

@@ -7,7 +7,14 @@ venv="${1:-$here/.venv}"
 py="${PYTHON:-python3}"
 stamp="$venv/.lock-sha256"
 want="$(sha256sum "$here/environment.lock" | cut -d' ' -f1)"
+site_pth() {
+  # the package from this checkout's src/ (for the API in this venv); the pipeline's
+  # jobs import the workflow's own src/ through PYTHONPATH, set by the Snakefile
+  site="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+  echo "$here/src" > "$site/adaptive_inverse_src.pth"
+}
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
+  site_pth   # rewritten every time: a moved checkout or another clone sharing the venv
   exit 0
 fi
 "$py" -c 'import sys; assert sys.version_info >= (3, 11), "Python >= 3.11 is needed (snakemake 9)"'
@@ -17,7 +24,5 @@ fi
 env -u PYTHONDONTWRITEBYTECODE "$venv/bin/python" -m pip install --quiet --disable-pip-version-check \
   --require-hashes --no-deps -r "$here/environment.lock" \
   2> >(grep -v "is ignored: it is neither a file nor a directory" >&2)
-# the package is imported from the source tree (src/ layout) through a .pth file
-site="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
-echo "$here/src" > "$site/adaptive_inverse_src.pth"
+site_pth
 echo "$want" > "$stamp"

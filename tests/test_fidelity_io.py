@@ -76,3 +76,42 @@ def test_cross_key_checks_name_both_keys():
     msg = str(err.value)
     assert "fit.n_zeros = 7: must be < fit.n_poles = 7" in msg
     assert "seeks.kf = 7" in msg and "identification.band_low_hz" in msg
+
+
+def test_atomic_writes_leave_nothing_behind_on_failure(tmp_path):
+    from adaptive_inverse.io import atomic_write, save_json
+
+    target = tmp_path / "out.json"
+    with pytest.raises(RuntimeError):
+        with atomic_write(target) as tmp:
+            tmp.write_text("half")
+            raise RuntimeError("interrupted")
+    assert not target.exists() and list(tmp_path.iterdir()) == []
+    save_json(target, {"a": 1})
+    save_json(target, {"a": 2})
+    assert [p.name for p in tmp_path.iterdir()] == ["out.json"]
+
+
+def test_loaders_name_the_file_and_the_remedy(tmp_path):
+    from adaptive_inverse.io import CorruptFileError, load_json, load_model, load_npz
+    from adaptive_inverse.seeks import load_run, save_run
+
+    bad = tmp_path / "bad.npz"
+    bad.write_bytes(b"PK\x03\x04 not a zip")
+    with pytest.raises(CorruptFileError, match=r"bad\.npz: not a readable \.npz.*delete it"):
+        load_npz(bad)
+    save_npz(tmp_path / "empty.npz")
+    with pytest.raises(CorruptFileError, match="an empty .npz"):
+        load_npz(tmp_path / "empty.npz")
+    (tmp_path / "g.json").write_text('{"B": [1,')
+    with pytest.raises(CorruptFileError, match=r"g\.json: not valid JSON \(line 1"):
+        load_json(tmp_path / "g.json")
+    (tmp_path / "m.json").write_text('{"B": [NaN], "A": [1.0, 0.5]}')
+    with pytest.raises(CorruptFileError, match="not finite"):
+        load_model(tmp_path / "m.json")
+    # a run copied under another variant's path
+    run = run_seeks(Plant(), paper_variant("adaptive_lpf"), SeekSettings(n_seeks=3), seed=0)
+    wrong = tmp_path / "adaptive_baseline" / "seed0.npz"
+    save_run(wrong, run)
+    with pytest.raises(CorruptFileError, match="holds a run of 'adaptive_lpf'.*names 'adaptive_baseline'"):
+        load_run(wrong)

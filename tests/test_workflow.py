@@ -340,3 +340,40 @@ def test_paper_builds_without_system_pandoc_or_tex(study, tmp_path):
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
     pdf = (study / "results" / "paper" / "paper.pdf").read_bytes()
     assert pdf[:4] == b"%PDF" and b"typst" in pdf.lower()
+
+
+# --- corrupt intermediates and the code the jobs run
+
+@pytest.mark.parametrize("target,garble,consumer,problem", [
+    ("results/identification/seed1/frf.npz", b"PK\x03\x04 truncated",
+     "results/model/seed1/fitted_model.json", "not a readable .npz"),
+    ("results/model/seed1/fitted_model.json", b'{"B": [0.1, ',
+     "results/seeks/nonadaptive/id1/seed2.npz", "not valid JSON"),
+])
+def test_corrupt_intermediate_fails_with_its_path_and_the_remedy(study, tmp_path, target, garble,
+                                                                 consumer, problem):
+    work = tmp_path / "copy"
+    shutil.copytree(study, work, symlinks=True)
+    (work / target).write_bytes(garble)           # corrupted, and newer than its dependents
+    code, out = snakemake(work, consumer, "--configfile", TEST_CONFIG, check=False)
+    assert code != 0
+    logs = [p.read_text() for p in (work / "results" / "logs").rglob("*.log")]
+    hits = [log for log in logs if f"{target}: {problem}" in log]
+    assert hits and all("delete it and run snakemake again" in log for log in hits), out[-2000:]
+    # the error is ours, with the path, not a bare library traceback
+    assert "zipfile.BadZipFile:" not in "".join(hits) and "json.decoder.JSONDecodeError:" not in "".join(hits)
+
+
+def test_jobs_run_the_workflows_own_code_not_an_installed_copy(study, tmp_path):
+    work = tmp_path / "copy"
+    shutil.copytree(study, work, symlinks=True)
+    seeks = work / "src" / "adaptive_inverse" / "seeks.py"
+    seeks.write_text(seeks.read_text().replace('"seek": np.arange(1, run.track.size + 1),',
+                                               '"seek": np.arange(1, run.track.size + 1),\n'
+                                               '        "this_copy": 1,'))
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}   # as a user would run it
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "results/seeks/adaptive_lpf.csv",
+                           "--cores", "2", "--configfile", TEST_CONFIG], cwd=work, env=env,
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
+    assert "this_copy" in (work / "results" / "seeks" / "adaptive_lpf.csv").read_text().splitlines()[0]

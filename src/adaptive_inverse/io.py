@@ -1,7 +1,10 @@
 """Every file format of the pipeline in one place (NPZ, CSV, JSON, figures).
 
 Outputs are byte-for-byte reproducible: NPZ members carry a fixed timestamp,
-JSON keys are sorted, figures are saved without creation dates.
+JSON keys are sorted, figures are saved without creation dates.  Every file
+is written to a unique temporary file beside it, flushed to disk and renamed
+into place, so a failed or interrupted step leaves nothing half-written.
+Every loader names the file and the remedy when it cannot read it.
 """
 from __future__ import annotations
 
@@ -11,6 +14,7 @@ import json
 import logging
 import os
 import sys
+import tempfile
 import time
 import zipfile
 from pathlib import Path
@@ -19,34 +23,72 @@ import numpy as np
 
 FIXED_ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 
+#: Members of an identification result (``results/identification/seed*/frf.npz``).
+FRF_MEMBERS = ("tracks", "freqs_hz", "H", "variance", "dt")
 
-def _atomic_target(path) -> Path:
+
+class CorruptFileError(ValueError):
+    """An input file cannot be read; the message names it and says how to rebuild it."""
+
+
+def _corrupt(path, problem: str):
+    return CorruptFileError(f"{path}: {problem} -- delete it and run snakemake again (it is "
+                            "rebuilt), or rerun its rule with --forcerun <rule>")
+
+
+@contextlib.contextmanager
+def atomic_write(path):
+    """Yield a unique temporary path beside ``path``; on success flush it to disk and
+    rename it to ``path``; on any failure remove it."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    return path.with_name(path.name + ".part")
-
-
-def _commit(tmp: Path, path) -> None:
-    os.replace(tmp, path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
+    os.close(fd)
+    tmp = Path(tmp)
+    try:
+        yield tmp
+        fd = os.open(tmp, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
 
 
 def save_npz(path, **arrays) -> None:
     """Write arrays to an uncompressed ``.npz`` with fixed member timestamps."""
-    tmp = _atomic_target(path)
-    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_STORED) as zf:
+    with atomic_write(path) as tmp, zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_STORED) as zf:
         for name in sorted(arrays):
             buf = io.BytesIO()
             np.lib.format.write_array(buf, np.asanyarray(arrays[name]), allow_pickle=False)
             info = zipfile.ZipInfo(name + ".npy", date_time=FIXED_ZIP_TIME)
             info.external_attr = 0o644 << 16
             zf.writestr(info, buf.getvalue())
-    _commit(tmp, path)
 
 
-def load_npz(path) -> dict:
-    """Read a ``.npz`` into a plain dict of arrays."""
-    with np.load(path, allow_pickle=False) as data:
-        return {k: data[k] for k in data.files}
+def load_npz(path, require=()) -> dict:
+    """Read a ``.npz`` into a plain dict of arrays (:class:`CorruptFileError` if it cannot,
+    or if a member named in ``require`` is missing or not finite)."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            out = {k: data[k] for k in data.files}
+    except FileNotFoundError:
+        raise _corrupt(path, "missing") from None
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+        raise _corrupt(path, f"not a readable .npz ({type(exc).__name__}: {exc})") from None
+    if not out:
+        raise _corrupt(path, "an empty .npz")
+    missing = [name for name in require if name not in out]
+    if missing:
+        raise _corrupt(path, f"missing member(s) {', '.join(missing)}")
+    bad = [name for name in require if out[name].dtype.kind in "fc" and not np.all(np.isfinite(out[name]))]
+    if bad:
+        raise _corrupt(path, f"non-finite values in {', '.join(bad)}")
+    return out
 
 
 def _jsonable(obj):
@@ -68,29 +110,41 @@ def _jsonable(obj):
 
 
 def save_json(path, obj) -> None:
-    tmp = _atomic_target(path)
-    with open(tmp, "w") as fh:
+    with atomic_write(path) as tmp, open(tmp, "w") as fh:
         json.dump(_jsonable(obj), fh, indent=2, sort_keys=True)
         fh.write("\n")
-    _commit(tmp, path)
 
 
 def load_json(path):
-    with open(path) as fh:
-        return json.load(fh)
+    """Read a JSON file (:class:`CorruptFileError` naming it if it cannot)."""
+    try:
+        with open(path) as fh:
+            return json.load(fh)
+    except FileNotFoundError:
+        raise _corrupt(path, "missing") from None
+    except json.JSONDecodeError as exc:
+        raise _corrupt(path, f"not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise _corrupt(path, f"cannot be read ({exc})") from None
 
 
 def load_model(path) -> tuple[np.ndarray, np.ndarray]:
-    """``(B, A)`` of a fitted model written by the ``fit_model`` rule."""
+    """``(B, A)`` of a fitted model written by the ``fit_model`` rule, checked finite."""
     fit = load_json(path)
-    return np.array(fit["B"], float), np.array(fit["A"], float)
+    try:
+        B, A = np.array(fit["B"], float), np.array(fit["A"], float)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise _corrupt(path, f"not a fitted model ({type(exc).__name__}: {exc})") from None
+    if not (B.ndim == A.ndim == 1 and B.size and A.size and np.all(np.isfinite(B))
+            and np.all(np.isfinite(A))):
+        raise _corrupt(path, "the fitted model's coefficients are empty or not finite")
+    return B, A
 
 
 def save_csv(path, frame) -> None:
     """Write a pandas DataFrame (no index) with full float precision."""
-    tmp = _atomic_target(path)
-    frame.to_csv(tmp, index=False, float_format="%.10g", lineterminator="\n")
-    _commit(tmp, path)
+    with atomic_write(path) as tmp:
+        frame.to_csv(tmp, index=False, float_format="%.10g", lineterminator="\n")
 
 
 _NO_DATES = {"pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None},
@@ -103,9 +157,8 @@ def save_figure(fig, paths) -> None:
     for p in ([paths] if isinstance(paths, (str, Path)) else paths):
         p = Path(p)
         fmt = p.suffix.lstrip(".")
-        tmp = _atomic_target(p)
-        fig.savefig(tmp, format=fmt, metadata=_NO_DATES.get(fmt), dpi=150)
-        _commit(tmp, p)
+        with atomic_write(p) as tmp:
+            fig.savefig(tmp, format=fmt, metadata=_NO_DATES.get(fmt), dpi=150)
 
 
 @contextlib.contextmanager

@@ -463,13 +463,27 @@ def load_run(path) -> SeekRun:
     """Read a run written by :func:`save_run`."""
     from .io import load_npz
 
+    from pathlib import Path
+
+    from .io import CorruptFileError
+
     d = load_npz(path)
+    remedy = "delete it and run snakemake again (it is rebuilt)"
     missing = [f.name for f in fields(SeekRun) if f.name not in d]
     if missing:
-        raise ValueError(f"{path}: not a seek run (missing {', '.join(missing)}); "
-                         "delete it and rerun its rule")
-    return SeekRun(variant=str(d["variant"]), meta=json.loads(str(d["meta"])),
-                   **{name: d[name] for name in _ARRAYS})
+        raise CorruptFileError(f"{path}: not a seek run (missing {', '.join(missing)}) -- {remedy}")
+    variant = str(d["variant"])
+    named = [part for part in Path(path).parts if part in VARIANTS]
+    if named and named[-1] != variant:
+        raise CorruptFileError(f"{path}: holds a run of {variant!r}, but its path names "
+                               f"{named[-1]!r} -- {remedy}")
+    for name in ("y", "r", "settling", "encoder_gain", "track"):
+        if not np.all(np.isfinite(d[name])):
+            raise CorruptFileError(f"{path}: non-finite values in '{name}' -- {remedy}")
+    shapes = {d[name].shape[0] for name in _ARRAYS}
+    if len(shapes) != 1:
+        raise CorruptFileError(f"{path}: members of different lengths {sorted(shapes)} -- {remedy}")
+    return SeekRun(variant=variant, meta=json.loads(str(d["meta"])), **{name: d[name] for name in _ARRAYS})
 
 
 def ideal_response(B, A, settings: SeekSettings = SeekSettings()) -> np.ndarray:

@@ -2,12 +2,12 @@
 import pandas as pd
 
 from adaptive_inverse.fitting import fit_from_config, fit_report, model_comparison
-from adaptive_inverse.io import load_npz, log_to, save_csv, save_json
+from adaptive_inverse.io import FRF_MEMBERS, load_npz, log_to, save_csv, save_json
 from adaptive_inverse.loop import load_closed_loop
 
 cfg = snakemake.params.fit  # noqa: F821
 with log_to(snakemake.log[0]) as log:  # noqa: F821
-    frf = load_npz(snakemake.input.frf)  # noqa: F821
+    frf = load_npz(snakemake.input.frf, require=FRF_MEMBERS)  # noqa: F821
     dt = float(frf["dt"])
     truth = load_closed_loop(snakemake.input.loop, normalise_dc=snakemake.params.normalise_dc)  # noqa: F821
     as_written = load_closed_loop(snakemake.input.loop, honour_stated=False)  # noqa: F821
