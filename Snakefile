@@ -3,7 +3,6 @@
 #
 #   snakemake --cores all                 # everything
 #   snakemake --cores all --configfile .test/config/config.yaml   # small test study
-import os
 import sys
 from pathlib import Path
 
@@ -14,7 +13,9 @@ min_version("9.0")
 # before any installed copy) for every job's script
 SRC = str(Path(workflow.basedir) / "src")
 sys.path.insert(0, SRC)
-os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (SRC, os.environ.get("PYTHONPATH")) if p)
+from adaptive_inverse.workflow_env import use_workflow_src  # noqa: E402
+
+use_workflow_src(SRC)
 from adaptive_inverse.validation import check_consistency, check_schema, load_loop  # noqa: E402
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
@@ -39,6 +40,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/fidelity.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/longrun.smk"
 include: "workflow/rules/paper.smk"
 
 
@@ -50,6 +52,7 @@ rule all:
         ALL_TABLES,
         FIDELITY_TABLE,
         SENSITIVITY_TABLE,
+        LONGRUN_TABLE,
         expand("results/seeks/{variant}.csv", variant=VARIANTS),
         # (the per-seed runs, fits and identifications are inputs of the tables above)
     default_target: True

@@ -67,6 +67,9 @@ rls:                            # Section IV, eq. (11)-(16)
   guard_pole_radius: 0.995
   guard_zero_margin: 0.005
   guard_cancellation: 0.001
+  leak: 0.0                     # not in the paper; a long-run remedy (see longrun)
+  leak_seeks: 500.0
+  leak_start: 500
 
 prefilter:                      # Section V-B
   order: 2
@@ -77,6 +80,12 @@ covariance_reset:               # Section V-C
 
 figures:
   example_seeks: [552, 572]     # Fig. 5
+
+longrun:                        # far more seeks than the paper's 1000 (main noise seed)
+  n_seeks: 20000
+  block_seeks: 2000
+  variants: [adaptive_lpf, adaptive_lpf_reset]
+  leak: 0.05                    # the remedy's rls.leak, run beside adaptive_lpf_reset
 
 fidelity:                       # multi-seed calibration check
   seeds: [101, 102, 103, 104, 105, 106, 107, 108, 109, 110]

@@ -187,3 +187,38 @@ def test_run_records_round_trip_with_every_field(tmp_path):
         else:
             assert a == b, f.name
     assert back.meta["guard"] == "structural" and back.meta["n"] == N
+
+
+def test_leakage_off_is_the_paper_algorithm_and_on_pulls_theta_to_its_average():
+    from adaptive_inverse.estimators import FastRLS
+
+    plant, s = Plant(), SeekSettings(n_seeks=30)
+    a = run_seeks(plant, paper_variant("adaptive_lpf_reset"), s, seed=5)
+    b = run_seeks(plant, paper_variant("adaptive_lpf_reset", leak=0.0, leak_start=3), s, seed=5)
+    assert a.theta.tobytes() == b.theta.tobytes()
+    # the defining step: theta <- theta + leak (theta_bar - theta), theta_bar an exponential average
+    rng = np.random.default_rng(0)
+    est = FastRLS(N, M, p0=1.0, leak=0.25, leak_seeks=4.0, leak_start=2)
+    bar = None
+    for k in range(1, 6):
+        Phi, Y = rng.standard_normal((20, Q)), rng.standard_normal(20)
+        before, R_before = est.theta.copy(), est.state.copy()
+        est.update(Phi, Y)
+        th, _ = rls_seek_update(before, R_before, Phi, Y)      # the RLS step alone
+        if k >= 2:
+            bar = th.copy() if bar is None else bar + (th - bar) / 4.0
+            np.testing.assert_allclose(est.theta, th + 0.25 * (bar - th), rtol=1e-12, atol=1e-12)
+        else:
+            np.testing.assert_allclose(est.theta, th, rtol=1e-12, atol=1e-12)
+
+
+def test_block_summary_of_a_run():
+    from adaptive_inverse.fidelity import block_summary
+
+    run = run_seeks(Plant(), paper_variant("adaptive_lpf"), SeekSettings(n_seeks=40), seed=1)
+    rows = block_summary(run, 10, 8, 56.0)
+    assert [r["block"] for r in rows] == [1, 2, 3, 4] and rows[0]["theta_drift"] == 0.0
+    assert rows[1]["mean"] == pytest.approx(run.settling[10:20].mean())
+    assert rows[2]["slower_than_ideal_plus_1"] == int(np.sum(run.settling[20:30] > 9))
+    with pytest.raises(ValueError, match="longer than the run"):
+        block_summary(run, 50, 8, 56.0)

@@ -2,6 +2,7 @@
 import math
 
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from adaptive_inverse.defaults import schema, with_defaults
 from adaptive_inverse.loop import load_closed_loop
@@ -66,3 +67,61 @@ def test_every_sensitivity_scenario_is_checked_before_anything_runs():
     assert "sensitivity.scenarios[1] (too much ripple): plant.encoder_gain_variation = 1.5" in msg
     assert "sensitivity.scenarios[2] (corner): rls.p0 = nan: must be a finite number" in msg
     assert "scenarios[0]" not in msg
+
+
+def _leaves(node, path=()):
+    """(path, schema node) of every scalar key of the schema."""
+    if node.get("type") == "object" and "properties" in node:
+        for key, sub in node["properties"].items():
+            yield from _leaves(sub, (*path, key))
+    elif path:
+        yield path, node
+
+
+NUMERIC = [(p, n) for p, n in _leaves(schema()) if n.get("type") in ("number", "integer")
+           or n.get("type") == ["number", "null"]]
+
+
+def _bad_values(node):
+    """Values the schema (or the finite check) must refuse for this key."""
+    out = [math.nan, math.inf, -math.inf, "12", True, [1]]
+    lo = node.get("minimum", node.get("exclusiveMinimum"))
+    hi = node.get("maximum", node.get("exclusiveMaximum"))
+    if lo is not None:
+        out.append(lo - 1 if "minimum" in node else lo)
+    if hi is not None:
+        out.append(hi + 1 if "maximum" in node else hi)
+    if node.get("type") == "integer":
+        out.append(2.5)
+    return out
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.data())
+def test_fuzz_every_numeric_key_refuses_bad_values_by_name(data):
+    path, node = data.draw(st.sampled_from(NUMERIC), label="key")
+    value = data.draw(st.sampled_from(_bad_values(node)), label="value")
+    cfg = with_defaults({})
+    section = cfg
+    for key in path[:-1]:
+        section = section[key]
+    section[path[-1]] = value
+    lines = schema_problems(cfg, schema()) or cross_problems(cfg, LOOP)
+    key = ".".join(path)
+    assert any(line.startswith(key) for line in lines), (key, value, lines)
+
+
+@settings(max_examples=60, deadline=None)
+@given(n=st.integers(1, 20), m=st.integers(0, 19), kf=st.integers(8, 400), d=st.integers(1, 24),
+       n_seeks=st.integers(1, 3000), reset=st.integers(1, 5000))
+def test_fuzz_cross_keys_either_refused_by_name_or_consistent(n, m, kf, d, n_seeks, reset):
+    cfg = with_defaults({"fit": {"n_poles": n, "n_zeros": m}, "seeks": {"kf": kf, "n_seeks": n_seeks},
+                         "trajectory": {"d": d}, "covariance_reset": {"seek": reset},
+                         "figures": {"example_seeks": []}})
+    lines = schema_problems(cfg, schema()) or cross_problems(cfg, LOOP)
+    consistent = m < n and kf >= 2 * d + 2 * n and reset < n_seeks and kf > n
+    if consistent:
+        assert not [line for line in lines if "GiB" not in line], lines
+    else:
+        named = ("fit.n_zeros", "seeks.kf", "covariance_reset.seek")
+        assert any(line.startswith(named) for line in lines), lines

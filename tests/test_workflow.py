@@ -99,6 +99,10 @@ def test_end_to_end_outputs(study):
     assert fidelity["reproduced_mean"].notna().all()
     assert (fidelity["n_seeds"] == 2).all()
     assert "Table III" in html
+    longrun = pd.read_csv(study / "results" / "tables" / "longrun.csv")
+    assert set(longrun.variant) == {"adaptive_lpf", "adaptive_lpf_reset", "adaptive_lpf_reset_leak"}
+    assert (longrun.groupby("variant").size() == 4).all()           # 400 seeks in blocks of 100
+    assert "Long runs" in html and (study / "results" / "figures" / "figS5_longrun.png").exists()
 
 
 def test_report_builds(study):

@@ -7,5 +7,8 @@ seeks:
   n_seeks: 60
 figures:
   example_seeks: [20, 40]
+longrun:
+  n_seeks: 400
+  block_seeks: 100
 fidelity:
   seeds: [101, 102]

@@ -41,8 +41,13 @@ class _RLS:
     adaptive = True
 
     def __init__(self, n: int, m: int, theta0=None, forgetting: float = 1.0,
-                 reset_seek: int | None = None):
+                 reset_seek: int | None = None, leak: float = 0.0, leak_seeks: float = 500.0,
+                 leak_start: int = 500):
         self.n, self.m = n, m
+        # leakage (not in the paper): after each seek from leak_start on, theta moves a
+        # fraction `leak` towards its exponential average over `leak_seeks` seeks
+        self.leak, self.leak_seeks, self.leak_start = float(leak), float(leak_seeks), int(leak_start)
+        self._theta_bar = None
         self.theta = unity_gain_theta(n, m) if theta0 is None else np.array(theta0, float)
         if self.theta.shape != (n + m + 1,):
             raise ValueError(f"theta0 must have shape ({n + m + 1},), got {self.theta.shape}")
@@ -59,6 +64,16 @@ class _RLS:
         self._update(Phi, Y)
         if self.reset_seek is not None and self._seek == self.reset_seek:
             self._reset_state = self.state.copy()
+        if self.leak > 0 and self._seek >= self.leak_start:
+            self._leak()
+
+    def _leak(self) -> None:
+        th = np.asarray(self.theta, float)
+        if self._theta_bar is None:
+            self._theta_bar = th.copy()
+        else:
+            self._theta_bar += (th - self._theta_bar) / self.leak_seeks
+        self.theta = (th + self.leak * (self._theta_bar - th)).astype(np.asarray(self.theta).dtype)
 
     def model(self):
         """``(B, A)`` of the current estimate (eq. 13)."""
@@ -72,8 +87,8 @@ class _RLS:
 class FastRLS(_RLS):
     """Per-seek square-root RLS (:func:`.rls.rls_seek_update`)."""
 
-    def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None):
-        super().__init__(n, m, theta0, forgetting, reset_seek)
+    def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None, **leakage):
+        super().__init__(n, m, theta0, forgetting, reset_seek, **leakage)
         self.state = np.eye(n + m + 1) / np.sqrt(p0)    # R with R^T R = P0^-1
         self._factors = []
 
@@ -92,8 +107,8 @@ class ReferenceRLS(_RLS):
     """Eq. (14)-(16) sample by sample, ``P`` kept, in ``dtype`` arithmetic."""
 
     def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None,
-                 dtype=np.float64):
-        super().__init__(n, m, theta0, forgetting, reset_seek)
+                 dtype=np.float64, **leakage):
+        super().__init__(n, m, theta0, forgetting, reset_seek, **leakage)
         self.dtype = dtype
         self.theta = self.theta.astype(dtype)
         self.state = p0 * np.eye(n + m + 1, dtype=dtype)

@@ -155,3 +155,35 @@ def scenario_fit(truth, identification: dict, fit: dict, id_seed: int):
 def scenario_metrics(runs: dict, seed: int, distance: float, window: float, period: float) -> dict:
     """One row of a scenario: the seed, the fit's NMP-zero distance and :func:`run_metrics`."""
     return {"seed": int(seed), "nmp_zero_distance": distance, **run_metrics(runs, window, period)}
+
+
+def block_summary(run: SeekRun, block: int, ideal: int, period: float) -> list[dict]:
+    """A long run in blocks of ``block`` seeks: settling, NMP count and how far theta moved.
+
+    Per block: mean and std of t_s, seeks slower than ``ideal + 1``, censored
+    seeks, the fraction of seeks whose inverse had the most common NMP-zero
+    count of the first block, the distance of the block's mean theta from the
+    first block's, and the mean amplitude of the ``period``-seek sinusoid in
+    theta (tracking of the encoder variation).
+    """
+    ts = np.asarray(run.settling, float)
+    n_blocks = ts.size // block
+    if n_blocks < 1:
+        raise ValueError(f"a block of {block} seeks is longer than the run ({ts.size} seeks)")
+    first = slice(0, block)
+    counts = np.bincount(run.n_nmp[first])
+    usual = int(np.argmax(counts))
+    theta0 = run.theta[first].mean(axis=0)
+    rows = []
+    for b in range(n_blocks):
+        s = slice(b * block, (b + 1) * block)
+        rows.append({"variant": run.meta.get("label", run.variant), "block": b + 1,
+                     "first_seek": b * block + 1, "last_seek": (b + 1) * block,
+                     "mean": float(ts[s].mean()), "std": float(ts[s].std(ddof=1)),
+                     "slower_than_ideal_plus_1": int(np.sum(ts[s] > ideal + 1)),
+                     "censored": int(np.sum(run.censored[s])),
+                     "usual_nmp_zeros": usual,
+                     "fraction_usual_nmp_zeros": float(np.mean(run.n_nmp[s] == usual)),
+                     "theta_drift": float(np.linalg.norm(run.theta[s].mean(axis=0) - theta0)),
+                     "theta_amplitude_56": theta_periodic_amplitude(run.theta[s], period)})
+    return rows

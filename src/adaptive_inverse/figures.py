@@ -263,3 +263,29 @@ def fig_identified_vs_true(freqs_hz, H_true, models, title):
     _title(am, title)
     fig.tight_layout()
     return fig
+
+
+def fig_longrun(blocks, ideal: int):
+    """Long runs in blocks (Fig. S5): mean t_s (+- std) and the seeks slower than ideal + 1.
+
+    ``blocks`` is the long-run table (one row per run and block, ``variant``
+    naming the run: a variant, or a variant with ``_leak`` for leakage).
+    """
+    from .variants import VARIANT_LABELS
+
+    fig, (at, an) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
+    for n, (name, rows) in enumerate(blocks.groupby("variant", sort=False)):
+        base = name.removesuffix("_leak")
+        label = VARIANT_LABELS.get(base, base) + (", with leakage" if name.endswith("_leak") else "")
+        mid = 0.5 * (rows["first_seek"] + rows["last_seek"])
+        at.errorbar(mid, rows["mean"], yerr=rows["std"], color=f"C{n}", marker="o", ms=3, lw=1,
+                    capsize=2, label=label)
+        an.plot(mid, rows["slower_than_ideal_plus_1"], color=f"C{n}", marker="o", ms=3, lw=1)
+    at.axhline(ideal, color="k", ls="--", lw=1, label=f"ideal ({ideal} samples)")
+    at.set_ylabel("$t_s$ per block, mean $\\pm$ std (samples)")
+    an.set_ylabel(f"seeks with $t_s > {ideal + 1}$ per block")
+    an.set_xlabel("seek number (block centre)")
+    at.legend(loc="upper left", fontsize=7)
+    _title(at, "Fig. S5. Long runs: settling time per block of seeks")
+    fig.tight_layout()
+    return fig

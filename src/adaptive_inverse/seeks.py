@@ -93,6 +93,11 @@ class Variant:
         estimate that fails keeps the held inverse.  The paper: none.
     guard_pole_radius, guard_zero_margin, guard_cancellation : float
         Thresholds of the structural check.
+    leak, leak_seeks, leak_start : float, float, int
+        Leakage (not in the paper; 0 = off): after every seek from
+        ``leak_start`` on, ``theta`` moves a fraction ``leak`` towards its
+        exponential average over ``leak_seeks`` seeks.  A remedy for the slow
+        degradation of covariance resetting over long runs (the long-run study).
     """
 
     name: str
@@ -109,8 +114,14 @@ class Variant:
     guard_pole_radius: float = _D["rls"]["guard_pole_radius"]
     guard_zero_margin: float = _D["rls"]["guard_zero_margin"]
     guard_cancellation: float = _D["rls"]["guard_cancellation"]
+    leak: float = _D["rls"]["leak"]
+    leak_seeks: float = _D["rls"]["leak_seeks"]
+    leak_start: int = _D["rls"]["leak_start"]
 
     def __post_init__(self):
+        if not (0 <= self.leak < 1 and self.leak_seeks >= 1 and self.leak_start >= 1):
+            raise ValueError("need 0 <= leak < 1, leak_seeks >= 1, leak_start >= 1, got "
+                             f"{self.leak}, {self.leak_seeks}, {self.leak_start}")
         if self.guard not in GUARDS:
             raise ValueError(f"guard must be one of {GUARDS}, got {self.guard!r}")
         if not 0 < self.forgetting <= 1:
@@ -291,7 +302,8 @@ def _estimator(variant: Variant, settings: SeekSettings, model, theta0, rls, rls
     if rls not in RLS_FORMS:
         raise ValueError(f"rls must be one of {tuple(RLS_FORMS)}, got {rls!r}")
     kwargs = dict(p0=variant.p0, theta0=theta0, forgetting=variant.forgetting,
-                  reset_seek=variant.covariance_reset_seek)
+                  reset_seek=variant.covariance_reset_seek, leak=variant.leak,
+                  leak_seeks=variant.leak_seeks, leak_start=variant.leak_start)
     if rls == "reference":
         kwargs["dtype"] = rls_dtype
     return RLS_FORMS[rls](settings.n, settings.m, **kwargs)
@@ -410,7 +422,9 @@ def variant_from_config(name: str, rls: dict | None = None, prefilter: dict | No
                          counts_per_track=float(rls["counts_per_track"]), guard=rls["guard"],
                          guard_pole_radius=float(rls["guard_pole_radius"]),
                          guard_zero_margin=float(rls["guard_zero_margin"]),
-                         guard_cancellation=float(rls["guard_cancellation"]))
+                         guard_cancellation=float(rls["guard_cancellation"]),
+                         leak=float(rls["leak"]), leak_seeks=float(rls["leak_seeks"]),
+                         leak_start=int(rls["leak_start"]))
     if prefilter is not None:
         overrides.update(prefilter_order=int(prefilter["order"]),
                          prefilter_corner_hz=float(prefilter["corner_hz"]))

@@ -122,6 +122,10 @@ def cross_problems(config: dict, loop=None) -> list[str]:
     if late:
         lines.append(f"figures.example_seeks = {config['figures']['example_seeks']}: seek(s) {late} "
                      f"beyond seeks.n_seeks = {seek_count}")
+    lr = config["longrun"]
+    if not lr["block_seeks"] <= lr["n_seeks"]:
+        lines.append(f"longrun.block_seeks = {lr['block_seeks']}: must be <= longrun.n_seeks = "
+                     f"{lr['n_seeks']}")
     d, m_t = config["trajectory"]["d"], config["inverse"]["taylor_order"]
     need = 2 * d + n + m_t + n      # y_d's 2d samples, k_p <= n + m_T, and n samples to settle
     if not seeks["kf"] >= need:

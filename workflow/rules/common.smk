@@ -201,3 +201,14 @@ def sensitivity_run_params(wildcards):
         "seeks": seek_config(),
         "fit": model_orders(),
     }
+
+
+def longrun_params(wildcards):
+    """A long run: its variant's sections, longrun.n_seeks, and the leak for the remedy run."""
+    variant = wildcards.longrun.removesuffix("_leak")
+    params = seek_params(variant)
+    params["seeks"] = {**params["seeks"], "n_seeks": config["longrun"]["n_seeks"]}
+    params["label"] = wildcards.longrun
+    if wildcards.longrun.endswith("_leak"):
+        params["rls"] = {**params["rls"], "leak": config["longrun"]["leak"]}
+    return params

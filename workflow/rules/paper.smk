@@ -10,6 +10,7 @@ PAPER_INPUTS = {
 }
 PAPER_INPUTS["fidelity"] = FIDELITY_TABLE
 PAPER_INPUTS["sensitivity"] = SENSITIVITY_TABLE
+PAPER_INPUTS["longrun"] = [LONGRUN_TABLE, "results/figures/figS5_longrun.png"]
 
 
 rule paper:

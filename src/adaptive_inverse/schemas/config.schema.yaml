@@ -282,6 +282,22 @@ properties:
       guard_pole_radius: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.995, description: "structural guard: largest admissible pole modulus of an estimate."}
       guard_zero_margin: {type: number, minimum: 0, maximum: 0.5, default: 0.005, description: "structural guard: smallest admissible distance | |z| - 1 | of an estimate's zeros from the unit circle."}
       guard_cancellation: {type: number, minimum: 0, maximum: 0.5, default: 0.001, description: "structural guard: smallest admissible distance between a pole and a zero of an estimate."}
+      leak:
+        description: >
+          Leakage of the estimate (not in the paper: 0, off).  After every seek
+          from leak_start on, theta-hat moves this fraction towards its
+          exponential average over leak_seeks seeks.  With covariance resetting
+          P never shrinks, so every seek's noise moves theta-hat by the same
+          amount and, far from the encoder origin, the settling time slowly
+          degrades over tens of thousands of seeks; a small leak averages that
+          jitter out while a 56-seek variation still gets through (the
+          long-run study).
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+      leak_seeks: {type: number, minimum: 1, default: 500.0, description: "Time constant (seeks) of the average the leak pulls towards."}
+      leak_start: {type: integer, minimum: 1, default: 500, description: "First seek the leak acts after (the start-up estimates are not averaged in)."}
   prefilter:
     description: Section V-B, Butterworth low-pass prefilters on r and y.
     type: object
@@ -307,6 +323,25 @@ properties:
         items: {type: integer, minimum: 1}
         default: [552, 572]
         description: Individual seeks drawn in Fig. 5 (1-based).
+  longrun:
+    description: >
+      The long-run study: the adaptive variants over many more seeks than the
+      paper's 1000 on the main noise seed, with and without leakage, reported
+      in blocks of block_seeks seeks.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_seeks: {type: integer, minimum: 2, maximum: 200000, default: 20000, description: "Seeks per long run."}
+      block_seeks: {type: integer, minimum: 1, default: 2000, description: "Seeks per block of the long-run table and figure."}
+      variants:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [adaptive_lpf, adaptive_lpf_reset]}
+        default: [adaptive_lpf, adaptive_lpf_reset]
+        description: The adaptive variants run long.
+      leak: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "rls.leak of the long run's remedy (adaptive_lpf_reset with leakage)."}
   fidelity:
     type: object
     additionalProperties: false
@@ -354,4 +389,5 @@ properties:
               type: object
               propertyNames:
                 enum: [p0, forgetting, regressor, encoder_offset_tracks, counts_per_track, guard,
-                       guard_pole_radius, guard_zero_margin, guard_cancellation]
+                       guard_pole_radius, guard_zero_margin, guard_cancellation, leak, leak_seeks,
+                       leak_start]

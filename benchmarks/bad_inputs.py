@@ -1,0 +1,164 @@
+"""How the pipeline meets bad input: many bad configs and files through ``snakemake -n``.
+
+Run on demand (not a test), from the repository root::
+
+    .venv/bin/python benchmarks/bad_inputs.py [--jobs 2]
+
+Every case is a config that must not give a result (a non-finite or
+out-of-range value of each numeric key, a wrong type, cross-key conflicts,
+bad loop files, a bad sensitivity scenario).  Each is classified from the
+dry run's exit code and output:
+
+* ``refused``: non-zero exit, "invalid configuration" and the key (or file)
+  named, no Python traceback of ours;
+* ``traceback``: non-zero exit without that;
+* ``accepted``: exit 0 (a silent acceptance of a bad value).
+
+The last line is ``bad_inputs TRIED REFUSED TRACEBACKS ACCEPTED``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import queue
+import shutil
+import subprocess
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "src"))
+from adaptive_inverse.defaults import schema  # noqa: E402
+
+COPY = ["Snakefile", "workflow", "config", "src", "data", "paper", ".test"]
+
+
+def leaves(node, path=()):
+    if node.get("type") == "object" and "properties" in node:
+        for key, sub in node["properties"].items():
+            yield from leaves(sub, (*path, key))
+    elif path:
+        yield path, node
+
+
+def nest(path, value):
+    out = value
+    for key in reversed(path):
+        out = {key: out}
+    return out
+
+
+def cases():
+    """(label, config dict, text the message must contain, extra files)."""
+    out = []
+    for path, node in leaves(schema()):
+        if node.get("type") not in ("number", "integer", ["number", "null"]):
+            continue
+        key = ".".join(path)
+        values = [math.nan, math.inf, "twelve"]
+        if "maximum" in node:
+            values.append(node["maximum"] + 1)
+        if "minimum" in node:
+            values.append(node["minimum"] - 1)
+        if "exclusiveMinimum" in node:
+            values.append(node["exclusiveMinimum"])
+        for v in values:
+            out.append((f"{key} = {v!r}", nest(path, v), key, {}))
+    cross = [
+        ("reset seek beyond the run", {"covariance_reset": {"seek": 5000}}, "covariance_reset.seek"),
+        ("d too long for kf", {"trajectory": {"d": 24}}, "seeks.kf"),
+        ("example seek beyond the run", {"figures": {"example_seeks": [4000]}}, "figures.example_seeks"),
+        ("ripple >= offset", {"plant": {"encoder_gain_offset": 0.3, "encoder_gain_variation": 0.4}},
+         "plant.encoder_gain_variation"),
+        ("no FFT line in band", {"identification": {"band_low_hz": 7000.0, "band_high_hz": 7001.0}},
+         "identification.band_low_hz"),
+        ("seek maps too large", {"seeks": {"kf": 10000}}, "GiB"),
+        ("a 2/0 fit against kf", {"fit": {"n_poles": 2, "n_zeros": 2}}, "fit.n_zeros"),
+        ("corner above Nyquist", {"prefilter": {"corner_hz": 9000.0}}, "prefilter.corner_hz"),
+        ("bad scenario value", {"sensitivity": {"scenarios": [{"name": "x", "plant": {"sensor_noise": 5.0}}]}},
+         "sensitivity.scenarios[0]"),
+        ("non-finite scenario value", {"sensitivity": {"scenarios": [{"name": "x", "rls": {"p0": math.nan}}]}},
+         "sensitivity.scenarios.0.rls.p0"),
+        ("unknown key", {"plant": {"sensor_nosie": 0.01}}, "unknown key"),
+        ("long-run block > run", {"longrun": {"block_seeks": 50000}}, "longrun.block_seeks"),
+    ]
+    out += [(label, cfg, key, {}) for label, cfg, key in cross]
+    loops = {
+        "unstable loop": {"num": [0.5], "den": [1.0, -1.5], "dt": 1e-4},
+        "improper loop": {"num": [1.0, 0.5, 0.1], "den": [1.0, -0.5], "dt": 1e-4},
+        "non-finite loop": '{"num": [NaN], "den": [1.0, -0.5], "dt": 1e-4}',
+        "missing key loop": {"num": [1.0], "den": [1.0, -0.5]},
+        "not JSON loop": "num = [1.0]",
+        "DC gain 0.9 loop": {"num": [0.45], "den": [1.0, -0.5], "dt": 1e-4},
+    }
+    for label, data in loops.items():
+        text = data if isinstance(data, str) else json.dumps(data)
+        out.append((label, {"plant": {"model_file": "loop.json"}, "fit": {"n_poles": 1, "n_zeros": 0}},
+                    "plant.model_file loop.json", {"loop.json": text}))
+    out.append(("missing loop file", {"plant": {"model_file": "nowhere.json"}}, "plant.model_file", {}))
+    return out
+
+
+def run_case(work: Path, case) -> str:
+    label, cfg, key, files = case
+    with tempfile.TemporaryDirectory(dir=work) as tmp:
+        for name, text in files.items():
+            (work / name).write_text(text)
+        cfg_file = Path(tmp) / "bad.yaml"
+        cfg_file.write_text(yaml.safe_dump(cfg).replace("nan", ".nan").replace("inf", ".inf"))
+        env = dict(os.environ, PYTHONPATH=str(work / "src"))
+        proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "1",
+                               "--configfile", str(cfg_file)], cwd=work, env=env,
+                              capture_output=True, text=True)
+    out = proc.stdout + proc.stderr
+    if proc.returncode == 0:
+        return "accepted"
+    if "invalid configuration" in out and key in out:
+        return "refused"
+    return "traceback"
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args(argv)
+    all_cases = cases()
+    with tempfile.TemporaryDirectory(prefix="bad_inputs_") as tmp:
+        works = []
+        for j in range(args.jobs):
+            w = Path(tmp) / f"w{j}"
+            w.mkdir()
+            for name in COPY:
+                src = ROOT / name
+                (shutil.copytree(src, w / name, symlinks=True) if src.is_dir() else shutil.copy2(src, w / name))
+            works.append(w)
+        free = queue.Queue()
+        for w in works:
+            free.put(w)
+
+        def one(case):
+            w = free.get()            # a work tree of its own for each running case
+            try:
+                return run_case(w, case)
+            finally:
+                free.put(w)
+
+        with ThreadPoolExecutor(args.jobs) as pool:
+            verdicts = list(pool.map(one, all_cases))
+    counts = {v: verdicts.count(v) for v in ("refused", "traceback", "accepted")}
+    for (label, *_), verdict in zip(all_cases, verdicts):
+        if verdict != "refused":
+            print(f"{verdict:9s} {label}")
+    print(f"{len(all_cases)} bad inputs: {counts['refused']} refused with the key named, "
+          f"{counts['traceback']} tracebacks, {counts['accepted']} accepted")
+    print(f"bad_inputs {len(all_cases)} {counts['refused']} {counts['traceback']} {counts['accepted']}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,57 @@
+# Long runs: far more seeks than the paper's 1000, on the main noise seed; the
+# adaptive variants as configured, and adaptive_lpf_reset with leakage.
+
+LONGRUN = config["longrun"]
+LONGRUNS = [*LONGRUN["variants"],
+            *(["adaptive_lpf_reset_leak"] if "adaptive_lpf_reset" in LONGRUN["variants"] else [])]
+LONGRUN_TABLE = "results/tables/longrun.csv"
+
+
+wildcard_constraints:
+    longrun="|".join(LONGRUNS),
+
+
+rule longrun_run:
+    """One long run (longrun.n_seeks seeks, main noise seed)."""
+    input:
+        src("seeks", "plant", "io"),
+        loop=LOOP_FILE,
+    output:
+        "results/longrun/{longrun}.npz",
+    params:
+        cfg=longrun_params,
+    log:
+        "results/logs/longrun/{longrun}.log",
+    benchmark:
+        "results/benchmarks/longrun/{longrun}.tsv"
+    script:
+        "../scripts/longrun_run.py"
+
+
+rule longrun_table:
+    """The long runs in blocks: table and figure (Fig. S5)."""
+    input:
+        src("fidelity", "figures", "seeks", "io"),
+        runs=expand("results/longrun/{longrun}.npz", longrun=LONGRUNS),
+        model=model_file(),
+    output:
+        table=LONGRUN_TABLE,
+        pdf="results/figures/figS5_longrun.pdf",
+        png=report("results/figures/figS5_longrun.png", caption="../report/figure.rst",
+                   category="Long runs"),
+    params:
+        block=LONGRUN["block_seeks"],
+        window=config["settling"]["window"],
+        seeks=seek_config(),
+        trajectory=config["trajectory"],
+        inverse=config["inverse"],
+        fit=model_orders(),
+        period=config["plant"]["encoder_period"],
+        caption="Fig. S5 (not in the paper). Long runs in blocks: mean settling time and the "
+        "seeks slower than the ideal + 1 sample per block, with and without leakage.",
+    log:
+        "results/logs/longrun/table.log",
+    benchmark:
+        "results/benchmarks/longrun/table.tsv"
+    script:
+        "../scripts/longrun_table.py"
