@@ -111,7 +111,7 @@ def run_case(work: Path, case) -> str:
         for name, text in files.items():
             (work / name).write_text(text)
         cfg_file = Path(tmp) / "bad.yaml"
-        cfg_file.write_text(yaml.safe_dump(cfg).replace("nan", ".nan").replace("inf", ".inf"))
+        cfg_file.write_text(yaml.safe_dump(cfg))   # .nan and .inf for non-finite floats
         env = dict(os.environ, PYTHONPATH=str(work / "src"))
         proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "1",
                                "--configfile", str(cfg_file)], cwd=work, env=env,

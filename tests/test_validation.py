@@ -125,3 +125,21 @@ def test_fuzz_cross_keys_either_refused_by_name_or_consistent(n, m, kf, d, n_see
     else:
         named = ("fit.n_zeros", "seeks.kf", "covariance_reset.seek")
         assert any(line.startswith(named) for line in lines), lines
+
+
+def test_missing_or_malformed_configfiles_get_one_line_each(tmp_path, capsys):
+    from adaptive_inverse.validation import configfile_problems, main
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("plant:\n  sensor_noise: [0.1\n")
+    lst = tmp_path / "list.yaml"
+    lst.write_text("- 1\n- 2\n")
+    good = tmp_path / "good.yaml"
+    good.write_text("plant:\n  sensor_noise: 0.01\n")
+    lines = configfile_problems([tmp_path / "nope.yaml", bad, lst, good])
+    assert lines == [f"{tmp_path / 'nope.yaml'}: no such config file",
+                     f"{bad}: not valid YAML at line 3, column 1: expected ',' or ']', but got '<stream end>'",
+                     f"{lst}: must hold a mapping of config sections, found a list"]
+    assert main(["--cores", "2", "--configfile", str(bad), str(good), "-n"]) == 2
+    assert "invalid configuration: " + str(bad) in capsys.readouterr().err
+    assert main(["--configfile", str(good)]) == 0

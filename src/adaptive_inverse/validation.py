@@ -220,3 +220,52 @@ def check_consistency(config: dict, loop=None) -> None:
     sensitivity scenarios' merged configs included."""
     problems = cross_problems(config, loop)
     _raise(problems or scenario_problems(config, loop))
+
+
+def configfile_problems(paths) -> list[str]:
+    """One line per config file that does not exist or is not a YAML mapping (with its line)."""
+    lines = []
+    for path in paths:
+        try:
+            with open(path) as fh:
+                data = yaml.safe_load(fh)
+        except FileNotFoundError:
+            lines.append(f"{path}: no such config file")
+            continue
+        except yaml.MarkedYAMLError as exc:
+            mark = exc.problem_mark
+            where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown place"
+            lines.append(f"{path}: not valid YAML at {where}: {exc.problem}")
+            continue
+        except (OSError, yaml.YAMLError) as exc:
+            lines.append(f"{path}: cannot be read as YAML ({exc})")
+            continue
+        if data is not None and not isinstance(data, dict):
+            lines.append(f"{path}: must hold a mapping of config sections, found a {type(data).__name__}")
+    return lines
+
+
+def main(argv=None) -> int:
+    """``python -m adaptive_inverse.validation [snakemake args]``: check the ``--configfile`` files
+    named in the arguments before Snakemake reads them (one line per problem, exit 2)."""
+    import sys
+
+    args = list(sys.argv[1:] if argv is None else argv)
+    files, take = [], False
+    for a in args:
+        if a in ("--configfile", "--configfiles"):
+            take = True
+        elif a.startswith("--configfile="):
+            files.append(a.split("=", 1)[1])
+        elif take and not a.startswith("-"):
+            files.append(a)
+        else:
+            take = False
+    problems = configfile_problems(files)
+    for line in problems:
+        print(f"invalid configuration: {line}", file=sys.stderr)
+    return 2 if problems else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
