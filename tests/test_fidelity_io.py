@@ -115,3 +115,19 @@ def test_loaders_name_the_file_and_the_remedy(tmp_path):
     save_run(wrong, run)
     with pytest.raises(CorruptFileError, match="holds a run of 'adaptive_lpf'.*names 'adaptive_baseline'"):
         load_run(wrong)
+
+
+def test_expected_failures_leave_one_line_not_a_traceback(tmp_path):
+    from adaptive_inverse.io import CorruptFileError, log_to
+
+    log = tmp_path / "step.log"
+    with pytest.raises(SystemExit) as exc:
+        with log_to(log):
+            raise CorruptFileError("results/x.npz: missing -- delete it and run snakemake again")
+    assert str(exc.value) == "CorruptFileError: results/x.npz: missing -- delete it and run snakemake again"
+    text = log.read_text()
+    assert "ERROR CorruptFileError: results/x.npz: missing" in text and "Traceback" not in text
+    with pytest.raises(KeyError):                       # an unexpected one keeps its traceback
+        with log_to(log):
+            raise KeyError("bug")
+    assert "Traceback" in log.read_text()

@@ -143,3 +143,14 @@ def test_missing_or_malformed_configfiles_get_one_line_each(tmp_path, capsys):
     assert main(["--cores", "2", "--configfile", str(bad), str(good), "-n"]) == 2
     assert "invalid configuration: " + str(bad) in capsys.readouterr().err
     assert main(["--configfile", str(good)]) == 0
+
+
+@pytest.mark.parametrize("path,node", NUMERIC, ids=[".".join(p) for p, _ in NUMERIC])
+def test_every_numeric_key_refuses_nan_and_inf(path, node):
+    for value in (math.nan, math.inf):
+        cfg = with_defaults({})
+        section = cfg
+        for key in path[:-1]:
+            section = section[key]
+        section[path[-1]] = value
+        assert schema_problems(cfg, schema()) == [f"{'.'.join(path)} = {value!r}: must be a finite number"]

@@ -44,6 +44,7 @@ import numpy as np
 from scipy.linalg import null_space
 
 from .defaults import DEFAULTS
+from .errors import StudyError
 from .model import bandwidth_hz, dc_gain, freqresp, tf_polys
 
 _F = DEFAULTS["fit"]
@@ -52,7 +53,7 @@ if TYPE_CHECKING:  # python-control only where a TransferFunction is made
     import control
 
 
-class FitError(RuntimeError):
+class FitError(StudyError, RuntimeError):
     """The frequency-domain fit failed (diverged or did not converge)."""
 
 

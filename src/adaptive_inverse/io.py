@@ -21,13 +21,15 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import StudyError
+
 FIXED_ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 
 #: Members of an identification result (``results/identification/seed*/frf.npz``).
 FRF_MEMBERS = ("tracks", "freqs_hz", "H", "variance", "dt")
 
 
-class CorruptFileError(ValueError):
+class CorruptFileError(StudyError, ValueError):
     """An input file cannot be read; the message names it and says how to rebuild it."""
 
 
@@ -185,6 +187,11 @@ def log_to(path):
         try:
             yield logging.getLogger("adaptive_inverse")
             logging.getLogger("adaptive_inverse").info("compute %.3f s", time.perf_counter() - start)
+        except StudyError as exc:
+            # an expected failure: its message says what to do, a traceback would only hide it
+            logging.getLogger("adaptive_inverse").error("%s: %s", type(exc).__name__, exc)
+            sys.stdout, sys.stderr = old_out, old_err
+            raise SystemExit(f"{type(exc).__name__}: {exc}") from None
         except BaseException:
             logging.getLogger("adaptive_inverse").exception("step failed")
             raise

@@ -34,8 +34,10 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import StudyError
 
-class LoopFileError(ValueError):
+
+class LoopFileError(StudyError, ValueError):
     """The closed-loop file cannot be used; the message names the file and the problem."""
 
 

@@ -47,6 +47,7 @@ import numpy as np
 from scipy import signal
 
 from .defaults import DEFAULTS
+from .errors import StudyError
 from .estimators import RLS_FORMS, FixedModel
 from .guards import GUARDS, structural_problem
 from .inversion import Inverse, InversionError, taylor_inverse
@@ -63,6 +64,10 @@ _D = DEFAULTS
 #: A run fails when more than this fraction of its seeks could not re-invert
 #: their estimate: its numbers would describe the held inverses, not the method.
 MAX_INVERSE_FAILURES = 0.05
+
+
+class RunError(StudyError, FloatingPointError):
+    """A seek run went numerically wrong; its numbers would not describe the method."""
 
 
 @dataclass(frozen=True)
@@ -365,7 +370,7 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         r = r_rec[i] = command.next_seek()
         y = y_rec[i] = loop.seek(gains[i], r, noise[i])
         if not np.all(np.isfinite(y)):
-            raise FloatingPointError(f"{variant.name}: seek {i + 1}: the measured position is not "
+            raise RunError(f"{variant.name}: seek {i + 1}: the measured position is not "
                                      "finite (the loop or the inverse diverged)")
         if not estimator.adaptive:
             continue
@@ -374,7 +379,7 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
         estimator.update(*stacked_regressors(sig.ravel(), N, s.n, s.m))
         thetas[i] = estimator.estimate()
         if not np.all(np.isfinite(thetas[i])):
-            raise FloatingPointError(f"{variant.name}: seek {i + 1}: the RLS estimate is not finite "
+            raise RunError(f"{variant.name}: seek {i + 1}: the RLS estimate is not finite "
                                      "(check rls.p0 and the regressor units)")
         # re-invert for the next seek; keep the held inverse if impossible
         if i + 1 < S:
@@ -388,7 +393,7 @@ def run_seeks(plant: Plant, variant: Variant, settings: SeekSettings = SeekSetti
                 failed[i + 1] = True
 
     if failed.mean() > MAX_INVERSE_FAILURES:
-        raise FloatingPointError(f"{variant.name}: {int(failed.sum())} of {S} estimates could not be "
+        raise RunError(f"{variant.name}: {int(failed.sum())} of {S} estimates could not be "
                                  f"inverted (more than {MAX_INVERSE_FAILURES:.0%}): the run would "
                                  "describe held inverses, not the method")
     p_trace = estimator.traces() if estimator.adaptive else np.full(S, np.nan)
