@@ -16,7 +16,12 @@ sys.path.insert(0, SRC)
 from adaptive_inverse.workflow_env import use_workflow_src  # noqa: E402
 
 use_workflow_src(SRC)
-from adaptive_inverse.validation import check_consistency, check_schema, load_loop  # noqa: E402
+from adaptive_inverse.validation import (  # noqa: E402
+    check_consistency,
+    check_results,
+    check_schema,
+    load_loop,
+)
 
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
 
@@ -30,6 +35,8 @@ validate(config, str(SCHEMA), set_default=True)
 # the closed loop (plant.model_file), checked; its sample time bounds every frequency
 LOOP = load_loop(config)
 check_consistency(config, LOOP)
+# intermediates damaged behind Snakemake's back (e.g. truncated, mtime restored)
+check_results(Path("results"))
 
 
 include: "workflow/rules/common.smk"

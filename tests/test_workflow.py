@@ -361,11 +361,12 @@ def test_corrupt_intermediate_fails_with_its_path_and_the_remedy(study, tmp_path
     (work / target).write_bytes(garble)           # corrupted, and newer than its dependents
     code, out = snakemake(work, consumer, "--configfile", TEST_CONFIG, check=False)
     assert code != 0
-    logs = [p.read_text() for p in (work / "results" / "logs").rglob("*.log")]
-    hits = [log for log in logs if f"{target}: {problem}" in log]
-    assert hits and all("delete it and run snakemake again" in log for log in hits), out[-2000:]
-    # the error is ours, with the path, not a bare library traceback
-    assert "zipfile.BadZipFile:" not in "".join(hits) and "json.decoder.JSONDecodeError:" not in "".join(hits)
+    # refused before any job (the DAG-time check of the intermediates) ...
+    assert f"{target}: damaged" in out and "delete it and run snakemake again" in out, out[-2000:]
+    # ... and, were a job to read it, its loader names it too
+    from adaptive_inverse.io import CorruptFileError, load_json, load_npz
+    with pytest.raises(CorruptFileError, match=problem):
+        (load_npz if target.endswith(".npz") else load_json)(work / target)
 
 
 def test_jobs_run_the_workflows_own_code_not_an_installed_copy(study, tmp_path):
@@ -381,3 +382,15 @@ def test_jobs_run_the_workflows_own_code_not_an_installed_copy(study, tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
     assert "this_copy" in (work / "results" / "seeks" / "adaptive_lpf.csv").read_text().splitlines()[0]
+
+
+def test_truncated_intermediate_with_its_mtime_restored_is_reported(study, tmp_path):
+    work = tmp_path / "copy"
+    shutil.copytree(study, work, symlinks=True)
+    target = work / "results" / "identification" / "seed1" / "frf.npz"
+    stat = target.stat()
+    target.write_bytes(target.read_bytes()[: stat.st_size // 2])       # truncated ...
+    os.utime(target, ns=(stat.st_atime_ns, stat.st_mtime_ns))           # ... behind Snakemake's back
+    code, out = snakemake(work, "--dry-run", "--configfile", TEST_CONFIG, check=False)
+    assert code != 0 and "damaged results" in out
+    assert "results/identification/seed1/frf.npz: damaged" in out and "delete it" in out

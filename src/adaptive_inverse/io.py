@@ -198,3 +198,30 @@ def log_to(path):
         finally:
             sys.stdout, sys.stderr = old_out, old_err
             root.removeHandler(handler)
+
+
+def damaged_results(root) -> list[str]:
+    """Intermediates under ``root`` that cannot be what they claim: an ``.npz`` whose zip
+    directory is unreadable (a truncated file) or a ``.json`` that does not parse.
+
+    Cheap (no member is read), so the workflow runs it before every DAG: a file
+    truncated behind Snakemake's back, with its modification time restored, is
+    reported instead of being trusted as up to date.
+    """
+    lines = []
+    root = Path(root)
+    if not root.is_dir():
+        return lines
+    for path in sorted(root.rglob("*.npz")):
+        try:
+            with zipfile.ZipFile(path) as zf:
+                if not zf.namelist():
+                    raise zipfile.BadZipFile("no members")
+        except (zipfile.BadZipFile, OSError, EOFError) as exc:
+            lines.append(f"{path}: damaged ({exc}) -- delete it and run snakemake again (it is rebuilt)")
+    for path in sorted(root.rglob("*.json")):
+        try:
+            json.loads(path.read_text())
+        except (json.JSONDecodeError, OSError, UnicodeDecodeError) as exc:
+            lines.append(f"{path}: damaged ({exc}) -- delete it and run snakemake again (it is rebuilt)")
+    return lines

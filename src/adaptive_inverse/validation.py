@@ -215,6 +215,15 @@ def check_schema(config: dict, schema_path) -> None:
     _raise(schema_problems(config, schema))
 
 
+def check_results(root) -> None:
+    """Raise :class:`ConfigError` naming every damaged intermediate under ``root``."""
+    from .io import damaged_results
+
+    damaged = damaged_results(root)
+    if damaged:
+        raise ConfigError("damaged results:\n  " + "\n  ".join(damaged))
+
+
 def check_consistency(config: dict, loop=None) -> None:
     """Raise :class:`ConfigError` for inconsistent keys (config with defaults set), the
     sensitivity scenarios' merged configs included."""
