@@ -415,6 +415,20 @@ def settings_from_config(seeks: dict, trajectory: dict, inverse: dict, settling:
                         n=int(fit["n_poles"]), m=int(fit["n_zeros"]))
 
 
+def run_setup_from_config(cfg: dict, loop_file):
+    """``(plant, settings, variant)`` of a run from its rule's params (``variant``, ``plant``,
+    ``seeks``, ``trajectory``, ``inverse``, ``settling``, ``fit`` and the variant's own sections;
+    see ``seek_params`` in the workflow) and its declared loop file."""
+    from .plant import plant_from_config
+    from .variants import VARIANT_SECTIONS
+
+    name = cfg["variant"]
+    plant = plant_from_config(cfg["plant"], loop_file)
+    settings = settings_from_config(cfg["seeks"], cfg["trajectory"], cfg["inverse"], cfg["settling"],
+                                    cfg["fit"])
+    return plant, settings, variant_from_config(name, **{k: cfg[k] for k in VARIANT_SECTIONS[name]})
+
+
 def variant_from_config(name: str, rls: dict | None = None, prefilter: dict | None = None,
                         covariance_reset: dict | None = None) -> Variant:
     """The named paper variant configured by the config sections that concern it

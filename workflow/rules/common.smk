@@ -209,6 +209,7 @@ def longrun_params(wildcards):
     params = seek_params(variant)
     params["seeks"] = {**params["seeks"], "n_seeks": config["longrun"]["n_seeks"]}
     params["label"] = wildcards.longrun
+    params["seed"] = MAIN_SEED
     if wildcards.longrun.endswith("_leak"):
         params["rls"] = {**params["rls"], "leak": config["longrun"]["leak"]}
     return params

@@ -3,19 +3,14 @@ one run per noise seed (params.seeds, aligned with the outputs and, nonadaptive,
 import numpy as np
 
 from adaptive_inverse.io import load_model, log_to
-from adaptive_inverse.plant import plant_from_config
-from adaptive_inverse.seeks import run_seeks, save_run, settings_from_config, variant_from_config
-from adaptive_inverse.variants import VARIANT_SECTIONS
+from adaptive_inverse.seeks import run_seeks, run_setup_from_config, save_run
 
 cfg = snakemake.params.cfg  # noqa: F821
 seeds = [int(s) for s in snakemake.params.seeds]  # noqa: F821
 outputs = list(snakemake.output)  # noqa: F821
 name = cfg["variant"]
 with log_to(snakemake.log[0]) as log:  # noqa: F821
-    plant = plant_from_config(cfg["plant"], snakemake.input.loop)  # noqa: F821
-    settings = settings_from_config(cfg["seeks"], cfg["trajectory"], cfg["inverse"], cfg["settling"],
-                                    cfg["fit"])
-    variant = variant_from_config(name, **{k: cfg[k] for k in VARIANT_SECTIONS[name]})
+    plant, settings, variant = run_setup_from_config(cfg, snakemake.input.loop)  # noqa: F821
     models = snakemake.input.get("models", []) if not variant.adaptive else []  # noqa: F821
     models = [models] if isinstance(models, str) else list(models)
     if models and len(models) != len(seeds) or len(outputs) != len(seeds):
