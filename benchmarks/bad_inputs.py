@@ -34,17 +34,9 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
-from adaptive_inverse.defaults import schema  # noqa: E402
+from adaptive_inverse.defaults import schema_keys  # noqa: E402
 
 COPY = ["Snakefile", "workflow", "config", "src", "data", "paper", ".test"]
-
-
-def leaves(node, path=()):
-    if node.get("type") == "object" and "properties" in node:
-        for key, sub in node["properties"].items():
-            yield from leaves(sub, (*path, key))
-    elif path:
-        yield path, node
 
 
 def nest(path, value):
@@ -57,7 +49,7 @@ def nest(path, value):
 def cases():
     """(label, config dict, text the message must contain, extra files)."""
     out = []
-    for path, node in leaves(schema()):
+    for path, node in schema_keys():
         if node.get("type") not in ("number", "integer", ["number", "null"]):
             continue
         key = ".".join(path)

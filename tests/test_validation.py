@@ -4,7 +4,7 @@ import math
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from adaptive_inverse.defaults import schema, with_defaults
+from adaptive_inverse.defaults import schema, schema_keys, with_defaults
 from adaptive_inverse.loop import load_closed_loop
 from adaptive_inverse.model import DEFAULT_MODEL_FILE
 from adaptive_inverse.validation import (ConfigError, check_consistency, cross_problems,
@@ -69,16 +69,7 @@ def test_every_sensitivity_scenario_is_checked_before_anything_runs():
     assert "scenarios[0]" not in msg
 
 
-def _leaves(node, path=()):
-    """(path, schema node) of every scalar key of the schema."""
-    if node.get("type") == "object" and "properties" in node:
-        for key, sub in node["properties"].items():
-            yield from _leaves(sub, (*path, key))
-    elif path:
-        yield path, node
-
-
-NUMERIC = [(p, n) for p, n in _leaves(schema()) if n.get("type") in ("number", "integer")
+NUMERIC = [(p, n) for p, n in schema_keys() if n.get("type") in ("number", "integer")
            or n.get("type") == ["number", "null"]]
 
 

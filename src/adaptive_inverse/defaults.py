@@ -26,6 +26,16 @@ def schema() -> dict:
         return yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
+def schema_keys(node: dict | None = None, path: tuple = ()):
+    """``(key path, schema node)`` of every key of the config that is not a section."""
+    node = schema() if node is None else node
+    if node.get("type") == "object" and "properties" in node:
+        for key, sub in node["properties"].items():
+            yield from schema_keys(sub, (*path, key))
+    elif path:
+        yield path, node
+
+
 def _defaults(node: dict):
     if node.get("type") == "object" and "properties" in node:
         out = {}

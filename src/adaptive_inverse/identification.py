@@ -21,11 +21,14 @@ sample time), frequencies in Hz.  Defaults are the config schema's
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .defaults import DEFAULTS
-from .plant import Plant
+
+if TYPE_CHECKING:  # the plant (scipy.signal) only where one is simulated: the DAG imports band_hz
+    from .plant import Plant
 
 _I = DEFAULTS["identification"]
 

@@ -33,7 +33,8 @@ class CorruptFileError(StudyError, ValueError):
     """An input file cannot be read; the message names it and says how to rebuild it."""
 
 
-def _corrupt(path, problem: str):
+def corrupt_file(path, problem: str) -> CorruptFileError:
+    """The error for an unusable intermediate: its path, the problem and the remedy."""
     return CorruptFileError(f"{path}: {problem} -- delete it and run snakemake again (it is "
                             "rebuilt), or rerun its rule with --forcerun <rule>")
 
@@ -72,24 +73,24 @@ def save_npz(path, **arrays) -> None:
             zf.writestr(info, buf.getvalue())
 
 
-def load_npz(path, require=()) -> dict:
+def load_npz(path, require=(), finite=()) -> dict:
     """Read a ``.npz`` into a plain dict of arrays (:class:`CorruptFileError` if it cannot,
-    or if a member named in ``require`` is missing or not finite)."""
+    if a member named in ``require`` is missing, or one named in ``finite`` holds NaN or inf)."""
     try:
         with np.load(path, allow_pickle=False) as data:
             out = {k: data[k] for k in data.files}
     except FileNotFoundError:
-        raise _corrupt(path, "missing") from None
+        raise corrupt_file(path, "missing") from None
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
-        raise _corrupt(path, f"not a readable .npz ({type(exc).__name__}: {exc})") from None
+        raise corrupt_file(path, f"not a readable .npz ({type(exc).__name__}: {exc})") from None
     if not out:
-        raise _corrupt(path, "an empty .npz")
-    missing = [name for name in require if name not in out]
+        raise corrupt_file(path, "an empty .npz")
+    missing = [name for name in (*require, *finite) if name not in out]
     if missing:
-        raise _corrupt(path, f"missing member(s) {', '.join(missing)}")
-    bad = [name for name in require if out[name].dtype.kind in "fc" and not np.all(np.isfinite(out[name]))]
+        raise corrupt_file(path, f"missing member(s) {', '.join(missing)}")
+    bad = [name for name in finite if out[name].dtype.kind in "fc" and not np.all(np.isfinite(out[name]))]
     if bad:
-        raise _corrupt(path, f"non-finite values in {', '.join(bad)}")
+        raise corrupt_file(path, f"non-finite values in {', '.join(bad)}")
     return out
 
 
@@ -123,11 +124,11 @@ def load_json(path):
         with open(path) as fh:
             return json.load(fh)
     except FileNotFoundError:
-        raise _corrupt(path, "missing") from None
+        raise corrupt_file(path, "missing") from None
     except json.JSONDecodeError as exc:
-        raise _corrupt(path, f"not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
+        raise corrupt_file(path, f"not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise _corrupt(path, f"cannot be read ({exc})") from None
+        raise corrupt_file(path, f"cannot be read ({exc})") from None
 
 
 def load_model(path) -> tuple[np.ndarray, np.ndarray]:
@@ -136,10 +137,10 @@ def load_model(path) -> tuple[np.ndarray, np.ndarray]:
     try:
         B, A = np.array(fit["B"], float), np.array(fit["A"], float)
     except (KeyError, TypeError, ValueError) as exc:
-        raise _corrupt(path, f"not a fitted model ({type(exc).__name__}: {exc})") from None
+        raise corrupt_file(path, f"not a fitted model ({type(exc).__name__}: {exc})") from None
     if not (B.ndim == A.ndim == 1 and B.size and A.size and np.all(np.isfinite(B))
             and np.all(np.isfinite(A))):
-        raise _corrupt(path, "the fitted model's coefficients are empty or not finite")
+        raise corrupt_file(path, "the fitted model's coefficients are empty or not finite")
     return B, A
 
 
@@ -190,7 +191,6 @@ def log_to(path):
         except StudyError as exc:
             # an expected failure: its message says what to do, a traceback would only hide it
             logging.getLogger("adaptive_inverse").error("%s: %s", type(exc).__name__, exc)
-            sys.stdout, sys.stderr = old_out, old_err
             raise SystemExit(f"{type(exc).__name__}: {exc}") from None
         except BaseException:
             logging.getLogger("adaptive_inverse").exception("step failed")
@@ -218,10 +218,10 @@ def damaged_results(root) -> list[str]:
                 if not zf.namelist():
                     raise zipfile.BadZipFile("no members")
         except (zipfile.BadZipFile, OSError, EOFError) as exc:
-            lines.append(f"{path}: damaged ({exc}) -- delete it and run snakemake again (it is rebuilt)")
+            lines.append(str(corrupt_file(path, f"damaged ({exc})")))
     for path in sorted(root.rglob("*.json")):
         try:
             json.loads(path.read_text())
         except (json.JSONDecodeError, OSError, UnicodeDecodeError) as exc:
-            lines.append(f"{path}: damaged ({exc}) -- delete it and run snakemake again (it is rebuilt)")
+            lines.append(str(corrupt_file(path, f"damaged ({exc})")))
     return lines

@@ -498,24 +498,17 @@ def load_run(path) -> SeekRun:
 
     from pathlib import Path
 
-    from .io import CorruptFileError
+    from .io import corrupt_file
 
-    d = load_npz(path)
-    remedy = "delete it and run snakemake again (it is rebuilt)"
-    missing = [f.name for f in fields(SeekRun) if f.name not in d]
-    if missing:
-        raise CorruptFileError(f"{path}: not a seek run (missing {', '.join(missing)}) -- {remedy}")
+    d = load_npz(path, require=[f.name for f in fields(SeekRun)],
+                 finite=("y", "r", "settling", "encoder_gain", "track"))
     variant = str(d["variant"])
     named = [part for part in Path(path).parts if part in VARIANTS]
     if named and named[-1] != variant:
-        raise CorruptFileError(f"{path}: holds a run of {variant!r}, but its path names "
-                               f"{named[-1]!r} -- {remedy}")
-    for name in ("y", "r", "settling", "encoder_gain", "track"):
-        if not np.all(np.isfinite(d[name])):
-            raise CorruptFileError(f"{path}: non-finite values in '{name}' -- {remedy}")
+        raise corrupt_file(path, f"holds a run of {variant!r}, but its path names {named[-1]!r}")
     shapes = {d[name].shape[0] for name in _ARRAYS}
     if len(shapes) != 1:
-        raise CorruptFileError(f"{path}: members of different lengths {sorted(shapes)} -- {remedy}")
+        raise corrupt_file(path, f"members of different lengths {sorted(shapes)}")
     return SeekRun(variant=variant, meta=json.loads(str(d["meta"])), **{name: d[name] for name in _ARRAYS})
 
 

@@ -148,11 +148,13 @@ def cross_problems(config: dict, loop=None) -> list[str]:
     for key, f in freqs.items():
         if f is not None and not f < nyq:
             lines.append(f"{key} = {f}: must be below {where}")
+    from .identification import band_hz, excited_lines
+
     P = ident["period_samples"]
-    lo, hi = ident["band_low_hz"], high if high is not None else 0.993 * nyq
-    if not any(lo <= k / (P * loop.dt) <= hi for k in range(1, (P + 1) // 2)):
-        lines.append(f"identification.band_low_hz/band_high_hz = {lo:g}-{hi:g} Hz: no FFT line of a "
-                     f"{P}-sample period (spacing {1 / (P * loop.dt):.4g} Hz) lies in the band")
+    band = band_hz(ident, loop.dt)
+    if excited_lines(P, band, loop.dt).size == 0:
+        lines.append(f"identification.band_low_hz/band_high_hz = {band[0]:g}-{band[1]:g} Hz: no FFT "
+                     f"line of a {P}-sample period (spacing {1 / (P * loop.dt):.4g} Hz) lies in the band")
     lines += _seek_map_memory(config, loop)
     dc = loop.dc_gain
     if fit["dc_constraint"] and abs(dc - 1.0) > DC_TOL:

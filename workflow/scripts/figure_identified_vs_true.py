@@ -2,6 +2,7 @@
 import numpy as np
 
 from adaptive_inverse.figures import fig_identified_vs_true
+from adaptive_inverse.identification import BAND_HIGH_NYQUIST_FRACTION
 from adaptive_inverse.io import log_to, save_figure
 from adaptive_inverse.model import freqresp, theta_to_polys
 from adaptive_inverse.plant import plant_from_config
@@ -11,7 +12,7 @@ from adaptive_inverse.variants import VARIANT_LABELS
 with log_to(snakemake.log[0]):  # noqa: F821
     plant = plant_from_config(snakemake.params.plant, snakemake.input.loop)  # noqa: F821
     dt = plant.sample_time
-    f = np.logspace(1, np.log10(0.993 * 0.5 / dt), 600)
+    f = np.logspace(1, np.log10(BAND_HIGH_NYQUIST_FRACTION * 0.5 / dt), 600)
     runs = [load_run(path) for path in snakemake.input.runs]  # noqa: F821
     track = int(runs[0].track[-1])
     (num, den), _ = plant.closed_loop_polys(float(plant.seek_gain(track)))

@@ -7,7 +7,7 @@ from adaptive_inverse.loop import load_closed_loop
 
 cfg = snakemake.params.fit  # noqa: F821
 with log_to(snakemake.log[0]) as log:  # noqa: F821
-    frf = load_npz(snakemake.input.frf, require=FRF_MEMBERS)  # noqa: F821
+    frf = load_npz(snakemake.input.frf, finite=FRF_MEMBERS)  # noqa: F821
     dt = float(frf["dt"])
     truth = load_closed_loop(snakemake.input.loop, normalise_dc=snakemake.params.normalise_dc)  # noqa: F821
     as_written = load_closed_loop(snakemake.input.loop, honour_stated=False)  # noqa: F821
