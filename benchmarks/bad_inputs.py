@@ -100,6 +100,34 @@ def cases():
         ),
         ("unknown key", {"plant": {"sensor_nosie": 0.01}}, "unknown key"),
         ("long-run block > run", {"longrun": {"block_seeks": 50000}}, "longrun.block_seeks"),
+        (
+            "population mode beyond Nyquist",
+            {"population": {"spread": {"mode_freq": 0.1}}},
+            "population.spread.mode_freq",
+        ),
+        (
+            "population damping reaching 1",
+            {"population": {"spread": {"dominant_damping": 0.2}}},
+            "population.spread.dominant_damping",
+        ),
+        (
+            "population without the fixed inverse",
+            {"population": {"variants": ["adaptive_lpf"]}},
+            "population.variants",
+        ),
+        (
+            "population with the structural guard",
+            {"rls": {"guard": "structural"}},
+            "rls.guard",
+        ),
+        (
+            "population ripple reaching the gain",
+            {
+                "plant": {"encoder_gain_variation": 0.4},
+                "population": {"spread": {"ripple_amplitude": 1.0}},
+            },
+            "population.spread.ripple_amplitude",
+        ),
     ]
     out += [(label, cfg, key, {}) for label, cfg, key in cross]
     loops = {

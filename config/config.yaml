@@ -10,6 +10,8 @@ plant:                          # the synthetic servo track writer (truth)
   encoder_gain_offset: 1.0
   encoder_gain_variation: 0.05
   encoder_period: 56
+  encoder_phase_deg: 0.0
+  loop_gain: 1.0
   sensor_noise: 0.0075
   quantisation: 0.0005
   mode_freq_hz: 6800.0
@@ -102,6 +104,21 @@ sweeps:                         # one key over a list of values, beyond the pape
     - {name: covariance_reset_seek, key: covariance_reset.seek, values: [1, 2, 5, 20]}
     - {name: forgetting, key: rls.forgetting, values: [0.98, 0.99, 0.995, 1.0]}
     - {name: settling_window, key: settling.window, values: [0.02, 0.05, 0.1]}
+
+population:                     # drives beyond the paper's one machine
+  n_drives: 300
+  seed: 11
+  noise_seed: 1000
+  variants: [nonadaptive, adaptive_lpf_reset]
+  chunk_drives: 150
+  tracks_per_surface: 500000    # "over 500,000 single-track seeks per disk drive"
+  spread:                       # relative std (normal, clipped at 3 sigma)
+    dominant_freq: 0.05
+    dominant_damping: 0.1
+    mode_freq: 0.02
+    ripple_amplitude: 0.5       # uniform, +- this fraction
+    random_ripple_phase: true
+    loop_gain: 0.05
 
 sensitivity:                    # what else was tried: each scenario changes a few keys
   seeds: [101, 102]

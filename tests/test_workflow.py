@@ -129,11 +129,12 @@ def test_report_holds_the_description_the_paper_every_table_and_figure(study):
     for label in ("Table I", "Table II", "Table III", "Table IV", "Table V"):
         assert f'"table": "{label}"' in report, label
     figures = sorted((study / "results" / "figures").glob("*.png"))
-    assert len(figures) == 20
+    assert len(figures) == 21
     for png in figures:  # every figure, labelled with its number
         assert png.name in report, png.name
     assert '"figure": "Fig. \\u20074", "shows": "settling time, fixed inverse"' in report
-    assert '"figure": "Fig. S5"' in report
+    assert '"figure": "Fig. S5"' in report and '"figure": "Fig. S8"' in report
+    assert '"table": "Table VIII"' in report
     # Chromium refuses data URLs over 2 MB: the paper must stay below to show in the report
     assert (study / "results" / "paper" / "paper.html").stat().st_size < 1_400_000
 
@@ -188,6 +189,50 @@ def test_sweep_outputs(study):
     assert len(point) == 2 * 2 * 60 and set(point.seed) == {101, 102}
     html = (study / "results" / "paper" / "paper.html").read_text()
     assert "Table W1" in html and "Table W2" in html and "a wide range of LPFs" in html
+
+
+def test_population_outputs(study):
+    tables = study / "results" / "tables"
+    table = pd.read_csv(tables / "population.csv")
+    # .test: 6 drives in chunks of 4, the default variants
+    assert list(table.drive) == list(range(6))
+    for v in ("nonadaptive", "adaptive_lpf_reset"):
+        for stat in ("mean", "p90", "worst", "steady_mean", "steady_worst", "inverse_failures"):
+            assert table[f"{v}_{stat}"].notna().all(), (v, stat)
+        assert sorted(p.name for p in (study / "results" / "population" / v).iterdir()) == [
+            "chunk0.npz",
+            "chunk1.npz",
+        ]
+    saved = table.saved_s_per_surface_adaptive_lpf_reset
+    gain = table.nonadaptive_mean - table.adaptive_lpf_reset_mean
+    pd.testing.assert_series_equal(saved, gain * 500_000 * 68e-6, check_names=False)
+    summary = pd.read_csv(tables / "population_summary.csv")
+    assert set(summary.variant) == {"nonadaptive", "adaptive_lpf_reset"}
+    assert (summary.drives == 6).all()
+    assert (study / "results" / "figures" / "figS8_population.png").exists()
+    html = (study / "results" / "paper" / "paper.html").read_text()
+    assert "A population of drives" in html and "Table VIII" in html
+
+
+def test_more_drives_rerun_only_the_changed_chunk_and_the_summaries(study, tmp_path):
+    jobs = _with_config(study, tmp_path, "population:\n  n_drives: 8\n")
+    chunks = {out for rule, out in jobs if rule == "population_chunk"}
+    assert chunks == {
+        "results/population/nonadaptive/chunk1.npz",
+        "results/population/adaptive_lpf_reset/chunk1.npz",
+    }
+    rules = {rule for rule, _ in jobs}
+    assert rules == {
+        "population_chunk",
+        "population_table",
+        "report_table",
+        "config_used",
+        "paper",
+        "all",
+    }, rules
+    # the surface's track count only changes the table
+    jobs = _with_config(study, tmp_path, "population:\n  tracks_per_surface: 250000\n")
+    assert "population_chunk" not in {rule for rule, _ in jobs}
 
 
 def test_inverse_comparison_outputs(study):
@@ -356,6 +401,8 @@ def other_loop_study(tmp_path_factory):
     (work / "other.yaml").write_text(
         "plant:\n  model_file: hdd_loop.json\n"
         "fit:\n  n_poles: 9\n  n_zeros: 8\n  max_iterations: 100\n  tolerance: 1.0e-8\n"
+        # its dominant pair is damped 0.87: a 10 % damping spread would reach 1 at 3 sigma
+        "population:\n  spread:\n    dominant_damping: 0.04\n"
     )
     snakemake(work, "--configfile", TEST_CONFIG, "other.yaml")
     return work, num, den
@@ -658,7 +705,7 @@ def test_workflow_runs_as_a_module_from_another_directory(study, tmp_path):
     )
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
     # the deployed run's results are the workflow's own, byte for byte
-    assert len(_same_bytes(study / "results", deployed / "results", "tables/*.csv")) == 9
+    assert len(_same_bytes(study / "results", deployed / "results", "tables/*.csv")) == 11
     _same_bytes(study / "results", deployed / "results", "seeks/*.csv")
     assert (deployed / "results" / "paper" / "paper.pdf").read_bytes()[:4] == b"%PDF"
     assert not (deployed / "data").exists() and not (deployed / "src").exists()

@@ -20,3 +20,6 @@ sweeps:
     - {name: trajectory_d, key: trajectory.d, values: [3, 4]}
     - {name: taylor_order, key: inverse.taylor_order, values: [0, 1]}
     - {name: inverse_method, key: inverse.method, values: [taylor, zpetc, zmetc, npz_ignore]}
+population:
+  n_drives: 6
+  chunk_drives: 4

@@ -79,6 +79,20 @@ def _default(node: dict) -> str:
     return f"`{json.dumps(node['default'])}`"
 
 
+def _rows(prefix: str, node: dict) -> list[str]:
+    """One row per key under ``node``; a sub-section (an object with its own keys) gets
+    its row, then one row per key of its own (``section.sub.key``)."""
+    rows = []
+    for key, sub in node.get("properties", {}).items():
+        rows.append(
+            f"| `{prefix}.{key}` | {_text(_default(sub))} | {_text(_allowed(sub))} "
+            f"| {_text(sub.get('description', ''))} |"
+        )
+        if sub.get("type") == "object" and "properties" in sub:
+            rows += _rows(f"{prefix}.{key}", sub)
+    return rows
+
+
 def render(root: dict | None = None) -> str:
     """The Markdown of ``config/README.md`` for the schema ``root`` (default: the package's)."""
     root = schema() if root is None else root
@@ -88,11 +102,7 @@ def render(root: dict | None = None) -> str:
         if node.get("description"):
             lines += [_text(node["description"]), ""]
         lines += ["| key | default | allowed | meaning |", "|---|---|---|---|"]
-        for key, sub in node.get("properties", {}).items():
-            lines.append(
-                f"| `{section}.{key}` | {_text(_default(sub))} | {_text(_allowed(sub))} "
-                f"| {_text(sub.get('description', ''))} |"
-            )
+        lines += _rows(section, node)
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 

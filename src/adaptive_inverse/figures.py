@@ -459,3 +459,67 @@ def fig_nmp_tracking(tracks: dict, true_count: int):
     _title(ac, "Fig. S7. NMP zeros of the adaptive estimates, seek by seek")
     fig.tight_layout()
     return fig
+
+
+def fig_population(table, variants, tracks_per_surface: int, startup_seeks: int):
+    """Fig. S8: a population of drives -- the distribution over the drives of the mean
+    settling time (all seeks; dashed: the steady state) and of the worst steady-state seek
+    per variant (ECDFs), and of the servo-track-writer time each adaptive variant saves
+    per surface (histogram)."""
+    from .variants import VARIANT_LABELS
+
+    D = len(table)
+    fig, axes = plt.subplots(1, 3, figsize=(10.0, 3.9))
+    frac = np.arange(1, D + 1) / D
+    for n, v in enumerate(variants):
+        label = VARIANT_LABELS.get(v, v)
+        axes[0].step(
+            np.sort(table[f"{v}_mean"]),
+            frac,
+            where="post",
+            color=f"C{n}",
+            lw=1.2,
+            label=f"{label}: all seeks",
+        )
+        axes[0].step(
+            np.sort(table[f"{v}_steady_mean"]),
+            frac,
+            where="post",
+            color=f"C{n}",
+            lw=0.9,
+            ls="--",
+            label=f"{label}: steady state",
+        )
+        axes[1].step(np.sort(table[f"{v}_steady_worst"]), frac, where="post", color=f"C{n}", lw=1.2)
+    axes[0].set_xlabel("mean $t_s$ of the drive (samples)")
+    axes[0].set_title("mean settling time per drive", fontsize=9)
+    axes[1].set_xlabel(f"worst $t_s$ of the drive, seeks {startup_seeks + 1}- (samples)")
+    axes[1].set_title("worst steady-state seek per drive", fontsize=9)
+    for ax in axes[:2]:
+        ax.grid(alpha=0.3)
+        ax.set_ylim(0, 1.02)
+    axes[0].set_ylabel("fraction of drives")
+    ax = axes[2]
+    for n, v in enumerate(variants):
+        if v == "nonadaptive":
+            continue
+        ax.hist(
+            table[f"saved_s_per_surface_{v}"],
+            bins=min(40, max(5, D // 8)),
+            color=f"C{n}",
+            alpha=0.6,
+        )
+    ax.axvline(0.0, color="k", lw=0.8)
+    ax.set_xlabel(f"time saved per surface of {tracks_per_surface:,} seeks (s)")
+    ax.set_ylabel("drives")
+    ax.set_title("settling time saved against the fixed inverse", fontsize=9)
+    ax.grid(alpha=0.3)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
+    fig.suptitle(
+        f"Fig. S8. A population of {D} drives: settling time of the fixed inverse of the "
+        "nominal drive's model and of the adaptive inverse",
+        fontsize=10,
+    )
+    fig.tight_layout(rect=(0, 0.12, 1, 1))
+    return fig

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lapack
 
+from .filtering import convolve_rows
 from .model import trim_leading_zeros
 
 
@@ -224,9 +225,14 @@ def taylor_inverse(
         )
     p = n - m_m - m_n
     k_p = p + m_n + m_T
-    num = np.convolve(A, alpha[::-1])  # degree n + m_T
+    num = convolve_rows(A, alpha[::-1])  # degree n + m_T
     den = np.concatenate((Bm, np.zeros(k_p))) * norm  # degree k_p + m_m = n + m_T
     assert num.size == den.size
+    # without NMP zeros m_T is 0: trailing zeros (absent powers of z^-1, the same filter)
+    # keep the coefficient count n + taylor_order + 1 of every estimate's inverse
+    pad = int(taylor_order) - m_T
+    if pad:
+        num, den = np.concatenate((num, np.zeros(pad))), np.concatenate((den, np.zeros(pad)))
     return Inverse(
         num=num / den[0],
         den=den / den[0],

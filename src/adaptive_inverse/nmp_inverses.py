@@ -28,8 +28,11 @@ response), ``d`` for ZMETC.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
+from .filtering import convolve_rows
 from .inversion import Inverse, InversionError, split_zeros, taylor_inverse
 from .model import trim_leading_zeros
 
@@ -86,15 +89,21 @@ def npz_ignore_inverse(B, A, dc_tol: float = 1e-9) -> Inverse:
 def zpetc_inverse(B, A, dc_tol: float = 1e-9) -> Inverse:
     """ZPETC (Tomizuka 1987): zero phase error, unity DC gain (see the module docstring)."""
     A, Bm, Bu, d, s, bu1 = _factors(B, A, dc_tol)
-    num = np.convolve(A, Bu[::-1])  # A(z) B~_u(z): B~_u has B_u's coefficients reversed
+    num = convolve_rows(A, Bu[::-1])  # A(z) B~_u(z): B~_u has B_u's coefficients reversed
     den = np.concatenate((Bm * bu1**2, np.zeros(d + 2 * s)))
-    return _inverse(num, den, d + s, s, Bu, "zpetc")  # delay: the zero-phase centre of T
+    # trailing zeros (powers of z^-1 that are absent) up to the count of the most NMP zeros
+    # B can have, n + m + 1: one coefficient count for every estimate (the same filter)
+    pad = (A.size + Bm.size + Bu.size - 2) - num.size
+    inv = _inverse(num, den, d + s, s, Bu, "zpetc")
+    return replace(
+        inv, num=np.pad(inv.num, (0, pad)), den=np.pad(inv.den, (0, pad))
+    )  # delay: the zero-phase centre of T
 
 
 def zmetc_inverse(B, A, dc_tol: float = 1e-9) -> Inverse:
     """ZMETC: an all-pass response, ``|T| = 1`` (see the module docstring)."""
     A, Bm, Bu, d, s, bu1 = _factors(B, A, dc_tol)
-    den = np.concatenate((np.convolve(Bm, Bu[::-1]), np.zeros(d)))
+    den = np.concatenate((convolve_rows(Bm, Bu[::-1]), np.zeros(d)))
     return _inverse(A, den, d, s, Bu, "zmetc")
 
 

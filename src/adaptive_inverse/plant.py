@@ -58,6 +58,13 @@ class PlantParams:
     encoder_period : float
         Period of the fluctuation in tracks (56: the optical grating's
         angular fringe spacing, Section III-A).
+    encoder_phase_deg : float
+        Phase of the fluctuation at track 0 (degrees): where the grating's
+        fringe pattern starts on this drive,
+        ``k(x) = k0 + delta sin(2 pi x / period + phase)``.
+    loop_gain : float
+        Gain of the loop (VCM torque constant times power-amplifier gain)
+        relative to the nominal loop: multiplies ``L`` (1 = the nominal).
     sensor_noise : float
         Standard deviation of white sensor noise (track).
     quantisation : float
@@ -83,6 +90,8 @@ class PlantParams:
     encoder_gain_offset: float = _P["encoder_gain_offset"]
     encoder_gain_variation: float = _P["encoder_gain_variation"]
     encoder_period: float = _P["encoder_period"]
+    encoder_phase_deg: float = _P["encoder_phase_deg"]
+    loop_gain: float = _P["loop_gain"]
     sensor_noise: float = _P["sensor_noise"]
     quantisation: float = _P["quantisation"]
     mode_freq_hz: float = _P["mode_freq_hz"]
@@ -98,6 +107,8 @@ class PlantParams:
             "encoder_gain_offset": self.encoder_gain_offset > 0,
             "encoder_gain_variation": 0 <= self.encoder_gain_variation < self.encoder_gain_offset,
             "encoder_period": self.encoder_period > 0,
+            "encoder_phase_deg": bool(np.isfinite(self.encoder_phase_deg)),
+            "loop_gain": 0 < self.loop_gain <= 2,
             "sensor_noise": self.sensor_noise >= 0,
             "quantisation": self.quantisation >= 0,
             "mode_freq_hz": self.mode_freq_hz >= 0,
@@ -125,12 +136,12 @@ class PlantParams:
 
 
 def encoder_gain(track, params: PlantParams) -> np.ndarray:
-    """``k(x) = k0 + delta sin(2 pi x / period)`` at track(s) ``x``."""
+    """``k(x) = k0 + delta sin(2 pi x / period + phase)`` at track(s) ``x``."""
     # reduce modulo the period first, so every visit of a track phase gives
     # bit-identical gains (seek runs cache one seek map per distinct gain)
     x = np.mod(np.asarray(track, float), params.encoder_period)
     return params.encoder_gain_offset + params.encoder_gain_variation * np.sin(
-        2 * np.pi * x / params.encoder_period
+        2 * np.pi * x / params.encoder_period + np.deg2rad(params.encoder_phase_deg)
     )
 
 
@@ -214,7 +225,7 @@ class Plant:
         """Numerator and denominator of ``L' = L M`` (descending powers)."""
         B, A = self.nominal_polys
         Bp = np.concatenate((np.zeros(A.size - B.size), B))
-        Ln, Ld = B, A - Bp
+        Ln, Ld = B * self.params.loop_gain, A - Bp
         Mn, Md = structural_mode(self.params, self.sample_time)
         return polymul(Ln, Mn), polymul(Ld, Md)
 

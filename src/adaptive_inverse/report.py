@@ -53,6 +53,17 @@ TABLES = {
         "seeks with the true count, more or fewer, and how far the true NMP zeros are from "
         "the estimate's.",
     ),
+    "population_summary": (
+        "Table VIII",
+        "A population of drives: the distribution over the drives of each variant's mean, "
+        "steady-state, p90 and worst settling time and of the time saved against the fixed "
+        "inverse of the nominal drive's model.",
+    ),
+    "population": (
+        "Table VIII, per drive",
+        "A population of drives: each drive's parameters, settling statistics per variant "
+        "and the servo-track-writer time saved per 1000 seeks and per surface.",
+    ),
     "nmp_zeros": (
         "Table II, NMP zeros",
         "Seeks per number of NMP zeros of the inverse in use, per variant.",

@@ -50,6 +50,7 @@ from scipy import signal
 from .defaults import DEFAULTS
 from .errors import StudyError
 from .estimators import RLS_FORMS, FixedModel
+from .filtering import step_contributions, trajectory_steps
 from .guards import GUARDS, structural_problem
 from .inversion import Inverse, InversionError
 from .model import tf_polys
@@ -261,14 +262,19 @@ class SeekCommand:
         self.N = settings.kf + 1
         self.taylor_order = settings.taylor_order
         self.method = settings.inverse_method
-        self._yd = desired_trajectory(settings.d, self.N * settings.tail_seeks)
-        self._tail = np.zeros(self._yd.size)
+        K = self.N * settings.tail_seeks
+        self._steps = trajectory_steps(desired_trajectory(settings.d, K))
+        self._tail = np.zeros(K)
         self.inverse: Inverse | None = None
 
     def hold(self, inverse: Inverse) -> None:
-        """Use ``inverse`` from the next seek on."""
+        """Use ``inverse`` from the next seek on: its response to ``y_d``
+        (``lfilter(num, den, y_d)``, computed as :func:`.filtering.step_contributions`
+        does for the batched drives)."""
         self.inverse = inverse
-        self._contrib = signal.lfilter(inverse.num, inverse.den, self._yd)
+        self._contrib = step_contributions(
+            inverse.num[None], inverse.den[None], self._steps, self._tail.size
+        )[0]
 
     def invert(self, B, A) -> None:
         """Hold the inverse of ``B/A`` (the paper's: Taylor, eq. 7-8; or another

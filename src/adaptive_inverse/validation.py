@@ -17,6 +17,7 @@ _RULES = {
     "type": lambda v: f"of type {v}",
     "minItems": lambda v: f"at least {v} items",
     "uniqueItems": lambda v: "without repeated items",
+    "contains": lambda v: f"a list that includes {v.get('const', v)}",
 }
 
 
@@ -235,6 +236,24 @@ def config_problems(config: dict, loop=None) -> list[str]:
     return schema_problems(config, schema()) or cross_problems(config, loop)
 
 
+def population_problems(config: dict, loop=None) -> list[str]:
+    """The population study's keys against the seeks and the loop (see :mod:`.population`)."""
+    pop = config["population"]
+    lines = []
+    adaptive = [v for v in pop["variants"] if v != "nonadaptive"]
+    if adaptive and config["rls"]["guard"] != "none":
+        lines.append(
+            f"rls.guard = {config['rls']['guard']!r}: the population's batched drives implement "
+            "only 'none'; remove the adaptive variants from population.variants or set "
+            "rls.guard: none"
+        )
+    if loop is not None:
+        from .population import PopulationSpread, spread_problems
+
+        lines += spread_problems(loop, config["plant"], PopulationSpread.from_config(pop))
+    return lines
+
+
 def scenario_problems(config: dict, loop=None) -> list[str]:
     """Every sensitivity scenario's merged config checked like the config itself."""
     lines = []
@@ -277,7 +296,11 @@ def check_consistency(config: dict, loop=None) -> None:
     if not problems:
         from .sweeps import sweep_problems
 
-        problems = scenario_problems(config, loop) + sweep_problems(config, loop)
+        problems = (
+            scenario_problems(config, loop)
+            + sweep_problems(config, loop)
+            + population_problems(config, loop)
+        )
     _raise(problems)
 
 

@@ -6,6 +6,7 @@ from pathlib import Path
 
 from adaptive_inverse import params as study_params
 from adaptive_inverse.loop import find_loop_file
+from adaptive_inverse.population import chunk_bounds
 from adaptive_inverse.sweeps import override, swept_variants, value_label
 from adaptive_inverse.variants import VARIANT_SECTIONS
 
@@ -361,3 +362,44 @@ def inverse_comparison_inputs(wildcards):
         if sweep is not None:
             inputs[name] = f"results/tables/sweeps/{sweep}.csv"
     return inputs
+
+
+# A population of drives (workflow/rules/population.smk)
+
+POP = config["population"]
+POP_VARIANTS = list(POP["variants"])
+POP_CHUNK_BOUNDS = chunk_bounds(int(POP["n_drives"]), int(POP["chunk_drives"]))
+POPULATION_CHUNKS = {
+    v: [f"results/population/{v}/chunk{k}.npz" for k in range(len(POP_CHUNK_BOUNDS))]
+    for v in POP_VARIANTS
+}
+POPULATION_TABLE = "results/tables/population.csv"
+POPULATION_SUMMARY = "results/tables/population_summary.csv"
+
+
+def population_chunk_inputs(wildcards):
+    """The code and the loop; the nominal drive's fitted model for the nonadaptive runs."""
+    inputs = {"code": src("batched", "population", "seeks", "plant", "io"), "loop": LOOP_FILE}
+    if wildcards.popvariant == "nonadaptive":
+        inputs["model"] = model_file()
+    return inputs
+
+
+def population_chunk_params(wildcards):
+    """What one chunk's drives depend on: the run's keys, the drive draws and noise seeds,
+    its drives (not n_drives: more drives leave the full chunks as they are)."""
+    first, stop = POP_CHUNK_BOUNDS[int(wildcards.chunk)]
+    return {
+        "run": study_params.seek_params(config, wildcards.popvariant),
+        "population": {k: POP[k] for k in ("seed", "noise_seed", "spread")},
+        "first": first,
+        "stop": stop,
+    }
+
+
+def population_table_params():
+    """The table's keys; the start-up is the sweeps' (sweeps.startup_seeks)."""
+    return {
+        **{k: POP[k] for k in ("n_drives", "variants", "tracks_per_surface")},
+        "startup_seeks": config["sweeps"]["startup_seeks"],
+    }

@@ -30,6 +30,7 @@ FIGURE_TITLES = {
     "figS5_longrun": "long runs in blocks, with and without leakage",
     "figS6_inverse_comparison": "NMP inverses compared on the noise-free model",
     "figS7_nmp_tracking": "NMP zeros of the adaptive estimates, seek by seek",
+    "figS8_population": "a population of drives: settling time and time saved",
 }
 
 # figure stem -> (kind, variant, caption); the paper's number where it has one

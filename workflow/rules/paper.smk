@@ -17,6 +17,11 @@ PAPER_INPUTS["inverses"] = [
     NMP_TRACKING_TABLE,
     "results/figures/figS7_nmp_tracking.png",
 ]
+PAPER_INPUTS["population"] = [
+    POPULATION_TABLE,
+    POPULATION_SUMMARY,
+    "results/figures/figS8_population.png",
+]
 PAPER_INPUTS["sweeps"] = [*SWEEP_TABLES, *(f for f in SWEEP_FIGURES if f.endswith(".png"))]
 
 

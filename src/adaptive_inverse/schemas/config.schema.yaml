@@ -73,6 +73,28 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 56
+      encoder_phase_deg:
+        description: >
+          Phase (degrees) of the encoder-gain fluctuation at track 0,
+          k(x) = k0 + delta sin(2 pi x / 56 + phase): where the grating's fringe
+          pattern starts relative to the first track.  It only shifts which
+          seeks fall on the low-gain half of the cycle; a population of drives
+          (population.*) draws it per drive.
+        type: number
+        minimum: -360
+        maximum: 360
+        default: 0.0
+      loop_gain:
+        description: >
+          Gain of the loop (VCM torque constant times power-amplifier gain)
+          relative to the loop of plant.model_file: multiplies L = B/(A - B),
+          during identification and seeks alike (unlike loop_gain_drift).
+          1 = the file's loop.  A population of drives (population.*) draws it
+          per drive: torque constants spread by a few percent across a batch.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 2
+        default: 1.0
       sensor_noise:
         description: >
           Standard deviation of white position-sensor noise (track), fed back
@@ -434,6 +456,119 @@ properties:
               type: array
               minItems: 1
               items: {type: [number, integer, boolean, string]}
+  population:
+    description: >
+      A population of drives beyond the paper's one machine (its Introduction:
+      "if we choose a fixed y_d that every unit in the HDD population is
+      capable of tracking, we would be sacrificing performance on many
+      units").  Every drive is the plant section's STW with its own dominant
+      second-order dynamics (the closed-loop pole pair nearest the bandwidth),
+      structural-mode frequency, encoder-ripple amplitude and phase and loop
+      gain; drive 0 is the plant itself.  Each drive runs the nonadaptive
+      inverse of the model fitted to the nominal drive (the main fit: a line
+      identifies one reference unit and designs once) and the adaptive
+      variants, all drives of a chunk simulated at once.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_drives:
+        description: Number of drives (drive 0 the nominal one).
+        type: integer
+        minimum: 1
+        maximum: 100000
+        default: 300
+      seed:
+        description: >
+          Seed of the drive draws.  Drive i's parameters depend on the seed and i
+          only, so more drives keep the first ones.
+        type: integer
+        minimum: 0
+        default: 11
+      noise_seed:
+        description: Drive i's noise seed is noise_seed + i, the same in every variant.
+        type: integer
+        minimum: 0
+        default: 1000
+      variants:
+        description: >
+          The runs of every drive: nonadaptive (the reference of the time saved)
+          and at least one adaptive variant.
+        type: array
+        items: {enum: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset]}
+        minItems: 2
+        uniqueItems: true
+        contains: {const: nonadaptive}
+        default: [nonadaptive, adaptive_lpf_reset]
+      chunk_drives:
+        description: >
+          Drives per job (results/population/{variant}/chunk{k}.npz): the unit of
+          parallel and cluster work.  Bigger chunks vectorise better; memory is about
+          3 n_seeks (kf + 1) 8 bytes per drive.
+        type: integer
+        minimum: 1
+        default: 150
+      tracks_per_surface:
+        description: >
+          Single-track seeks the STW makes per surface, for the time saved per surface
+          (the paper: "over 500,000 single-track seeks per disk drive", Section III-A).
+        type: integer
+        minimum: 1
+        default: 500000
+      spread:
+        description: >
+          How the drives differ.  Relative standard deviations of normal draws,
+          clipped at 3 sigma (no drive beyond), except ripple_amplitude (uniform).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          dominant_freq:
+            description: >
+              Natural frequency of the dominant closed-loop pole pair (eq. 10: 1286 Hz),
+              relative std.  5 %: actuator inertia, torque constant and pivot stiffness
+              vary by a few percent across a batch and move the closed loop's dominant
+              pair with them.
+            type: number
+            minimum: 0
+            maximum: 0.3
+            default: 0.05
+          dominant_damping:
+            description: "Damping ratio of the dominant pair (eq. 10: 0.75), relative std."
+            type: number
+            minimum: 0
+            maximum: 0.3
+            default: 0.1
+          mode_freq:
+            description: >
+              The structural mode's frequency (plant.mode_freq_hz and its antiresonance,
+              scaled together), relative std.  2 % keeps the 6.8-6.9 kHz mode below the
+              7.35 kHz Nyquist frequency at 3 sigma.
+            type: number
+            minimum: 0
+            maximum: 0.3
+            default: 0.02
+          ripple_amplitude:
+            description: >
+              The encoder ripple's amplitude is uniform in
+              plant.encoder_gain_variation (1 +- ripple_amplitude).
+            type: number
+            minimum: 0
+            maximum: 1
+            default: 0.5
+          random_ripple_phase:
+            description: >
+              The ripple's phase is uniform in [0, 360) degrees per drive (where the
+              grating's fringes start on each unit); false: every drive has
+              plant.encoder_phase_deg.
+            type: boolean
+            default: true
+          loop_gain:
+            description: Loop gain (plant.loop_gain), relative std.
+            type: number
+            minimum: 0
+            maximum: 0.3
+            default: 0.05
   sensitivity:
     description: >
       Alternative settings, each run through the whole study (identification,
@@ -466,7 +601,8 @@ properties:
             plant:
               type: object
               propertyNames:
-                enum: [normalise_dc, encoder_gain_offset, encoder_gain_variation, encoder_period, sensor_noise,
+                enum: [normalise_dc, encoder_gain_offset, encoder_gain_variation, encoder_period,
+                       encoder_phase_deg, loop_gain, sensor_noise,
                        quantisation, mode_freq_hz, mode_zero_freq_hz, mode_damping, loop_gain_drift,
                        disturbance_rms, disturbance_freq_hz, disturbance_damping]
             rls:

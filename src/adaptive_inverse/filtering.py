@@ -1,0 +1,104 @@
+"""Arithmetic shared by the single-drive seek loop and the batched one (:mod:`.batched`).
+
+Both loops compute these with the same operations in the same order, on a
+(D, ...) stack of drives (D = 1 for the single-drive loop), so a drive's
+numbers do not depend on how many drives are simulated with it:
+
+* :func:`convolve_rows` -- polynomial products (the inverses' numerators and
+  denominators), summed in a fixed order (``numpy.convolve`` may use a BLAS dot
+  whose summation order is its own);
+* :func:`impulse_responses` and :func:`step_contributions` -- a held inverse's
+  response to the seek command ``y_d`` over its carried tail (:class:`.seeks.SeekCommand`):
+  the impulse response from powers of the inverse's companion matrix by repeated
+  doubling, convolved with the increments of ``y_d`` and summed.  Equal to
+  ``scipy.signal.lfilter(num, den, y_d)`` to round-off (tested).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+
+def convolve_rows(a, b) -> np.ndarray:
+    """Row-wise ``numpy.convolve`` of (D, la) and (D, lb) (or 1-D ``a``, ``b``): output ``k``
+    is ``sum_i a[i] b[k - i]`` added in increasing ``i`` from 0.0."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    la, lb = a.shape[-1], b.shape[-1]
+    if lb == 1:  # 0.0 + a[i] b[0] is a[i] b[0]
+        return a * b[..., :1]
+    out = np.zeros((*a.shape[:-1], la + lb - 1))
+    for i in range(la):
+        out[..., i : i + lb] += a[..., i, None] * b
+    return out
+
+
+def impulse_responses(num: np.ndarray, den: np.ndarray, K: int) -> np.ndarray:
+    """The first ``K`` samples (D, K) of the impulse responses of the filters ``num/den``
+    (D, L) in powers of ``z^-1`` (``den[:, 0] = 1``): ``h(0) = b_0``,
+    ``h(k) = c Ac^(k-1) e_1`` with the companion matrix ``Ac`` of ``den`` and
+    ``c = b[1:] - b_0 a[1:]``; the powers by repeated doubling, as elementwise
+    products summed over the state (a fixed order for any number of rows)."""
+    D, L = den.shape
+    h = np.empty((D, K))
+    h[:, 0] = num[:, 0]
+    if L == 1 or K == 1:
+        h[:, 1:] = 0.0
+        return h
+    q = L - 1
+    c = num[:, 1:] - num[:, :1] * den[:, 1:]
+    # rows of W: (Ac^j e_1)^T, j = 0 .. K-2, and W[:, w + i] = W[:, i] (Ac^w)^T
+    AcT = np.empty((D, q, q))
+    AcT[:] = _shift(q)
+    AcT[:, :, 0] = -den[:, 1:]
+    W = np.empty((D, K - 1, q))
+    W[:, 0] = _unit(q)
+    w, PT = 1, AcT
+    while w < K - 1:
+        step = min(w, K - 1 - w)
+        np.matmul(W[:, :step], PT, out=W[:, w : w + step])
+        w += step
+        if w < K - 1:
+            PT = _rowmat(PT, PT)
+    h[:, 1:] = _rowmat(W, c[:, :, None])[:, :, 0]
+    return h
+
+
+@lru_cache(maxsize=16)
+def _shift(q: int) -> np.ndarray:
+    """The companion matrix's transposed shift part: ones above the diagonal."""
+    m = np.eye(q, k=1)
+    m.setflags(write=False)
+    return m
+
+
+@lru_cache(maxsize=16)
+def _unit(q: int) -> np.ndarray:
+    e = np.zeros(q)
+    e[0] = 1.0
+    e.setflags(write=False)
+    return e
+
+
+def _rowmat(X, M):
+    """``X @ M`` for stacks (D, r, q) @ (D, q, k): one matrix product per row of the
+    stack, the same call for the same data whatever the stack's length."""
+    return np.matmul(X, M)
+
+
+def trajectory_steps(yd) -> list[tuple[int, float]]:
+    """The nonzero increments ``(k, y_d(k) - y_d(k-1))`` of a seek command."""
+    dyd = np.diff(np.asarray(yd, float), prepend=0.0)
+    return [(int(k), float(dyd[k])) for k in np.flatnonzero(dyd)]
+
+
+def step_contributions(num: np.ndarray, den: np.ndarray, steps, K: int) -> np.ndarray:
+    """The responses (D, K) of the filters ``num/den`` (D, L) to the command whose
+    increments are ``steps`` (:func:`trajectory_steps`): its impulse responses
+    convolved with the increments, then summed over time."""
+    h = impulse_responses(num, den, K)
+    g = np.zeros_like(h)
+    for lag, step in steps:
+        g[:, lag:] += step * h[:, : K - lag]
+    return np.cumsum(g, axis=1)

@@ -1,0 +1,44 @@
+# A population of drives (config population): every drive its own closed loop, each
+# chunk of drives x variant one job simulating its drives at once (adaptive_inverse.batched),
+# then the per-drive table, its summary over the drives and Fig. S8.
+
+
+wildcard_constraints:
+    popvariant="|".join(POP_VARIANTS) or "none",
+    chunk=r"\d+",
+
+
+rule population_chunk:
+    """Drives of one chunk run as one variant, all at once."""
+    input:
+        unpack(population_chunk_inputs),
+    output:
+        "results/population/{popvariant}/chunk{chunk}.npz",
+    log:
+        "results/logs/population/{popvariant}/chunk{chunk}.log",
+    benchmark:
+        "results/benchmarks/population/{popvariant}/chunk{chunk}.tsv"
+    params:
+        chunk=population_chunk_params,
+    script:
+        "../scripts/population_chunk.py"
+
+
+rule population_table:
+    """The per-drive table, the summary over the drives and Fig. S8."""
+    input:
+        **POPULATION_CHUNKS,
+        code=src("population", "figures", "io"),
+    output:
+        table=POPULATION_TABLE,
+        summary=POPULATION_SUMMARY,
+        pdf="results/figures/figS8_population.pdf",
+        png=figure_report("results/figures/figS8_population.png"),
+    log:
+        "results/logs/population/table.log",
+    benchmark:
+        "results/benchmarks/population/table.tsv"
+    params:
+        population=population_table_params(),
+    script:
+        "../scripts/population_table.py"
