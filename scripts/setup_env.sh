@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Create a venv from a pinned, hashed lock (idempotent; recreated when the lock changes).
-# Usage: bash scripts/setup_env.sh [--notebook] [VENV_DIR]
+# Usage: bash scripts/setup_env.sh [--notebook | --cluster] [VENV_DIR]
 #   (default)   environment.lock (the pipeline, tests, lint)      -> .venv
 #   --notebook  environment-notebook.lock (the same pins + JupyterLab) -> .venv-notebook
+#   --cluster   environment-cluster.lock (the same pins + the SLURM executor) -> .venv-cluster
 # JupyterLab is kept out of the pipeline's venv: its jsonschema format checkers
-# (rfc3987-syntax) add about 1.2 s to every snakemake start.
+# (rfc3987-syntax) add about 1.2 s to every snakemake start.  So is the SLURM executor
+# plugin: Snakemake imports every installed plugin (this one pulls in pandas) at every
+# start, the jobs' own included, about 0.6 s each.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 lock="$here/environment.lock"
@@ -12,6 +15,10 @@ default_venv="$here/.venv"
 if [ "${1:-}" = "--notebook" ]; then
   lock="$here/environment-notebook.lock"
   default_venv="$here/.venv-notebook"
+  shift
+elif [ "${1:-}" = "--cluster" ]; then
+  lock="$here/environment-cluster.lock"
+  default_venv="$here/.venv-cluster"
   shift
 fi
 venv="${1:-$default_venv}"

@@ -98,6 +98,17 @@ def _pins(path):
     return dict(re.findall(r"^([A-Za-z0-9_.\-]+)==([^ \\\n]+)", path.read_text(), re.M))
 
 
+def test_the_cluster_lock_has_the_pipelines_pins_plus_the_slurm_executor(root):
+    pipeline = _pins(root / "environment.lock")
+    cluster = _pins(root / "environment-cluster.lock")
+    assert {k: cluster.get(k) for k in pipeline} == pipeline
+    assert set(cluster) - set(pipeline) == {
+        "snakemake-executor-plugin-slurm",
+        "snakemake-executor-plugin-slurm-jobstep",
+    }
+    # kept out of the pipeline's venv: Snakemake imports every installed plugin at every start
+
+
 def test_the_notebook_lock_has_the_pipelines_pins_plus_jupyterlab(root):
     pipeline = _pins(root / "environment.lock")
     notebook = _pins(root / "environment-notebook.lock")
@@ -105,6 +116,6 @@ def test_the_notebook_lock_has_the_pipelines_pins_plus_jupyterlab(root):
     assert "jupyterlab" in notebook and "jupyterlab" not in pipeline
     # kept out of the pipeline's venv: its import costs every snakemake start about 1.2 s
     assert "rfc3987-syntax" not in pipeline
-    for lock in ("environment.lock", "environment-notebook.lock"):
+    for lock in ("environment.lock", "environment-notebook.lock", "environment-cluster.lock"):
         text = (root / lock).read_text()
         assert "--index-url" not in text and "--find-links" not in text

@@ -14,38 +14,10 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
-TEST_CONFIG = ".test/config/config.yaml"
-COPY = ["Snakefile", "workflow", "config", "src", "data", "paper", "notebooks", ".test"]
+from pipeline import ROOT, TEST_CONFIG, snakemake
+from pipeline import copy_tree as _copy_tree
 
 pytestmark = pytest.mark.slow
-
-
-def _copy_tree(dst: Path) -> Path:
-    dst.mkdir(parents=True, exist_ok=True)
-    for name in COPY:
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(src, dst / name, ignore=shutil.ignore_patterns("__pycache__"))
-        else:
-            shutil.copy2(src, dst / name)
-    return dst
-
-
-def snakemake(workdir: Path, *args, check=True):
-    env = dict(os.environ, PYTHONPATH=str(workdir / "src"), MPLBACKEND="Agg")
-    proc = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *args],
-        cwd=workdir,
-        env=env,
-        capture_output=True,
-        text=True,
-    )
-    out = proc.stdout + proc.stderr
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{out[-6000:]}")
-    return proc.returncode, out
 
 
 #: the rules that write seek runs (main and fidelity)
@@ -67,13 +39,6 @@ def planned_jobs(workdir: Path, *extra_configs) -> list[tuple[str, str]]:
 
 def seek_runs(jobs):
     return {out for rule, out in jobs if rule in SEEK_RULES}
-
-
-@pytest.fixture(scope="module")
-def study(tmp_path_factory):
-    work = _copy_tree(tmp_path_factory.mktemp("study"))
-    snakemake(work, "--configfile", TEST_CONFIG)
-    return work
 
 
 def test_end_to_end_outputs(study):

@@ -1,0 +1,34 @@
+"""Helpers of the end-to-end tests: a scratch copy of the workflow and a Snakemake call."""
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TEST_CONFIG = ".test/config/config.yaml"
+COPY = ["Snakefile", "workflow", "config", "src", "data", "paper", "notebooks", ".test"]
+
+
+def copy_tree(dst: Path) -> Path:
+    """The workflow's files (not results/ or venvs) copied to ``dst``."""
+    dst.mkdir(parents=True, exist_ok=True)
+    for name in COPY:
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dst / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy2(src, dst / name)
+    return dst
+
+
+def snakemake(workdir: Path, *args, check=True, python=None, env=None, cores=True):
+    """Run ``python -m snakemake`` in ``workdir`` (the jobs import its ``src/``)."""
+    env = dict(os.environ, PYTHONPATH=str(workdir / "src"), MPLBACKEND="Agg", **(env or {}))
+    cmd = [str(python or sys.executable), "-m", "snakemake", *(["--cores", "2"] if cores else [])]
+    proc = subprocess.run([*cmd, *args], cwd=workdir, env=env, capture_output=True, text=True)
+    out = proc.stdout + proc.stderr
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{out[-6000:]}")
+    return proc.returncode, out
