@@ -6,8 +6,9 @@
 #   --cluster   environment-cluster.lock (the same pins + the SLURM executor) -> .venv-cluster
 # JupyterLab is kept out of the pipeline's venv: its jsonschema format checkers
 # (rfc3987-syntax) add about 1.2 s to every snakemake start.  So is the SLURM executor
-# plugin: Snakemake imports every installed plugin (this one pulls in pandas) at every
-# start, the jobs' own included, about 0.6 s each.
+# plugin: Snakemake imports every installed plugin at every start, the jobs' own included;
+# this one imports pandas and runs `scontrol show config` (0.15 s more per start with a
+# SLURM controller answering, about 9 s where the SLURM client is installed but none is).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 lock="$here/environment.lock"
