@@ -84,6 +84,24 @@ def test_batched_drives_equal_run_seeks_on_each_drive_alone(drives, name):
     _same_as_single(run, plants, seeds, variant, settings, model)
 
 
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {"forgetting": 0.99},
+        {"leak": 0.5, "leak_seeks": 20.0, "leak_start": 30},
+        {"regressor": "relative", "p0": 4e6},
+    ],
+)
+def test_batched_equals_single_with_forgetting_leakage_and_relative_regressors(drives, overrides):
+    _, plants = drives
+    settings = SeekSettings(n_seeks=80)
+    seeds = np.array([8, 9])
+    batch = DriveBatch.from_plants(plants[:2], settings, seeds)
+    variant = paper_variant("adaptive_lpf_reset", **overrides)
+    run = run_batched(batch, variant, settings, record=True)
+    _same_as_single(run, plants[:2], seeds, variant, settings)
+
+
 @pytest.mark.parametrize("method,order", [("zmetc", 0), ("zpetc", 0), ("taylor", 2)])
 def test_batched_equals_single_for_every_inverse_method(drives, method, order):
     _, plants = drives

@@ -43,7 +43,7 @@ import numpy as np
 from scipy import signal
 
 from .errors import StudyError
-from .estimators import FixedModel
+from .estimators import _RLS, FixedModel
 from .filtering import convolve_rows, step_contributions, trajectory_steps
 from .inversion import InversionError
 from .model import theta_to_polys
@@ -231,44 +231,22 @@ class BatchedNoPrefilter:
         return np.stack((y, r), axis=1) + start
 
 
-class BatchedRLS:
-    """:class:`.estimators.FastRLS` for ``D`` drives (seeks counted from 1 as they come)."""
+class BatchedRLS(_RLS):
+    """:class:`.estimators.FastRLS` for ``D`` drives: the same covariance resetting and
+    leakage (:class:`.estimators._RLS`, elementwise on the (D, q) estimates), the seek's
+    square-root update as one stacked QR (``state``: the (D, q, q) factors ``R``)."""
 
     def __init__(self, n, m, n_drives, p0, theta0=None, forgetting=1.0, reset_seek=None, **leak):
+        super().__init__(n, m, theta0, forgetting, reset_seek, **leak)
         q = n + m + 1
-        th = unity_gain_theta(n, m) if theta0 is None else np.asarray(theta0, float)
-        self.n, self.m = n, m
-        self.theta = np.broadcast_to(th, (n_drives, q)).copy()
-        self.R = np.broadcast_to(np.eye(q) / np.sqrt(p0), (n_drives, q, q)).copy()
-        self.forgetting, self.reset_seek = forgetting, reset_seek
-        self.leak = float(leak.get("leak", 0.0))
-        self.leak_seeks = float(leak.get("leak_seeks", 500.0))
-        self.leak_start = int(leak.get("leak_start", 500))
-        self._theta_bar = None
-        self._reset_R = None
-        self._seek = 0
-
-    def update(self, Phi, Y) -> None:
-        """One seek's regressors ``Phi`` (D, N', q) and targets ``Y`` (D, N')."""
-        self._seek += 1
-        if self._reset_R is not None and self._seek > self.reset_seek:
-            self.R = self._reset_R.copy()
-        self._update(Phi, Y)
-        if self.reset_seek is not None and self._seek == self.reset_seek:
-            self._reset_R = self.R.copy()
-        if self.leak > 0 and self._seek >= self.leak_start:
-            th = self.theta
-            if self._theta_bar is None:
-                self._theta_bar = th.copy()
-            else:
-                self._theta_bar += (th - self._theta_bar) / self.leak_seeks
-            self.theta = th + self.leak * (self._theta_bar - th)
+        self.theta = np.broadcast_to(self.theta, (n_drives, q)).copy()
+        self.state = np.broadcast_to(np.eye(q) / np.sqrt(p0), (n_drives, q, q)).copy()
 
     def _update(self, Phi, Y) -> None:
         D, Nr, q = Phi.shape
         M = np.empty((D, q + Nr, q + 1))
-        M[:, :q, :q] = self.R
-        M[:, :q, q] = (self.R @ self.theta[:, :, None])[:, :, 0]
+        M[:, :q, :q] = self.state
+        M[:, :q, q] = (self.state @ self.theta[:, :, None])[:, :, 0]
         M[:, q:, :q] = Phi
         M[:, q:, q] = Y
         lam = self.forgetting
@@ -276,8 +254,8 @@ class BatchedRLS:
             M[:, :q] *= np.sqrt(lam**Nr)
             M[:, q:] *= np.sqrt(lam ** np.arange(Nr - 1, -1, -1.0))[:, None]
         T = np.linalg.qr(M, mode="r")
-        self.R = T[:, :q, :q]
-        self.theta = np.linalg.solve(self.R, T[:, :q, q, None])[:, :, 0]
+        self.state = T[:, :q, :q]
+        self.theta = np.linalg.solve(self.state, T[:, :q, q, None])[:, :, 0]
 
 
 def _zeros(B: np.ndarray) -> np.ndarray:
