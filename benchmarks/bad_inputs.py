@@ -116,6 +116,11 @@ def cases():
             "population.variants",
         ),
         (
+            "population chunk too large",
+            {"population": {"chunk_drives": 20000}},
+            "population.chunk_drives",
+        ),
+        (
             "population with the structural guard",
             {"rls": {"guard": "structural"}},
             "rls.guard",

@@ -301,6 +301,16 @@ def test_spreads_that_make_impossible_drives_are_refused(base, change, key):
     assert len(problems) == 1 and problems[0].startswith(key), problems
 
 
+def test_a_chunk_too_large_for_memory_is_refused():
+    from adaptive_inverse.defaults import with_defaults
+    from adaptive_inverse.validation import population_problems
+
+    config = with_defaults({"population": {"chunk_drives": 20000}})
+    problems = population_problems(config)
+    assert len(problems) == 1 and problems[0].startswith("population.chunk_drives = 20000")
+    assert population_problems(with_defaults({})) == []
+
+
 def test_the_default_spread_is_accepted(base):
     assert spread_problems(_loop(base), _plant_config(base), SPREAD) == []
 

@@ -240,6 +240,18 @@ def population_problems(config: dict, loop=None) -> list[str]:
     """The population study's keys against the seeks and the loop (see :mod:`.population`)."""
     pop = config["population"]
     lines = []
+    need = (
+        8
+        * int(pop["chunk_drives"])
+        * int(config["seeks"]["n_seeks"])
+        * (int(config["seeks"]["kf"]) + 1)
+    )
+    if need > SEEK_MAP_LIMIT:
+        lines.append(
+            f"population.chunk_drives = {pop['chunk_drives']}: a chunk's noise needs "
+            f"{need / 2**30:.1f} GiB (n_seeks x (kf + 1) x 8 bytes per drive), more than the "
+            f"{SEEK_MAP_LIMIT / 2**30:.0f} GiB allowed; use smaller chunks"
+        )
     adaptive = [v for v in pop["variants"] if v != "nonadaptive"]
     if adaptive and config["rls"]["guard"] != "none":
         lines.append(

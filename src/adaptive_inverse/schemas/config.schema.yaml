@@ -503,8 +503,9 @@ properties:
       chunk_drives:
         description: >
           Drives per job (results/population/{variant}/chunk{k}.npz): the unit of
-          parallel and cluster work.  Bigger chunks vectorise better; memory is about
-          3 n_seeks (kf + 1) 8 bytes per drive.
+          parallel and cluster work.  Bigger chunks vectorise better; a chunk holds its
+          drives' noise, n_seeks (kf + 1) 8 bytes per drive (150 drives: 60 MB), at most
+          4 GiB.
         type: integer
         minimum: 1
         default: 150
