@@ -128,7 +128,7 @@ def cases():
         (
             "population ripple reaching the gain",
             {
-                "plant": {"encoder_gain_variation": 0.4},
+                "plant": {"encoder_gain_offset": 0.6, "encoder_gain_variation": 0.4},
                 "population": {"spread": {"ripple_amplitude": 1.0}},
             },
             "population.spread.ripple_amplitude",
