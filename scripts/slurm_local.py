@@ -3,7 +3,9 @@
 Installs Debian's ``slurm-wlm`` and ``munge`` when they are missing (as root, with
 ``apt-get``), writes a ``slurm.conf`` for this one node (its CPUs and memory) into a
 directory of its own, starts ``munged``, ``slurmctld`` and ``slurmd`` there and waits until
-the node takes jobs.  Every daemon is stopped by the PID it was started with.  Nothing
+the node takes jobs.  Every daemon it started is stopped by its PID; a ``munged`` the
+machine already runs is used and left running, and a machine whose SLURM ports are taken
+is refused (its own SLURM is not touched).  Nothing
 outside the directory is touched except the packages and the runtime directories
 ``/run/munge`` and ``/run/slurm``.
 
@@ -20,6 +22,7 @@ Clients (``sbatch``, ``squeue``, Snakemake's SLURM executor) find the cluster th
 
 from __future__ import annotations
 
+import errno
 import os
 import shutil
 import signal
@@ -135,18 +138,24 @@ class LocalSlurm:
         sock_dir.mkdir(parents=True, exist_ok=True)
         shutil.chown(sock_dir, "munge", "munge") if _has_user("munge") else None
         env = dict(os.environ, **self.env)
-        try:
-            self._spawn(
-                "munged",
-                [
-                    "munged",
-                    "--foreground",
-                    "--force",
-                    "--pid-file=/run/munge/munged.local-test.pid",
-                ],
-                env,
-                user="munge",
+        busy = [port for port in (6817, 6818) if _port_in_use(port)]
+        if busy:
+            raise SlurmUnavailable(
+                f"port(s) {busy} in use: a SLURM already runs on this machine; not touching it"
             )
+        try:
+            if not _munge_works():  # else: the machine's own munged, used and left running
+                self._spawn(
+                    "munged",
+                    [
+                        "munged",
+                        "--foreground",
+                        "--force",
+                        "--pid-file=/run/munge/munged.local-test.pid",
+                    ],
+                    env,
+                    user="munge",
+                )
             self._wait(
                 lambda: subprocess.run(["munge", "-n"], capture_output=True).returncode == 0,
                 timeout,
@@ -226,6 +235,27 @@ class LocalSlurm:
                 time.sleep(0.1)
             else:
                 os.kill(pid, signal.SIGKILL)
+
+
+def _port_in_use(port: int) -> bool:
+    """Whether a daemon listens on ``port`` (any address, IPv4 or IPv6)."""
+    for family, addr in ((socket.AF_INET, ("0.0.0.0", port)), (socket.AF_INET6, ("::", port))):
+        try:
+            with socket.socket(family, socket.SOCK_STREAM) as sock:
+                # SO_REUSEADDR: a port in TIME_WAIT (a daemon just stopped) is free; one
+                # with a listener is not
+                sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+                sock.bind(addr)
+        except OSError as exc:
+            if exc.errno == errno.EADDRINUSE:
+                return True
+    return False
+
+
+def _munge_works() -> bool:
+    if not shutil.which("munge"):
+        return False
+    return subprocess.run(["munge", "-n"], capture_output=True).returncode == 0
 
 
 def _alive(pid: int) -> bool:
