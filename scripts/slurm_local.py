@@ -136,7 +136,8 @@ class LocalSlurm:
         self.conf.write_text(slurm_conf(d, host, os.cpu_count() or 1, mem))
         sock_dir = Path("/run/munge")
         sock_dir.mkdir(parents=True, exist_ok=True)
-        shutil.chown(sock_dir, "munge", "munge") if _has_user("munge") else None
+        if _has_user("munge"):
+            shutil.chown(sock_dir, "munge", "munge")
         env = dict(os.environ, **self.env)
         busy = [port for port in (6817, 6818) if _port_in_use(port)]
         if busy:

@@ -14,8 +14,8 @@ single-drive loop and keeps its arithmetic:
   inverse held over a seek, its contribution carried for ``tail_seeks``
   seeks, computed as the single-drive loop computes it
   (:func:`.filtering.step_contributions`);
-* :class:`BatchedPrefilter` -- :class:`.prefilter.ButterworthPrefilter`
-  (the same block maps, one state per drive);
+* the prefilters are :class:`.prefilter.ButterworthPrefilter` itself, with one
+  state per drive (``n_drives``);
 * :class:`BatchedRLS` -- :class:`.estimators.FastRLS`: one square-root
   least-squares update per seek (a stacked QR), covariance resetting
   (Section V-C), forgetting, leakage;
@@ -40,18 +40,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from .errors import StudyError
 from .estimators import _RLS, FixedModel
-from .filtering import convolve_rows, step_contributions, trajectory_steps
+from .filtering import convolve_rows, step_contributions
 from .inversion import InversionError
 from .model import theta_to_polys
 from .nmp_inverses import nmp_inverse
-from .rls import _regressor_index, unity_gain_theta
-from .seeks import MAX_INVERSE_FAILURES, RunError, SeekSettings, Variant
+from .prefilter import ButterworthPrefilter, NoPrefilter
+from .rls import stacked_regressors, unity_gain_theta
+from .seeks import MAX_INVERSE_FAILURES, RunError, SeekCommand, SeekSettings, Variant
 from .settling import settling_time
-from .trajectory import desired_trajectory
 
 #: Inverse methods :func:`batched_inverse` implements (all of :data:`.nmp_inverses.METHODS`).
 BATCHED_METHODS = ("taylor", "zpetc", "zmetc", "npz_ignore")
@@ -168,17 +167,15 @@ class BatchedPlantLoop:
         return np.rint(y * (1.0 / q)) * q if q > 0 else y
 
 
-class BatchedCommand:
-    """:class:`.seeks.SeekCommand` for ``D`` drives, each holding its own inverse."""
+class BatchedCommand(SeekCommand):
+    """:class:`.seeks.SeekCommand` for ``D`` drives, each holding its own inverse (one row of
+    the carried tail per drive; the same :meth:`~.seeks.SeekCommand.next_seek`)."""
 
     def __init__(self, settings: SeekSettings, n_drives: int):
-        self.N = settings.kf + 1
-        self.K = self.N * settings.tail_seeks
-        # y_d's increments: nonzero over its first 2d + 1 samples only
-        self._steps = trajectory_steps(desired_trajectory(settings.d, self.K))
+        super().__init__(settings)
         self._tail = np.zeros((n_drives, self.K))
         self._contrib = np.zeros((n_drives, self.K))
-        self.dc_gain = np.zeros(n_drives)
+        self._dc = np.zeros(n_drives)
         self.n_nmp = np.zeros(n_drives, int)
 
     def hold(self, num, den, dc_gain, n_nmp, which=None) -> None:
@@ -186,49 +183,14 @@ class BatchedCommand:
         ``which`` (a boolean mask, default all)."""
         contrib = step_contributions(num, den, self._steps, self.K)
         if which is None:
-            self._contrib, self.dc_gain, self.n_nmp = contrib, np.asarray(dc_gain, float), n_nmp
+            self._contrib, self._dc, self.n_nmp = contrib, np.asarray(dc_gain, float), n_nmp
         else:
             self._contrib[which] = contrib
-            self.dc_gain[which] = dc_gain
+            self._dc[which] = dc_gain
             self.n_nmp[which] = n_nmp
 
-    def next_seek(self) -> np.ndarray:
-        """``r`` (D, N) of the next seek."""
-        N, tail, contrib = self.N, self._tail, self._contrib
-        r = tail[:, :N] + contrib[:, :N]
-        tail[:, :-N] = tail[:, N:] + contrib[:, N:] - self.dc_gain[:, None]
-        tail[:, -N:] = 0.0
-        return r
-
-
-class BatchedPrefilter:
-    """:class:`.prefilter.ButterworthPrefilter` for ``D`` drives (one filter, a state each)."""
-
-    def __init__(self, order, corner_hz, dt, n_samples, rest, n_drives):
-        from .prefilter import filter_maps
-
-        b, a = signal.butter(order, corner_hz, fs=1.0 / dt)
-        out, state = filter_maps(b, a, n_samples)
-        self._out_T, self._state_T = out.T.copy(), state.T.copy()
-        zi0 = signal.lfilter_zi(b, a)
-        self._nz = zi0.size
-        self._z = np.broadcast_to(np.vstack((zi0, zi0)) * rest, (n_drives, 2, zi0.size)).copy()
-        self._in = np.empty((n_drives, 2, self._nz + n_samples))
-
-    def __call__(self, y, r, start: float) -> np.ndarray:
-        u = self._in
-        u[:, :, : self._nz] = self._z
-        u[:, 0, self._nz :] = y + start
-        u[:, 1, self._nz :] = r + start
-        self._z = u @ self._state_T
-        return u @ self._out_T
-
-
-class BatchedNoPrefilter:
-    """:class:`.prefilter.NoPrefilter` for ``D`` drives."""
-
-    def __call__(self, y, r, start: float) -> np.ndarray:
-        return np.stack((y, r), axis=1) + start
+    def dc_gain(self):
+        return self._dc[:, None]
 
 
 class BatchedRLS(_RLS):
@@ -472,17 +434,16 @@ def run_batched(
         )
         start_model = theta_to_polys(estimator.theta[0], s.n, s.m)
         if variant.prefilter_order > 0:
-            prefilter = BatchedPrefilter(
+            prefilter = ButterworthPrefilter(
                 variant.prefilter_order,
                 variant.prefilter_corner_hz,
                 batch.sample_time,
                 N,
                 s.first_track - 1,
-                D,
+                n_drives=D,
             )
         else:
-            prefilter = BatchedNoPrefilter()
-        idx, sign = _regressor_index(N, s.n, s.m, s.n)
+            prefilter = NoPrefilter()
     else:
         if model is None:
             raise ValueError("the nonadaptive run needs a model for its fixed inverse")
@@ -522,13 +483,8 @@ def run_batched(
         if not variant.adaptive:
             continue
         start = tracks[i] - 1.0
-        sig = prefilter(y, r, start)
-        if variant.regressor == "relative":
-            sig = sig - start
-        else:
-            sig = (sig + variant.encoder_offset_tracks) * variant.counts_per_track
-        yr = sig.reshape(D, 2 * N)
-        estimator.update(yr[:, idx] * sign, yr[:, s.n : N])
+        sig = variant.to_regressor_units(prefilter(y, r, start), start)
+        estimator.update(*stacked_regressors(sig.reshape(D, 2 * N), N, s.n, s.m))
         theta = estimator.theta
         if not np.all(np.isfinite(theta)):
             raise RunError(

@@ -182,6 +182,8 @@ def drive_plants(base: Plant, drives) -> list[Plant]:
     B, A = base.nominal_polys
     dt = base.sample_time
     pair = dominant_pair(B, A, dt)
+    if pair is not None:
+        fn, zeta = pole_frequency(pair, dt)
     plants = []
     for row in drives.itertuples(index=False):
         if row.drive == 0:
@@ -190,7 +192,6 @@ def drive_plants(base: Plant, drives) -> list[Plant]:
         if pair is None:  # no complex pair (spread_problems insists on a zero spread)
             B2, A2 = B, A
         else:
-            fn, zeta = pole_frequency(pair, dt)
             B2, A2 = move_pole_pair(
                 B, A, dt, pair, row.dominant_freq_hz / fn, row.dominant_damping / zeta
             )

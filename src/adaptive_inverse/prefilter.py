@@ -36,31 +36,43 @@ class NoPrefilter:
     """The signals unfiltered, as absolute positions."""
 
     def __call__(self, y, r, start: float) -> np.ndarray:
-        """``(2, N)``: rows ``y`` and ``r`` of one seek, absolute (seek start ``start``)."""
-        return np.vstack((y, r)) + start
+        """``(2, N)`` (or ``(D, 2, N)`` for stacks of drives): ``y`` and ``r`` of one seek,
+        absolute (seek start ``start``)."""
+        return np.stack((y, r), axis=-2) + start
 
 
 class ButterworthPrefilter:
     """Butterworth low-pass of ``order`` at ``corner_hz`` on ``y`` and ``r`` (Section V-B).
 
     The filter state is at rest at position ``rest`` before the first seek
-    and carries over from seek to seek.
+    and carries over from seek to seek.  ``n_drives``: one state per drive of a
+    batch (:mod:`.batched`), the signals then ``(D, N)``.
     """
 
-    def __init__(self, order: int, corner_hz: float, dt: float, n_samples: int, rest: float):
+    def __init__(
+        self,
+        order: int,
+        corner_hz: float,
+        dt: float,
+        n_samples: int,
+        rest: float,
+        n_drives: int | None = None,
+    ):
         b, a = signal.butter(order, corner_hz, fs=1.0 / dt)
         out, state = filter_maps(b, a, n_samples)
         self._out_T, self._state_T = out.T.copy(), state.T.copy()
         zi0 = signal.lfilter_zi(b, a)
         self._nz = zi0.size
-        self._z = np.vstack((zi0, zi0)) * rest
-        self._in = np.empty((2, self._nz + n_samples))
+        batch = () if n_drives is None else (n_drives,)
+        self._z = np.broadcast_to(np.vstack((zi0, zi0)) * rest, (*batch, 2, zi0.size)).copy()
+        self._in = np.empty((*batch, 2, self._nz + n_samples))
 
     def __call__(self, y, r, start: float) -> np.ndarray:
-        """``(2, N)``: ``y`` and ``r`` of one seek, absolute, filtered (one product for both)."""
+        """``(2, N)`` (or ``(D, 2, N)``): ``y`` and ``r`` of one seek, absolute, filtered
+        (one product for both)."""
         u = self._in
-        u[:, : self._nz] = self._z
-        u[0, self._nz :] = y + start
-        u[1, self._nz :] = r + start
+        u[..., : self._nz] = self._z
+        u[..., 0, self._nz :] = y + start
+        u[..., 1, self._nz :] = r + start
         self._z = u @ self._state_T
         return u @ self._out_T

@@ -92,10 +92,11 @@ def regressors(r, y, n: int, m: int, start: int | None = None):
 
 
 def stacked_regressors(yr, N: int, n: int, m: int, start: int | None = None):
-    """:func:`regressors` from ``concat(y, r)`` (length ``2N``), without checks."""
+    """:func:`regressors` from ``concat(y, r)`` (length ``2N``; or ``(D, 2N)`` for a stack
+    of drives), without checks."""
     start = n if start is None else start
     idx, sign = _regressor_index(N, n, m, start)
-    return yr[idx] * sign, yr[start:N].copy()
+    return yr[..., idx] * sign, yr[..., start:N].copy()
 
 
 def rls_step(theta, P, phi, y, forgetting: float = 1.0):

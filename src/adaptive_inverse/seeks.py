@@ -262,9 +262,9 @@ class SeekCommand:
         self.N = settings.kf + 1
         self.taylor_order = settings.taylor_order
         self.method = settings.inverse_method
-        K = self.N * settings.tail_seeks
-        self._steps = trajectory_steps(desired_trajectory(settings.d, K))
-        self._tail = np.zeros(K)
+        self.K = self.N * settings.tail_seeks
+        self._steps = trajectory_steps(desired_trajectory(settings.d, self.K))
+        self._tail = np.zeros(self.K)
         self.inverse: Inverse | None = None
 
     def hold(self, inverse: Inverse) -> None:
@@ -273,7 +273,7 @@ class SeekCommand:
         does for the batched drives)."""
         self.inverse = inverse
         self._contrib = step_contributions(
-            inverse.num[None], inverse.den[None], self._steps, self._tail.size
+            inverse.num[None], inverse.den[None], self._steps, self.K
         )[0]
 
     def invert(self, B, A) -> None:
@@ -281,12 +281,17 @@ class SeekCommand:
         :mod:`.nmp_inverses` method); :class:`InversionError` if impossible."""
         self.hold(nmp_inverse(B, A, self.method, self.taylor_order))
 
+    def dc_gain(self):
+        """The held inverse's final value of ``r`` for a unit ``y_d``."""
+        return self.inverse.dc_gain
+
     def next_seek(self) -> np.ndarray:
-        """``r`` of the next seek (relative to its start track)."""
+        """``r`` of the next seek (relative to its start track); the last axis is time
+        (:class:`.batched.BatchedCommand` holds one row per drive)."""
         N, tail, contrib = self.N, self._tail, self._contrib
-        r = tail[:N] + contrib[:N]
-        tail[:-N] = tail[N:] + contrib[N:] - self.inverse.dc_gain
-        tail[-N:] = 0.0
+        r = tail[..., :N] + contrib[..., :N]
+        tail[..., :-N] = tail[..., N:] + contrib[..., N:] - self.dc_gain()
+        tail[..., -N:] = 0.0
         return r
 
 
