@@ -17,7 +17,11 @@ plant:                          # the synthetic servo track writer (truth)
   mode_freq_hz: 6800.0
   mode_zero_freq_hz: 6900.0
   mode_damping: 0.02
-  loop_gain_drift: -0.055
+  pivot_freq_hz: 400.0
+  pivot_breakaway: 1.5
+  pivot_damping: 0.3
+  pivot_reference_rms: 0.2
+  loop_gain_drift: 0.0
   disturbance_rms: 0.0
   disturbance_freq_hz: 3000.0
   disturbance_damping: 0.05

@@ -128,3 +128,85 @@ def test_structural_mode_is_python_controls_prewarped_tustin_bit_for_bit():
         [1.0],
         [1.0],
     ]
+
+
+def _dahl_fundamental(a, n_cycles=4, n=20000):
+    """Dahl's ODE dF/dx = 1 - F sgn(dx) (units x_b, F_c) under x = a sin(theta),
+    integrated step by step (midpoint rule); fundamental of the last cycle."""
+    th = np.linspace(0, 2 * np.pi * n_cycles, n_cycles * n + 1)
+    x = a * np.sin(th)
+    F = np.zeros_like(x)
+    for i in range(1, x.size):
+        dx = x[i] - x[i - 1]
+        s = np.sign(dx)
+        half = F[i - 1] + 0.5 * dx * (1 - F[i - 1] * s)
+        F[i] = F[i - 1] + dx * (1 - half * s)
+    t, f = th[-n - 1 : -1], F[-n - 1 : -1]
+    in_phase = 2 * np.mean(f * np.sin(t)) / a
+    quadrature = 2 * np.mean(f * np.cos(t)) / a
+    return in_phase, quadrature / in_phase
+
+
+def test_dahl_describing_function_matches_the_ode_and_its_limits():
+    from adaptive_inverse.plant import dahl_describing_function
+
+    a = np.array([0.05, 0.3, 1.0, 3.0])
+    g, eta = dahl_describing_function(a)
+    for k, ak in enumerate(a):
+        g_ode, eta_ode = _dahl_fundamental(ak)
+        assert g[k] == pytest.approx(g_ode, rel=1e-3)
+        assert eta[k] == pytest.approx(eta_ode, rel=1e-3)
+    assert np.all(np.diff(g) < 0) and np.all(np.diff(eta) > 0)  # softer, lossier with motion
+    g0, eta0 = dahl_describing_function(1e-4)
+    assert g0[0] == pytest.approx(1.0, abs=1e-6) and eta0[0] < 1e-3  # a spring
+    big = 500.0
+    gb, etab = dahl_describing_function(big)
+    assert gb[0] * etab[0] == pytest.approx(4 / (np.pi * big), rel=0.01)  # Coulomb friction
+
+
+def test_pivot_friction_leaves_the_reference_loop_and_softens_the_seeks():
+    from adaptive_inverse.plant import (
+        SEEK_AMPLITUDE,
+        identification_amplitude,
+        pivot_factor,
+        pivot_resonance,
+    )
+
+    plant = Plant()
+    p = plant.params
+    ref = identification_amplitude(p.pivot_reference_rms)
+    at_ref = plant.at_amplitude(ref)
+    for a, b in zip(at_ref.loop_polys, plant.loop_polys, strict=True):
+        np.testing.assert_array_equal(a, b)  # the nominal loop is the identified one
+    assert pivot_factor(p, DT, None)[0].size == 1
+    num, den = pivot_factor(p, DT, SEEK_AMPLITUDE)
+    f_ref, _ = pivot_resonance(p, ref)
+    f_seek, _ = pivot_resonance(p, SEEK_AMPLITUDE)
+    assert f_seek < f_ref  # the larger motion breaks the bearing loose
+    assert np.sum(num) / np.sum(den) == pytest.approx((f_ref / f_seek) ** 2, rel=1e-9)
+    seek = plant.seeking()
+    assert seek.loop_polys[1].size == plant.loop_polys[1].size + 2
+    # well above the pivot resonance the loop is the nominal one again
+    (hn, hd), _ = seek.closed_loop_polys(1.0)
+    (n0, d0), _ = plant.closed_loop_polys(1.0)
+    assert abs(freqresp(hn, hd, [5000.0], DT)[0] / freqresp(n0, d0, [5000.0], DT)[0]) == (
+        pytest.approx(1.0, abs=0.01)
+    )
+    assert seek.seeking() == seek
+    no_friction = Plant(PlantParams(pivot_freq_hz=0.0))
+    for a, b in zip(no_friction.seeking().loop_polys, no_friction.loop_polys, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_identifying_at_the_seek_amplitude_removes_the_misidentification():
+    """The mechanism: the fixed inverse degrades because the low-level identification
+    sees a stiffer pivot than the seeks.  Identified at the seeks' motion, it does not."""
+    from adaptive_inverse.plant import SEEK_AMPLITUDE
+    from adaptive_inverse.study import run_study
+
+    small = {"seeks": {"n_seeks": 300}, "figures": {"example_seeks": [1, 2]}}
+    paper = run_study(small, variants=["nonadaptive"]).runs["nonadaptive"].settling
+    at_seek = {**small, "identification": {"rms": SEEK_AMPLITUDE / np.sqrt(2)}}
+    matched = run_study(at_seek, variants=["nonadaptive"]).runs["nonadaptive"].settling
+    assert paper.mean() > 9.5
+    assert matched.mean() < 8.6 and matched.mean() < paper.mean() - 1

@@ -23,6 +23,7 @@ IDEAL_PLANT = Plant(
         quantisation=0.0,
         loop_gain_drift=0.0,
         mode_freq_hz=0.0,
+        pivot_freq_hz=0.0,
     )
 )
 

@@ -93,7 +93,7 @@ class DriveBatch:
     def from_plants(cls, plants, settings: SeekSettings, seeds) -> DriveBatch:
         """The drives ``plants`` (:class:`.plant.Plant`) with noise seeds ``seeds``: what
         :func:`.seeks.run_seeks` would use for each (same gains, same noise stream)."""
-        plants = list(plants)
+        plants = [p.seeking() for p in plants]  # as run_seeks: the loop during seeks
         seeds = np.asarray(seeds, int)
         if not plants or seeds.shape != (len(plants),):
             raise BatchError(f"need one noise seed per drive, got {seeds.size} for {len(plants)}")

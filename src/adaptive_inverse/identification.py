@@ -299,8 +299,15 @@ def magnitude_vs_track(freqs_hz, H, at_hz=(100.0, 1000.0, 3000.0)) -> np.ndarray
 
 
 def identify_from_config(plant: Plant, identification: dict, seed: int) -> TrackFRFs:
-    """:func:`identify_tracks` as configured by the pipeline's ``identification`` section."""
+    """:func:`identify_tracks` as configured by the pipeline's ``identification`` section.
+
+    The plant is linearised at the injection's amplitude (pivot friction,
+    :func:`~adaptive_inverse.plant.identification_amplitude`).
+    """
+    from .plant import identification_amplitude
+
     cfg = identification
+    plant = plant.at_amplitude(identification_amplitude(float(cfg["rms"])))
     excitation = multisine(
         int(cfg["period_samples"]),
         band_hz(cfg, plant.sample_time),

@@ -17,9 +17,20 @@ in the measurement path the measured position is
 which for ``M = 1`` is ``H_k = k B / (A + (k-1) B)`` (unity DC gain kept;
 the variation is largest near the 1 kHz bandwidth).  ``v`` is the sensor
 noise plus an optional output disturbance, both fed back by the loop as on
-the real machine.  The recorded signal is quantised to the encoder
+the real machine.
+
+The recorded signal is quantised to the encoder
 resolution.  A seek to track ``i`` uses ``H`` at track ``i`` (LTI within a
 seek); the loop's state carries over from seek to seek.
+
+The actuator's pivot bearing has Dahl friction (:func:`dahl_describing_function`):
+below its break-away displacement it acts as a spring, stiffer the smaller the
+motion.  Linearised by its describing function at the motion's amplitude, it
+makes the loop depend on how far the arm moves (:func:`pivot_factor`): the
+low-level identification (0.2 track rms) sees a stiffer pivot than a one-track
+seek.  The nominal loop is the loop at the paper's identification amplitude
+(``pivot_reference_rms``); :meth:`Plant.at_amplitude` and :meth:`Plant.seeking`
+give the loop at another amplitude and during the seeks.
 """
 
 from __future__ import annotations
@@ -73,6 +84,13 @@ class PlantParams:
         Unmodelled structural mode in the loop: a pole pair at
         ``mode_freq_hz`` and a zero pair at ``mode_zero_freq_hz`` with damping
         ``mode_damping``, unity DC gain.  ``mode_freq_hz = 0`` disables it.
+    pivot_freq_hz, pivot_breakaway, pivot_damping, pivot_reference_rms : float
+        Pivot-bearing friction: the pre-sliding resonance ``f0 = sqrt(sigma0/m)/2pi``
+        of the actuator on the pivot's vanishing-amplitude stiffness ``sigma0``
+        (0 disables the friction), the Dahl break-away displacement
+        ``x_b = F_c/sigma0`` (track), the viscous damping ratio of that
+        resonance, and the injection rms (track) of the identification that
+        gave the nominal loop (the paper's, Section III-A).
     loop_gain_drift : float
         Relative change of the loop gain during the seek runs with respect to
         the identification experiment (e.g. the VCM torque constant falling
@@ -97,6 +115,10 @@ class PlantParams:
     mode_freq_hz: float = _P["mode_freq_hz"]
     mode_zero_freq_hz: float = _P["mode_zero_freq_hz"]
     mode_damping: float = _P["mode_damping"]
+    pivot_freq_hz: float = _P["pivot_freq_hz"]
+    pivot_breakaway: float = _P["pivot_breakaway"]
+    pivot_damping: float = _P["pivot_damping"]
+    pivot_reference_rms: float = _P["pivot_reference_rms"]
     loop_gain_drift: float = _P["loop_gain_drift"]
     disturbance_rms: float = _P["disturbance_rms"]
     disturbance_freq_hz: float = _P["disturbance_freq_hz"]
@@ -114,6 +136,10 @@ class PlantParams:
             "mode_freq_hz": self.mode_freq_hz >= 0,
             "mode_zero_freq_hz": self.mode_zero_freq_hz > 0 or self.mode_freq_hz == 0,
             "mode_damping": self.mode_damping > 0,
+            "pivot_freq_hz": self.pivot_freq_hz >= 0,
+            "pivot_breakaway": self.pivot_breakaway > 0,
+            "pivot_damping": 0 < self.pivot_damping < 1,
+            "pivot_reference_rms": self.pivot_reference_rms > 0,
             "loop_gain_drift": -0.5 < self.loop_gain_drift < 0.5,
             "disturbance_rms": self.disturbance_rms >= 0,
             "disturbance_freq_hz": self.disturbance_freq_hz > 0,
@@ -132,7 +158,79 @@ class PlantParams:
             out.update(mode_freq_hz=self.mode_freq_hz, mode_zero_freq_hz=self.mode_zero_freq_hz)
         if self.disturbance_rms > 0:
             out["disturbance_freq_hz"] = self.disturbance_freq_hz
+        if self.pivot_freq_hz > 0:
+            out["pivot_freq_hz"] = self.pivot_freq_hz
         return out
+
+
+#: Equivalent sinusoidal amplitude (track) of a single-track seek's motion: a
+#: 1-track move is one half-cycle of the friction's hysteresis loop, amplitude 1/2.
+SEEK_AMPLITUDE = 0.5
+
+
+def identification_amplitude(rms: float) -> float:
+    """Equivalent sinusoidal amplitude (track) of a multisine of ``rms`` track:
+    the amplitude of a sinusoid with the same rms, ``sqrt(2) rms``."""
+    return float(np.sqrt(2.0) * rms)
+
+
+def dahl_describing_function(a, n: int = 4096) -> tuple[np.ndarray, np.ndarray]:
+    """Describing function of Dahl friction under ``x = A sin(theta)``, ``a = A/x_b``.
+
+    Dahl's model (rate-independent, exponent 1): ``dF/dx = sigma0 (1 - F sgn(dx)/F_c)``,
+    ``x_b = F_c/sigma0``.  On the rising branch from ``(-A, -F_0)``,
+    ``F = F_c - (F_c + F_0) exp(-(x + A)/x_b)``, and ``F_0 = F_c tanh(a)`` closes the
+    loop.  Returns ``(g, eta)``: the in-phase stiffness over ``sigma0`` and the loss
+    factor (quadrature over in-phase part) of the fundamental.  ``g -> 1``, ``eta -> 0``
+    as ``a -> 0`` (a spring); ``g eta -> 4/(pi a)`` as ``a -> inf`` (Coulomb friction).
+    """
+    a = np.atleast_1d(np.asarray(a, float))[:, None]
+    th = (np.arange(n) + 0.5) * (2 * np.pi / n)
+    x = a * np.sin(th)  # in units of x_b
+    f0 = np.tanh(a)  # F/F_c at the turning points
+    rising = np.cos(th) > 0
+    F = np.where(rising, 1 - (1 + f0) * np.exp(-(x + a)), -1 + (1 + f0) * np.exp(x - a))
+    w = 2 / n  # (1/pi) * dtheta
+    g = np.sum(F * np.sin(th), axis=1) * w / a[:, 0]
+    q = np.sum(F * np.cos(th), axis=1) * w / a[:, 0]
+    return g, q / g
+
+
+def pivot_resonance(params: PlantParams, amplitude: float) -> tuple[float, float]:
+    """``(f, zeta)`` of the pivot's pre-sliding resonance at a motion amplitude (track):
+    ``f = f0 sqrt(g)``, ``zeta = pivot_damping + eta/2`` (the friction's hysteresis
+    loss as equivalent viscous damping at the resonance)."""
+    g, eta = dahl_describing_function(amplitude / params.pivot_breakaway)
+    return float(params.pivot_freq_hz * np.sqrt(g[0])), float(params.pivot_damping + eta[0] / 2)
+
+
+def pivot_factor(params: PlantParams, dt: float, amplitude: float | None):
+    """``(num, den)`` of ``F(z)``, the loop at motion ``amplitude`` over the nominal loop.
+
+    With the pivot as a spring ``k(A) (1 + j eta(A))`` on the actuator's mass ``m``,
+    ``P(A) = 1/(m s^2 + k(A)(1 + j eta))`` and the loop ``L(A) = L P(A)/P(A_ref)``:
+
+        F(s) = (s^2 + 2 z_r w_r s + w_r^2) / (s^2 + 2 z_A w_A s + w_A^2),
+
+    resonances from :func:`pivot_resonance` at ``A`` and at the reference amplitude
+    (``pivot_reference_rms``); ``F(0) = (w_r/w_A)^2``: a softer pivot lowers the
+    loop gain below the resonance, by about ``(w_r^2 - w_A^2)/w^2`` well above it.
+    Tustin, prewarped at ``w_A``.  ``(1, 1)`` without friction, for ``amplitude``
+    None and at the reference amplitude itself.
+    """
+    one = (np.ones(1), np.ones(1))
+    a_ref = identification_amplitude(params.pivot_reference_rms)
+    if params.pivot_freq_hz == 0 or amplitude is None or np.isclose(amplitude, a_ref, 1e-12, 0):
+        return one
+    fr, zr = pivot_resonance(params, a_ref)
+    fa, za = pivot_resonance(params, amplitude)
+    wr, wa = 2 * np.pi * fr, 2 * np.pi * fa
+    num_c = np.array([1.0, 2 * zr * wr, wr**2])
+    den_c = np.array([1.0, 2 * za * wa, wa**2])
+    t_warp = 2 * np.tan(wa * dt / 2) / wa
+    numd, dend, _ = signal.cont2discrete((num_c, den_c), t_warp, method="bilinear")
+    num, den = trim_leading_zeros(numd[0, :]), trim_leading_zeros(dend)
+    return num / den[0], den / den[0]
 
 
 def encoder_gain(track, params: PlantParams) -> np.ndarray:
@@ -195,6 +293,9 @@ class Plant:
 
     params: PlantParams = field(default_factory=PlantParams)
     nominal: ClosedLoop | control.TransferFunction = field(default_factory=_default_nominal)
+    #: amplitude (track) of the motion the loop is linearised at (pivot friction);
+    #: None: the nominal loop's (the reference identification's)
+    amplitude: float | None = None
 
     def __post_init__(self):
         dt = self.sample_time
@@ -222,12 +323,25 @@ class Plant:
 
     @cached_property
     def loop_polys(self) -> tuple[np.ndarray, np.ndarray]:
-        """Numerator and denominator of ``L' = L M`` (descending powers)."""
+        """Numerator and denominator of ``L' = L M F`` (descending powers): the
+        structural mode ``M`` and the pivot friction ``F`` at :attr:`amplitude`."""
         B, A = self.nominal_polys
         Bp = np.concatenate((np.zeros(A.size - B.size), B))
         Ln, Ld = B * self.params.loop_gain, A - Bp
         Mn, Md = structural_mode(self.params, self.sample_time)
-        return polymul(Ln, Mn), polymul(Ld, Md)
+        Ln, Ld = polymul(Ln, Mn), polymul(Ld, Md)
+        Fn, Fd = pivot_factor(self.params, self.sample_time, self.amplitude)
+        if Fn.size == 1:
+            return Ln, Ld
+        return polymul(Ln, Fn), polymul(Ld, Fd)
+
+    def at_amplitude(self, amplitude: float | None) -> Plant:
+        """The plant linearised at a motion amplitude (track; None: the nominal loop's)."""
+        return replace(self, amplitude=None if amplitude is None else float(amplitude))
+
+    def seeking(self) -> Plant:
+        """The plant during single-track seeks (:data:`SEEK_AMPLITUDE`)."""
+        return self.at_amplitude(SEEK_AMPLITUDE)
 
     def gain(self, track) -> np.ndarray:
         """Loop gain factor ``k(x)`` at track(s) ``x`` during identification."""
@@ -341,7 +455,7 @@ class Plant:
         return self.quantise(y)
 
     def with_params(self, **changes) -> Plant:
-        return Plant(params=replace(self.params, **changes), nominal=self.nominal)
+        return replace(self, params=replace(self.params, **changes))
 
 
 def plant_from_config(plant: dict, loop_file) -> Plant:

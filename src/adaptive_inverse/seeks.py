@@ -391,6 +391,7 @@ def run_seeks(
     SeekRun
     """
     s = settings
+    plant = plant.seeking()  # linearised at a single-track seek's motion (pivot friction)
     estimator = _estimator(variant, s, model, theta0, rls, rls_dtype)
     prefilter = _prefilter(variant, s, plant.sample_time) if estimator.adaptive else None
     N, S = s.kf + 1, s.n_seeks

@@ -11,7 +11,7 @@ from adaptive_inverse.seeks import load_run
 from adaptive_inverse.variants import VARIANT_LABELS
 
 with log_to(snakemake.log[0]):
-    plant = plant_from_config(snakemake.params.plant, snakemake.input.loop)
+    plant = plant_from_config(snakemake.params.plant, snakemake.input.loop).seeking()
     dt = plant.sample_time
     f = np.logspace(1, np.log10(BAND_HIGH_NYQUIST_FRACTION * 0.5 / dt), 600)
     runs = [load_run(path) for path in snakemake.input.runs]

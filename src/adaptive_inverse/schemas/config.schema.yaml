@@ -133,23 +133,74 @@ properties:
         exclusiveMinimum: 0
         maximum: 1
         default: 0.02
+      pivot_freq_hz:
+        description: >
+          Pre-sliding resonance of the actuator on its pivot bearing (Hz) at
+          vanishing motion, f0 = sqrt(sigma0/m)/2pi; 0 disables the pivot
+          friction.  A preloaded ball-bearing pivot does not slide under tiny
+          motions: its balls roll elastically and the bearing acts as a spring
+          of stiffness sigma0 (Dahl friction), which puts a resonance of a
+          few hundred hertz under the rigid body (HDD and STW actuators show
+          it below about 500 Hz in small-signal measurements).  As the motion
+          grows the bearing breaks loose and the spring softens (its describing
+          function, plant.dahl_describing_function).  So the 0.2-track
+          identification sees a stiffer pivot than a 1-track seek: the loop
+          during seeks has a lower gain near the bandwidth than the identified
+          model, and a lightly damped low-frequency dipole that the
+          fixed inverse does not cancel.  This is the paper's "misidentification
+          of the dominant 2nd-order dynamics" (Section III-B): the average
+          trajectory's low-frequency overshoot (Fig. 5) and slow tails that
+          sensor noise pushes across the band at scattered late samples
+          (Fig. 4's large t_s up to 38).  The adaptive runs identify the
+          loop during the seeks.  Calibrated with pivot_breakaway against
+          the nonadaptive mean and worst seek.
+        type: number
+        minimum: 0
+        default: 400.0
+      pivot_breakaway:
+        description: >
+          Dahl break-away displacement x_b = F_c/sigma0 of the pivot friction
+          (track = urad of arm rotation): the motion over which the bearing
+          goes from sticking (a spring) to sliding (Coulomb friction F_c).
+          For a motion of amplitude A the pivot's stiffness is
+          sigma0 g(A/x_b), g = 1 for A << x_b; a 1-track seek counts as
+          A = 0.5 track, the identification as sqrt(2) x its rms.  About one
+          track: ball-bearing pre-sliding displacements are of the order of
+          a micrometre at the balls, a few urad of arm rotation.
+        type: number
+        exclusiveMinimum: 0
+        default: 1.5
+      pivot_damping:
+        description: >
+          Viscous damping ratio of the pre-sliding resonance (the bearing's
+          grease); the friction's own hysteresis loss adds eta(A)/2.
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.3
+      pivot_reference_rms:
+        description: >
+          Injection rms (track) of the identification that gave plant.model_file's
+          loop: the loop is that file's at this motion, and differs from it at
+          any other (identification.rms, the seeks).  0.2 track: the paper's
+          experiment (Section III-A), which gave eq. (10).
+        type: number
+        exclusiveMinimum: 0
+        default: 0.2
       loop_gain_drift:
         description: >
           Relative change of the loop gain during the seek runs with respect
-          to the identification experiment.  Calibrated: -0.055.  Physics: a
-          VCM's torque constant falls with coil and magnet temperature (NdFeB
-          flux about -0.1 %/K), and hundreds of thousands of back-to-back
-          seeks heat the coil by tens of kelvin, while the low-level
-          identification does not; the paper's Introduction names such
-          slowly time- and position-variant dynamics.  It makes the fixed
-          inverse misjudge the dominant 2nd-order dynamics, which is the
-          low-frequency average overshoot of Fig. 5, and raises the
-          nonadaptive mean to the paper's 10.1 samples; the adaptive runs
-          identify the drifted loop and are unaffected.
+          to the identification experiment (e.g. a VCM torque constant that
+          falls as the coil heats).  0 = none.  It was the earlier
+          calibration (-0.055) of the fixed inverse's degradation; it is not
+          the default because 5.5 % of torque is not credible for 1-track
+          seeks, and because a frequency-flat loss leaves the t_s
+          distribution bimodal (the paper's calibration section measures it;
+          the sensitivity study keeps it as a scenario).
         type: number
         exclusiveMinimum: -0.5
         exclusiveMaximum: 0.5
-        default: -0.055
+        default: 0.0
       disturbance_rms:
         description: >
           RMS (track) of an optional narrowband output disturbance (disk
@@ -604,7 +655,8 @@ properties:
               propertyNames:
                 enum: [normalise_dc, encoder_gain_offset, encoder_gain_variation, encoder_period,
                        encoder_phase_deg, loop_gain, sensor_noise,
-                       quantisation, mode_freq_hz, mode_zero_freq_hz, mode_damping, loop_gain_drift,
+                       quantisation, mode_freq_hz, mode_zero_freq_hz, mode_damping, pivot_freq_hz,
+                       pivot_breakaway, pivot_damping, pivot_reference_rms, loop_gain_drift,
                        disturbance_rms, disturbance_freq_hz, disturbance_damping]
             rls:
               type: object
