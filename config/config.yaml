@@ -10,7 +10,7 @@ plant:                          # the synthetic servo track writer (truth)
   encoder_gain_offset: 1.0
   encoder_gain_variation: 0.05
   encoder_period: 56
-  encoder_phase_deg: 0.0
+  encoder_phase_deg: 347.1
   loop_gain: 1.0
   sensor_noise: 0.0075
   quantisation: 0.0005
@@ -81,6 +81,7 @@ rls:                            # Section IV, eq. (11)-(16)
 prefilter:                      # Section V-B
   order: 2
   corner_hz: 100.0
+  initial_state: rest            # the filters start at the arm's rest position
 
 covariance_reset:               # Section V-C
   seek: 2
@@ -127,21 +128,47 @@ population:                     # drives beyond the paper's one machine
 sensitivity:                    # what else was tried: each scenario changes a few keys
   seeds: [101, 102]
   scenarios:
-    - name: no loop-gain drift
-      plant: {loop_gain_drift: 0.0}
-    - name: no drift, 10 % encoder ripple
-      plant: {loop_gain_drift: 0.0, encoder_gain_variation: 0.10}
+    - name: "earlier calibration: loop-gain drift -5.5 %, no pivot friction"
+      plant: {pivot_freq_hz: 0.0, loop_gain_drift: -0.055}
+    - name: no pivot friction
+      plant: {pivot_freq_hz: 0.0}
+    - name: identified at the seeks' amplitude (0.354 track rms)
+      identification: {rms: 0.35355339}
+    - name: identified at half the amplitude (0.1 track rms)
+      identification: {rms: 0.1}
+    - name: pivot breaks loose later (x_b 2 tracks)
+      plant: {pivot_breakaway: 2.0}
+    - name: pivot breaks loose sooner (x_b 1.2 tracks)
+      plant: {pivot_breakaway: 1.2}
+    - name: pivot resonance 300 Hz
+      plant: {pivot_freq_hz: 300.0}
+    - name: pivot resonance 500 Hz
+      plant: {pivot_freq_hz: 500.0}
+    - name: pivot damping 0.2
+      plant: {pivot_damping: 0.2}
+    - name: pivot damping 0.4
+      plant: {pivot_damping: 0.4}
+    - name: 10 % encoder ripple
+      plant: {encoder_gain_variation: 0.10}
+    - name: encoder phase 167.1 deg (Fig. 5's extremes swapped)
+      plant: {encoder_phase_deg: 167.1}
     - name: sensor noise 0.01 track
       plant: {sensor_noise: 0.01}
+    - name: low-frequency disturbance 150 Hz, 0.01 track rms
+      plant: {disturbance_rms: 0.01, disturbance_freq_hz: 150.0, disturbance_damping: 0.5}
     - name: narrowband disturbance 3 kHz, 0.005 track rms
       plant: {disturbance_rms: 0.005, disturbance_freq_hz: 3000.0}
     - name: no unmodelled structural mode
       plant: {mode_freq_hz: 0.0}
+    - name: "start-up: seek-relative regressors, P0 = I in tracks"
+      rls: {regressor: relative, p0: 1.0}
     - name: seek-relative regressors (P0 = 4e6 I in tracks)
       rls: {regressor: relative, p0: 4.0e+6}
-    - name: stronger prior P0 = 0.01 I (counts)
+    - name: "start-up: stronger prior P0 = 0.01 I (counts)"
       rls: {p0: 0.01}
-    - name: weaker prior P0 = 100 I (counts)
+    - name: "start-up: weaker prior P0 = 100 I (counts)"
       rls: {p0: 100.0}
+    - name: "start-up: prefilter memories cleared at switch-on"
+      prefilter: {initial_state: zero}
     - name: structural estimate guard (not in the paper)
       rls: {guard: structural}

@@ -162,3 +162,56 @@ def test_expected_failures_leave_one_line_not_a_traceback(tmp_path):
         with log_to(log):
             raise KeyError("bug")
     assert "Traceback" in log.read_text()
+
+
+def test_fidelity_bands_change_only_with_their_source(root):
+    """Each band was fixed from the paper before anyone measured (its ``source``).
+    ``tests/fidelity_bands_frozen.csv`` records every band under a hash of its
+    source: a band that changes while its source text stays the same fails; a
+    new source needs its own frozen record."""
+    import hashlib
+
+    targets = pd.read_csv(root / "data" / "fidelity_targets.csv")
+    frozen = pd.read_csv(root / "tests" / "fidelity_bands_frozen.csv")
+    frozen = {(r.metric, r.source_sha1): (r.band_low, r.band_high) for r in frozen.itertuples()}
+    assert targets["metric"].is_unique
+    for t in targets.itertuples():
+        assert isinstance(t.source, str) and len(t.source) > 20, f"{t.metric}: no source"
+        key = (t.metric, hashlib.sha1(t.source.encode()).hexdigest()[:12])
+        assert key in frozen, f"{t.metric}: its source is not frozen (a new band needs a record)"
+        band = np.array([t.band_low, t.band_high], float)
+        np.testing.assert_array_equal(
+            band, np.array(frozen[key], float), err_msg=f"{t.metric}: band changed, source did not"
+        )
+
+
+def test_start_up_and_shape_metrics():
+    from adaptive_inverse.fidelity import MetricContext, convergence_seek, leaves_band_after
+
+    assert convergence_seek([25, 20, 15] + [8] * 30, 8) == 1  # a median of 10 seeks
+    assert convergence_seek([25] * 12 + [8] * 30, 8) == 9  # 6 of seeks 9-18 at 8
+    assert np.isnan(convergence_seek([12] * 30, 8))
+    y = np.r_[np.zeros(8), np.ones(20)]
+    assert not leaves_band_after(y, 8, 0.05)
+    y[15] = 1.06
+    assert leaves_band_after(y, 8, 0.05) and not leaves_band_after(y, 16, 0.05)
+
+    plant = Plant()
+    s = SeekSettings(n_seeks=120)
+    B, A = tf_polys(paper_model(normalise_dc=True))
+    runs = {
+        v: run_seeks(plant, paper_variant(v), s, seed=0, model=(B, A))
+        for v in ("nonadaptive", "adaptive_lpf_reset")
+    }
+    ctx = MetricContext(
+        ideal=ideal_response(B, A, s), example_seeks=(5, 6, 500), startup_seeks=50, B_true=B
+    )
+    m = run_metrics(runs, 0.05, 56.0, ctx)
+    ts = runs["nonadaptive"].settling
+    assert m["nonadaptive_startup_mean"] == pytest.approx(ts[:50].mean())
+    assert m["nonadaptive_steady_mean"] == pytest.approx(ts[50:].mean())
+    assert m["nonadaptive_examples_leave_band"] == float(np.sum(ts[[4, 5]] > 8))  # 500 > n_seeks
+    rst = runs["adaptive_lpf_reset"].settling
+    assert m["reset_steady_std"] == pytest.approx(rst[50:].std(ddof=1))
+    assert 0 <= m["reset_steady_nmp_true_count"] <= 1 and m["reset_steady_nmp_distance"] >= 0
+    assert "lpf_average_error" not in m  # no RLS + LPF run

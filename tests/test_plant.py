@@ -47,7 +47,7 @@ def test_gain_variation_largest_near_bandwidth():
 
 
 def test_encoder_gain_period():
-    p = PlantParams(encoder_gain_variation=0.05)
+    p = PlantParams(encoder_gain_variation=0.05, encoder_phase_deg=0.0)
     x = np.arange(200)
     np.testing.assert_array_equal(encoder_gain(x, p), encoder_gain(x + 56, p))
     assert encoder_gain(14, p) == pytest.approx(1.05)

@@ -228,7 +228,7 @@ def test_drive_zero_is_the_nominal_drive_and_drives_do_not_depend_on_the_count(b
         dominant_pair(*base.nominal_polys, base.sample_time), base.sample_time
     )
     assert row0.dominant_freq_hz == fn and row0.dominant_damping == zeta
-    assert row0.loop_gain == 1.0 and row0.encoder_phase_deg == 0.0
+    assert row0.loop_gain == 1.0 and row0.encoder_phase_deg == base.params.encoder_phase_deg
     assert row0.encoder_gain_variation == base.params.encoder_gain_variation
 
 

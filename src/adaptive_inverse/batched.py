@@ -439,7 +439,7 @@ def run_batched(
                 variant.prefilter_corner_hz,
                 batch.sample_time,
                 N,
-                s.first_track - 1,
+                variant.prefilter_rest(s.first_track - 1),
                 n_drives=D,
             )
         else:

@@ -7,10 +7,53 @@ seeds and checks each against its acceptance band (``data/fidelity_targets.csv``
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .seeks import SeekRun
 from .settling import periodicity_peak_ratio, settling_time
+
+
+@dataclass(frozen=True)
+class MetricContext:
+    """What the start-up, steady-state and shape metrics need beyond the runs.
+
+    ideal : the ideal response of the fitted model (Fig. 5's simulation), (N,)
+    example_seeks : Fig. 5's example seeks (1-based; ``figures.example_seeks``)
+    startup_seeks : seeks ``1..startup_seeks`` are the start-up (``sweeps.startup_seeks``)
+    B_true : numerator of the true loop (its NMP zeros)
+    window : the settling band's half-width (track)
+    """
+
+    ideal: np.ndarray
+    example_seeks: tuple[int, ...] = (552, 572)
+    startup_seeks: int = 100
+    B_true: np.ndarray | None = None
+    window: float = 0.05
+
+    @property
+    def ideal_settling(self) -> int:
+        """t_s of the ideal response (8 samples for eq. 10, d = 3)."""
+        return int(settling_time(self.ideal, 1.0, self.window).samples)
+
+
+def convergence_seek(ts, ideal: int, span: int = 10, slack: int = 1) -> float:
+    """The first seek (1-based) from which the median t_s of ``span`` consecutive seeks
+    is within ``slack`` samples of ``ideal`` (Fig. 11: "after only twenty seeks ...
+    converged"); NaN if it never is."""
+    ts = np.asarray(ts, float)
+    if ts.size < span:
+        return float("nan")
+    windows = np.lib.stride_tricks.sliding_window_view(ts, span)
+    ok = np.flatnonzero(np.median(windows, axis=1) <= ideal + slack)
+    return float(ok[0] + 1) if ok.size else float("nan")
+
+
+def leaves_band_after(y, k0: int, window: float) -> bool:
+    """Whether the trajectory ``y`` is outside the band ``1 +- window`` at a sample after
+    ``k0`` (the ideal t_s: the last sample the ideal response is outside)."""
+    return bool(np.any(np.abs(np.asarray(y, float)[k0 + 1 :] - 1.0) > window))
 
 
 def theta_periodic_amplitude(theta, period: float = 56.0) -> float:
@@ -65,9 +108,13 @@ def nmp_zero_distance(B_fit, B_true) -> float:
     return float(cost[i, j].max())
 
 
-def run_metrics(runs: dict[str, SeekRun], window: float, period: float) -> dict:
+def run_metrics(
+    runs: dict[str, SeekRun], window: float, period: float, context: MetricContext | None = None
+) -> dict:
     """The seek-run metrics of one noise seed (see ``data/fidelity_targets.csv``);
-    ``period`` is the encoder period in tracks (seeks)."""
+    ``period`` is the encoder period in tracks (seeks).  With ``context``, also the
+    start-up and steady-state metrics of each variant and the shape claims
+    (:func:`context_metrics`)."""
     m = {}
     na = runs.get("nonadaptive")
     if na is not None:
@@ -111,6 +158,49 @@ def run_metrics(runs: dict[str, SeekRun], window: float, period: float) -> dict:
         if na is not None:
             m["mean_reduction_percent"] = 100 * (1 - ts.mean() / na.settling.mean())
             m["std_reduction_percent"] = 100 * (1 - ts.std(ddof=1) / na.settling.std(ddof=1))
+    if context is not None:
+        m.update(context_metrics(runs, window, context))
+    return m
+
+
+def context_metrics(runs: dict[str, SeekRun], window: float, c: MetricContext) -> dict:
+    """Start-up (seeks ``1..startup_seeks``) and steady state (the rest) of every variant,
+    and the shape claims: Fig. 5's example seeks leave the band, Fig. 10's average within
+    2 % of the ideal, the start-up's length (Fig. 11, 13), the NMP zeros of the estimates."""
+    m = {}
+    k = c.startup_seeks
+    ideal = c.ideal_settling
+    na = runs.get("nonadaptive")
+    if na is not None:
+        ts = na.settling
+        m["nonadaptive_startup_mean"] = float(ts[:k].mean())
+        m["nonadaptive_steady_mean"] = float(ts[k:].mean())
+        examples = [i for i in c.example_seeks if 1 <= i <= ts.size]
+        m["nonadaptive_examples_leave_band"] = float(
+            sum(leaves_band_after(na.y[i - 1], ideal, window) for i in examples)
+        )
+    bl = runs.get("adaptive_baseline")
+    if bl is not None:
+        m["baseline_startup_median"] = float(np.median(bl.settling[:k]))
+        m["baseline_steady_median"] = float(np.median(bl.settling[k:]))
+    for name, key in (("adaptive_lpf", "lpf"), ("adaptive_lpf_reset", "reset")):
+        run = runs.get(name)
+        if run is None:
+            continue
+        ts = run.settling
+        m[f"{key}_startup_mean"] = float(ts[:k].mean())
+        m[f"{key}_steady_median"] = float(np.median(ts[k:]))
+        m[f"{key}_steady_mean"] = float(ts[k:].mean())
+        m[f"{key}_steady_std"] = float(ts[k:].std(ddof=1))
+        m[f"{key}_convergence_seek"] = convergence_seek(ts, ideal)
+        if key == "lpf":
+            n = min(run.y.shape[1], c.ideal.size)
+            m["lpf_average_error"] = float(np.max(np.abs(run.y.mean(axis=0)[:n] - c.ideal[:n])))
+        if c.B_true is not None:
+            t = nmp_tracking(run, c.B_true)
+            true_count = nmp_zeros(c.B_true).size
+            m[f"{key}_steady_nmp_true_count"] = float(np.mean(t["n_nmp"][k:] == true_count))
+            m[f"{key}_steady_nmp_distance"] = float(np.median(t["distance"][k:]))
     return m
 
 
@@ -128,8 +218,9 @@ def fidelity_table(per_seed, targets):
     -------
     pandas.DataFrame
         metric, paper, band_low, band_high, reproduced_mean, spread (std over
-        seeds), n_seeds, pass, unit, description.  ``pass`` is False where the
-        mean is outside the band or the metric could not be computed.
+        seeds), n_seeds, pass, unit, description, source (where the band comes
+        from).  ``pass`` is False where the mean is outside the band or the
+        metric could not be computed.
     """
     import pandas as pd
 
@@ -152,6 +243,7 @@ def fidelity_table(per_seed, targets):
                 "pass": bool(np.isfinite(mean) and lo <= mean <= hi),
                 "unit": t.unit,
                 "description": t.description,
+                "source": getattr(t, "source", ""),
             }
         )
     return pd.DataFrame(rows)
@@ -167,9 +259,20 @@ def scenario_fit(truth, identification: dict, fit: dict, id_seed: int):
     return model.B, model.A, nmp_zero_distance(model.B, truth.nominal_polys[0])
 
 
-def scenario_metrics(runs: dict, seed: int, distance: float, window: float, period: float) -> dict:
+def scenario_metrics(
+    runs: dict,
+    seed: int,
+    distance: float,
+    window: float,
+    period: float,
+    context: MetricContext | None = None,
+) -> dict:
     """One row of a scenario: the seed, the fit's NMP-zero distance and :func:`run_metrics`."""
-    return {"seed": int(seed), "nmp_zero_distance": distance, **run_metrics(runs, window, period)}
+    return {
+        "seed": int(seed),
+        "nmp_zero_distance": distance,
+        **run_metrics(runs, window, period, context),
+    }
 
 
 def block_summary(run: SeekRun, block: int, ideal: int, period: float) -> list[dict]:

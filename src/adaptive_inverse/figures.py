@@ -227,10 +227,13 @@ def fig3_magnitude_vs_track(tracks, mags, at_hz=(100, 1000, 3000)):
 
 
 def fig_settling_vs_seek(settling, censored, title, ideal=None, ylim_max=None):
-    """Settling time per seek (Figs. 4, 11, 13), simulated ideal drawn as a line."""
+    """Settling time per seek (Figs. 4, 11, 13), simulated ideal drawn as a line, and
+    the distribution of t_s beside it (a histogram on the same axis)."""
     settling = np.asarray(settling)
     seeks = np.arange(1, settling.size + 1)
-    fig, ax = plt.subplots(figsize=(6.5, 3.0))
+    fig, (ax, hx) = plt.subplots(
+        1, 2, figsize=(7.2, 3.0), sharey=True, gridspec_kw={"width_ratios": [4.2, 1]}
+    )
     ax.plot(seeks, settling, ".", ms=2.5, color="C0", label='synthetic STW ("experimental")')
     if np.any(censored):
         ax.plot(
@@ -242,12 +245,18 @@ def fig_settling_vs_seek(settling, censored, title, ideal=None, ylim_max=None):
             label="not settled within the seek (censored)",
         )
     if ideal is not None:
-        ax.axhline(
-            ideal, color="k", lw=1.2, ls="--", label=f"simulated, ideal model ({ideal} samples)"
-        )
+        for axis in (ax, hx):
+            axis.axhline(ideal, color="k", lw=1.2, ls="--")
+        ax.lines[-1].set_label(f"simulated, ideal model ({ideal} samples)")
+    top = ylim_max or max(10, settling.max() + 2)
+    edges = np.arange(-0.5, top + 1.5)
+    hx.hist(settling, bins=edges, orientation="horizontal", color="C0")
+    hx.set_xscale("log")
+    hx.set_xlabel("seeks")
+    hx.set_title("distribution", fontsize=9)
     ax.set_xlabel("seek number")
     ax.set_ylabel("settling time $t_s$ (samples)")
-    ax.set_ylim(0, ylim_max or max(10, settling.max() + 2))
+    ax.set_ylim(0, top)
     ax.legend(loc="upper right")
     _title(ax, title)
     fig.tight_layout()

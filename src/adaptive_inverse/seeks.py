@@ -85,6 +85,9 @@ class Variant:
     prefilter_order, prefilter_corner_hz : int, float
         Butterworth low-pass prefilters on ``r`` and ``y`` before RLS
         (Section V-B); order 0 disables them ("set to 1", Section V-A).
+    prefilter_initial_state : {"rest", "zero"}
+        The prefilters' memories when adaptation starts: at the arm's rest
+        position, or cleared (:meth:`prefilter_rest`).
     covariance_reset_seek : int or None
         Covariance resetting (Section V-C): ``P`` at the start of every seek
         ``i > covariance_reset_seek`` is preloaded to ``P`` at the end of
@@ -112,6 +115,7 @@ class Variant:
     adaptive: bool = True
     prefilter_order: int = 0
     prefilter_corner_hz: float = _D["prefilter"]["corner_hz"]
+    prefilter_initial_state: str = _D["prefilter"]["initial_state"]
     covariance_reset_seek: int | None = None
     forgetting: float = _D["rls"]["forgetting"]
     p0: float = _D["rls"]["p0"]
@@ -142,6 +146,11 @@ class Variant:
             raise ValueError(f"p0 must be > 0, got {self.p0}")
         if self.prefilter_order < 0:
             raise ValueError("prefilter_order must be >= 0")
+        if self.prefilter_initial_state not in ("rest", "zero"):
+            raise ValueError(
+                "prefilter_initial_state must be 'rest' or 'zero', got "
+                f"{self.prefilter_initial_state!r}"
+            )
         if self.prefilter_order > 0 and not self.prefilter_corner_hz > 0:
             raise ValueError(f"prefilter_corner_hz must be > 0, got {self.prefilter_corner_hz}")
 
@@ -152,6 +161,15 @@ class Variant:
         return structural_problem(
             B, A, self.guard_pole_radius, self.guard_zero_margin, self.guard_cancellation
         )
+
+    def prefilter_rest(self, first_start: float) -> float:
+        """Position (track) the prefilters' memories hold before the first seek, which
+        starts at ``first_start``: that position ("rest"), or the position that reads 0
+        in the regressor's units ("zero": memories cleared when adaptation is switched
+        on, so the first seek's absolute reading enters the filters as a step)."""
+        if self.prefilter_initial_state == "rest":
+            return first_start
+        return -self.encoder_offset_tracks if self.regressor == "absolute" else 0.0
 
     def to_regressor_units(self, sig, start: float):
         """Absolute positions (tracks) of one seek in the regressor's units."""
@@ -351,7 +369,7 @@ def _prefilter(variant: Variant, settings: SeekSettings, dt: float):
             variant.prefilter_corner_hz,
             dt,
             settings.kf + 1,
-            rest=settings.first_track - 1,
+            rest=variant.prefilter_rest(settings.first_track - 1),
         )
     return NoPrefilter()
 
@@ -530,6 +548,9 @@ def variant_from_config(
         overrides.update(
             prefilter_order=int(prefilter["order"]),
             prefilter_corner_hz=float(prefilter["corner_hz"]),
+            prefilter_initial_state=prefilter.get(
+                "initial_state", _D["prefilter"]["initial_state"]
+            ),
         )
     if covariance_reset is not None:
         overrides.update(covariance_reset_seek=int(covariance_reset["seek"]))

@@ -266,13 +266,17 @@ def population_problems(config: dict, loop=None) -> list[str]:
     return lines
 
 
+#: The config sections a sensitivity scenario may override.
+SCENARIO_SECTIONS = ("plant", "identification", "rls", "prefilter")
+
+
 def scenario_problems(config: dict, loop=None) -> list[str]:
     """Every sensitivity scenario's merged config checked like the config itself."""
     lines = []
     for k, sc in enumerate(config.get("sensitivity", {}).get("scenarios", [])):
         merged = {
             **config,
-            **{sec: {**config[sec], **sc.get(sec, {})} for sec in ("plant", "rls")},
+            **{sec: {**config[sec], **sc.get(sec, {})} for sec in SCENARIO_SECTIONS},
             "sensitivity": {**config["sensitivity"], "scenarios": []},
         }
         where = f"sensitivity.scenarios[{k}] ({sc.get('name', '?')})"

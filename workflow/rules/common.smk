@@ -203,7 +203,8 @@ def sensitivity_fit_params(wildcards):
     """What the scenario fits depend on: each scenario's plant, the identification and the fit."""
     return {
         "plants": [scenario_section(sc, "plant") for sc in SCENARIOS],
-        **sections("identification", "fit"),
+        "identifications": [scenario_section(sc, "identification") for sc in SCENARIOS],
+        **sections("fit"),
     }
 
 

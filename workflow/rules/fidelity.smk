@@ -26,5 +26,7 @@ rule fidelity:
         settings=settings_params(),
         normalise_dc=config["plant"]["normalise_dc"],
         encoder_period=config["plant"]["encoder_period"],
+        example_seeks=config["figures"]["example_seeks"],
+        startup_seeks=config["sweeps"]["startup_seeks"],
     script:
         "../scripts/fidelity.py"

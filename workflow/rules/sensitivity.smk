@@ -45,9 +45,10 @@ rule sensitivity_runs:
 rule sensitivity:
     """The sensitivity table: the paper's behaviours under each scenario, means over the seeds."""
     input:
-        src("fidelity", "seeks", "io"),
+        src("fidelity", "seeks", "loop", "io"),
         fits="results/sensitivity/fits.json",
         runs=[run for v in VARIANTS for run in sensitivity_runs(v)],
+        loop=LOOP_FILE,
     output:
         table=SENSITIVITY_TABLE,
     log:
@@ -60,5 +61,9 @@ rule sensitivity:
         variants=VARIANTS,
         window=config["settling"]["window"],
         periods=[{**config["plant"], **sc.get("plant", {})}["encoder_period"] for sc in SCENARIOS],
+        settings=settings_params(),
+        normalise_dc=config["plant"]["normalise_dc"],
+        example_seeks=config["figures"]["example_seeks"],
+        startup_seeks=config["sweeps"]["startup_seeks"],
     script:
         "../scripts/sensitivity.py"

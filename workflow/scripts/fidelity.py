@@ -2,7 +2,13 @@
 
 import pandas as pd
 
-from adaptive_inverse.fidelity import fidelity_table, ideal_metrics, nmp_zero_distance, run_metrics
+from adaptive_inverse.fidelity import (
+    MetricContext,
+    fidelity_table,
+    ideal_metrics,
+    nmp_zero_distance,
+    run_metrics,
+)
 from adaptive_inverse.io import load_model, log_to, save_csv
 from adaptive_inverse.loop import load_closed_loop
 from adaptive_inverse.seeks import ideal_response, load_run, settings_from_params
@@ -24,9 +30,17 @@ with log_to(snakemake.log[0]) as log:
                     f"not {variant} seed {seed}"
                 )
         B, A = load_model(files["model"])
-        row = {"seed": seed, **ideal_metrics(ideal_response(B, A, settings), settings.window)}
+        ideal = ideal_response(B, A, settings)
+        row = {"seed": seed, **ideal_metrics(ideal, settings.window)}
         row["nmp_zero_distance"] = nmp_zero_distance(B, truth.num)
-        row.update(run_metrics(runs, settings.window, p.encoder_period))
+        context = MetricContext(
+            ideal=ideal,
+            example_seeks=tuple(p.example_seeks),
+            startup_seeks=int(p.startup_seeks),
+            B_true=truth.num,
+            window=settings.window,
+        )
+        row.update(run_metrics(runs, settings.window, p.encoder_period, context))
         rows.append(row)
         log.info("seed %s: %s", seed, row)
     per_seed = pd.DataFrame(rows)

@@ -1,14 +1,19 @@
 """Rule sensitivity: the paper's behaviours under each scenario, means over the seeds."""
 
+import numpy as np
 import pandas as pd
 
-from adaptive_inverse.fidelity import scenario_metrics
+from adaptive_inverse.fidelity import MetricContext, scenario_metrics
 from adaptive_inverse.io import load_json, log_to, save_csv
-from adaptive_inverse.seeks import load_run
+from adaptive_inverse.loop import load_closed_loop
+from adaptive_inverse.seeks import ideal_response, load_run, settings_from_params
+from adaptive_inverse.validation import SCENARIO_SECTIONS
 
 p = snakemake.params
 with log_to(snakemake.log[0]) as log:
     fits = load_json(snakemake.input.fits)
+    settings = settings_from_params(p.settings)
+    truth = load_closed_loop(snakemake.input.loop, normalise_dc=p.normalise_dc)
     # each run says its variant, scenario and seed: no reliance on the order of the inputs
     runs = {}
     for path in snakemake.input.runs:
@@ -16,6 +21,13 @@ with log_to(snakemake.log[0]) as log:
         runs[(int(run.meta["scenario"]), int(run.meta["seed"]), run.variant)] = run
     rows = []
     for k, sc in enumerate(p.scenarios):
+        context = MetricContext(
+            ideal=ideal_response(np.array(fits[k]["B"]), np.array(fits[k]["A"]), settings),
+            example_seeks=tuple(p.example_seeks),
+            startup_seeks=int(p.startup_seeks),
+            B_true=truth.num,
+            window=settings.window,
+        )
         per_seed = [
             scenario_metrics(
                 {v: runs[(k, int(seed), v)] for v in p.variants},
@@ -23,12 +35,13 @@ with log_to(snakemake.log[0]) as log:
                 fits[k]["nmp_zero_distance"],
                 p.window,
                 p.periods[k],
+                context,
             )
             for seed in p.seeds
         ]
         mean = pd.DataFrame(per_seed).drop(columns="seed").mean()
         changes = "; ".join(
-            f"{sec}.{key} = {v}" for sec in ("plant", "rls") for key, v in sc.get(sec, {}).items()
+            f"{sec}.{key} = {v}" for sec in SCENARIO_SECTIONS for key, v in sc.get(sec, {}).items()
         )
         rows.append({"scenario": sc["name"], "changes": changes or "-", **mean.to_dict()})
         log.info("%s: %s", sc["name"], mean.to_dict())

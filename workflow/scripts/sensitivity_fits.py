@@ -7,10 +7,12 @@ from adaptive_inverse.plant import plant_from_config
 cfg = snakemake.params.cfg
 with log_to(snakemake.log[0]) as log:
     fits = []
-    for k, plant in enumerate(cfg["plants"]):
+    for k, (plant, identification) in enumerate(
+        zip(cfg["plants"], cfg["identifications"], strict=True)
+    ):
         truth = plant_from_config(plant, snakemake.input.loop)
         B, A, distance = scenario_fit(
-            truth, cfg["identification"], cfg["fit"], int(cfg["identification"]["seed"])
+            truth, identification, cfg["fit"], int(identification["seed"])
         )
         fits.append({"B": B, "A": A, "nmp_zero_distance": distance})
         log.info("scenario %d: NMP-zero distance %.4g", k, distance)

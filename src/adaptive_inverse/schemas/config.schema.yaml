@@ -77,13 +77,17 @@ properties:
         description: >
           Phase (degrees) of the encoder-gain fluctuation at track 0,
           k(x) = k0 + delta sin(2 pi x / 56 + phase): where the grating's fringe
-          pattern starts relative to the first track.  It only shifts which
-          seeks fall on the low-gain half of the cycle; a population of drives
-          (population.*) draws it per drive.
+          pattern starts relative to the first track.  It shifts which seeks
+          fall on the low-gain half of the cycle; a population of drives
+          (population.*) draws it per drive.  347.1: Fig. 5's seeks 552 and
+          572 are "near the extremes of the periodic variation" (Section
+          III-B); this phase puts the gain's minimum at track 548 and its
+          maximum at 576, 4 tracks from each (the text does not say which
+          extreme is which; 167.1 swaps them).
         type: number
         minimum: -360
         maximum: 360
-        default: 0.0
+        default: 347.1
       loop_gain:
         description: >
           Gain of the loop (VCM torque constant times power-amplifier gain)
@@ -404,6 +408,17 @@ properties:
     properties:
       order: {type: integer, minimum: 1, maximum: 8, default: 2, description: Filter order.}
       corner_hz: {type: number, exclusiveMinimum: 0, default: 100.0, description: "Corner frequency (Hz), below the loop's Nyquist frequency."}
+      initial_state:
+        description: >
+          The filters' memories when adaptation is switched on.  rest: they hold
+          the arm's position at rest before the first seek (the steady state of
+          the filters, scipy.signal.lfilter_zi).  zero: cleared, as a real-time
+          implementation that zeroes its filter memories would have it; the
+          first seek's absolute reading (rls.encoder_offset_tracks x
+          counts_per_track, 2e6 counts) then enters both filters as a step.
+          Not stated in the paper; the start-up study measures both.
+        enum: [rest, zero]
+        default: rest
   covariance_reset:
     description: Section V-C.
     type: object
@@ -642,8 +657,9 @@ properties:
         type: array
         default: []
         description: >
-          The scenarios, each a name and the plant and rls keys it overrides; the table's
-          first row is the config itself ("calibrated (config)").
+          The scenarios, each a name and the plant, identification, rls and
+          prefilter keys it overrides; the table's first row is the config
+          itself ("calibrated (config)").
         items:
           type: object
           additionalProperties: false
@@ -664,3 +680,11 @@ properties:
                 enum: [p0, forgetting, regressor, encoder_offset_tracks, counts_per_track, guard,
                        guard_pole_radius, guard_zero_margin, guard_cancellation, leak, leak_seeks,
                        leak_start]
+            identification:
+              type: object
+              propertyNames:
+                enum: [rms, band_low_hz, band_high_hz, n_periods, period_samples, phases]
+            prefilter:
+              type: object
+              propertyNames:
+                enum: [order, corner_hz, initial_state]
