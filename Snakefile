@@ -63,6 +63,7 @@ include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/longrun.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/inverses.smk"
+include: "workflow/rules/mechanism.smk"
 include: "workflow/rules/population.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/report.smk"
@@ -82,6 +83,7 @@ rule all:
         SWEEP_TABLES,
         INVERSE_TABLE,
         NMP_TRACKING_TABLE,
+        MECHANISM_TABLES,
         POPULATION_TABLE,
         REPORT_TABLES,
         expand("results/seeks/{variant}.csv", variant=VARIANTS),

@@ -164,8 +164,10 @@ sensitivity:                    # what else was tried: each scenario changes a f
       rls: {regressor: relative, p0: 1.0}
     - name: seek-relative regressors (P0 = 4e6 I in tracks)
       rls: {regressor: relative, p0: 4.0e+6}
-    - name: "start-up: stronger prior P0 = 0.01 I (counts)"
-      rls: {p0: 0.01}
+    - name: "start-up: stronger prior P0 = 0.1 I (counts)"
+      rls: {p0: 0.1}
+    - name: "start-up: stronger prior P0 = 0.03 I (counts)"
+      rls: {p0: 0.03}
     - name: "start-up: weaker prior P0 = 100 I (counts)"
       rls: {p0: 100.0}
     - name: "start-up: prefilter memories cleared at switch-on"

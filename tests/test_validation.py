@@ -213,3 +213,15 @@ def test_every_numeric_key_refuses_nan_and_inf(path, node):
         assert schema_problems(cfg, schema()) == [
             f"{'.'.join(path)} = {value!r}: must be a finite number"
         ]
+
+
+def test_an_unstable_truth_is_refused_naming_its_keys():
+    from adaptive_inverse.study import load_config
+
+    with pytest.raises(ConfigError) as err:
+        load_config(
+            {"plant": {"pivot_freq_hz": 1000.0, "pivot_breakaway": 0.2, "pivot_damping": 0.05}}
+        )
+    msg = str(err.value)
+    assert "plant.pivot_freq_hz = 1000.0, plant.pivot_breakaway = 0.2" in msg
+    assert "unstable during the seeks" in msg

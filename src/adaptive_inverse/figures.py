@@ -252,7 +252,8 @@ def fig_settling_vs_seek(settling, censored, title, ideal=None, ylim_max=None):
     edges = np.arange(-0.5, top + 1.5)
     hx.hist(settling, bins=edges, orientation="horizontal", color="C0")
     hx.set_xscale("log")
-    hx.set_xlabel("seeks")
+    hx.set_xlim(0.6, max(10.0, 2.0 * np.bincount(settling[settling >= 0]).max()))
+    hx.set_xlabel("seeks (log)")
     hx.set_title("distribution", fontsize=9)
     ax.set_xlabel("seek number")
     ax.set_ylabel("settling time $t_s$ (samples)")
@@ -531,4 +532,36 @@ def fig_population(table, variants, tracks_per_surface: int, startup_seeks: int)
         fontsize=10,
     )
     fig.tight_layout(rect=(0, 0.12, 1, 1))
+    return fig
+
+
+def fig_mechanism(freqs_hz, ratio, run, window: float, ideal: int, title: str):
+    """Fig. S9: the seek loop over the identified loop (magnitude and phase), and the
+    noise-free errors of one encoder period of fixed-inverse seeks, coloured by the
+    encoder gain, against the settling band."""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.5, 3.6))
+    a1.semilogx(freqs_hz, 100 * (np.abs(ratio) - 1), "C0", label="magnitude (%)")
+    a1.semilogx(freqs_hz, np.degrees(np.angle(ratio)), "C1--", label="phase (deg)")
+    a1.axhline(0, color="k", lw=0.6)
+    a1.set_xlabel("frequency (Hz)")
+    a1.set_ylabel("$L_{seek}/L_{id}$: % and deg")
+    a1.set_title("seek loop over the identified loop", fontsize=9)
+    a1.legend(loc="lower right")
+    k = np.arange(run.y.shape[1])
+    gains = np.asarray(run.encoder_gain)
+    norm = plt.Normalize(gains.min(), gains.max() if gains.max() > gains.min() else gains.min() + 1)
+    cmap = plt.get_cmap("viridis")
+    for yi, g in zip(run.y, gains, strict=True):
+        a2.plot(k, yi - 1.0, color=cmap(norm(g)), lw=0.8)
+    a2.axhspan(-window, window, color="C2", alpha=0.12, label=f"settling band $\\pm${window:g}")
+    a2.axvline(ideal, color="k", ls="--", lw=1, label=f"ideal $t_s$ = {ideal}")
+    a2.set_ylim(-3 * window, 3 * window)
+    a2.set_xlabel("sample $k$")
+    a2.set_ylabel("error $y - 1$ (track)")
+    a2.set_title("noise-free seeks, fixed inverse, one encoder period", fontsize=9)
+    sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
+    fig.colorbar(sm, ax=a2, label="encoder gain $k(x)$")
+    a2.legend(loc="lower right", fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
     return fig

@@ -64,6 +64,16 @@ TABLES = {
         "A population of drives: each drive's parameters, settling statistics per variant "
         "and the servo-track-writer time saved per 1000 seeks and per surface.",
     ),
+    "pivot": (
+        "Table IX",
+        "The mechanism: the pivot friction's pre-sliding resonance during the identification "
+        "and during the seeks, and the seek loop over the identified loop at 100, 1000, 3000 Hz.",
+    ),
+    "mechanism": (
+        "Table IX, per seek",
+        "One encoder period of noise-free seeks with the fixed inverse: settling time, and the "
+        "largest overshoot and undershoot after the ideal settling time with their samples.",
+    ),
     "nmp_zeros": (
         "Table II, NMP zeros",
         "Seeks per number of NMP zeros of the inverse in use, per variant.",

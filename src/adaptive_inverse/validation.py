@@ -178,9 +178,13 @@ def cross_problems(config: dict, loop=None) -> list[str]:
         )
     if plant["disturbance_rms"] > 0:
         freqs["plant.disturbance_freq_hz"] = plant["disturbance_freq_hz"]
-    for key, f in freqs.items():
-        if f is not None and not f < nyq:
-            lines.append(f"{key} = {f}: must be below {where}")
+    if plant["pivot_freq_hz"] > 0:
+        freqs["plant.pivot_freq_hz"] = plant["pivot_freq_hz"]
+    bad_freq = [key for key, f in freqs.items() if f is not None and not f < nyq]
+    for key in bad_freq:
+        lines.append(f"{key} = {freqs[key]}: must be below {where}")
+    if not bad_freq:
+        lines += truth_problems(config, loop)
     from .identification import band_hz, excited_lines
 
     P = ident["period_samples"]
@@ -201,6 +205,60 @@ def cross_problems(config: dict, loop=None) -> list[str]:
     return lines
 
 
+#: The plant keys that shape the truth loop's dynamics (named when it is unstable).
+TRUTH_KEYS = (
+    "loop_gain",
+    "loop_gain_drift",
+    "encoder_gain_offset",
+    "encoder_gain_variation",
+    "mode_freq_hz",
+    "mode_zero_freq_hz",
+    "mode_damping",
+    "pivot_freq_hz",
+    "pivot_breakaway",
+    "pivot_damping",
+    "pivot_reference_rms",
+)
+
+
+def truth_problems(config: dict, loop) -> list[str]:
+    """The synthetic STW must be a stable loop at every encoder gain, during the
+    identification (at its amplitude) and during the seeks: an unstable truth would
+    diverge mid-run, or give an identification of nothing physical."""
+    import numpy as np
+
+    from .defaults import DEFAULTS
+    from .plant import LOOP_KEYS, Plant, PlantParams, identification_amplitude
+
+    plant = config["plant"]
+    try:
+        params = PlantParams(**{k: v for k, v in plant.items() if k not in LOOP_KEYS})
+    except ValueError as exc:
+        return [f"plant: {exc}"]
+    base = Plant(params=params, nominal=loop)
+    k0, dk = params.encoder_gain_offset, params.encoder_gain_variation
+    gains = np.array([k0 - dk, k0, k0 + dk])
+    cases = {
+        "the identification": (
+            base.at_amplitude(identification_amplitude(config["identification"]["rms"])),
+            gains,
+        ),
+        "the seeks": (base.seeking(), gains * (1 + params.loop_gain_drift)),
+    }
+    for what, (truth, ks) in cases.items():
+        radius = max(np.abs(np.roots(truth.closed_loop_polys(float(k))[0][1])).max() for k in ks)
+        if not radius < 1:
+            changed = ", ".join(
+                f"plant.{k} = {plant[k]}" for k in TRUTH_KEYS if plant[k] != DEFAULTS["plant"][k]
+            )
+            return [
+                f"{changed or 'plant'}: the synthetic STW's loop is unstable during {what} "
+                f"(closed-loop pole radius {radius:.4f} >= 1 at some encoder gain); "
+                "choose values that keep it stable"
+            ]
+    return []
+
+
 #: Largest memory the cached seek maps of one run may take (bytes).
 SEEK_MAP_LIMIT = 4 * 2**30
 
@@ -216,7 +274,7 @@ def _seek_map_memory(config: dict, loop) -> list[str]:
         distinct = min(n, int(period))
     else:
         distinct = n
-    nx = loop.order + (2 if plant["mode_freq_hz"] > 0 else 0)
+    nx = loop.order + (2 if plant["mode_freq_hz"] > 0 else 0) + (2 if plant["pivot_freq_hz"] else 0)
     N = int(seeks["kf"]) + 1
     need = distinct * 8 * (N + nx) * (nx + 2 * N)
     if need > SEEK_MAP_LIMIT:

@@ -31,6 +31,7 @@ FIGURE_TITLES = {
     "figS6_inverse_comparison": "NMP inverses compared on the noise-free model",
     "figS7_nmp_tracking": "NMP zeros of the adaptive estimates, seek by seek",
     "figS8_population": "a population of drives: settling time and time saved",
+    "figS9_mechanism": "the mechanism: pivot friction in the identification and the seeks",
 }
 
 # figure stem -> (kind, variant, caption); the paper's number where it has one

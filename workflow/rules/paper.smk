@@ -22,6 +22,7 @@ PAPER_INPUTS["population"] = [
     POPULATION_SUMMARY,
     "results/figures/figS8_population.png",
 ]
+PAPER_INPUTS["mechanism"] = [*MECHANISM_TABLES, "results/figures/figS9_mechanism.png"]
 PAPER_INPUTS["sweeps"] = [*SWEEP_TABLES, *(f for f in SWEEP_FIGURES if f.endswith(".png"))]
 
 

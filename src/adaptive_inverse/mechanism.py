@@ -1,0 +1,87 @@
+"""Why the fixed inverse degrades: the pivot friction's two loops and their seeks.
+
+The identification sees the loop at its injection's amplitude, the seeks at a
+single track's (:mod:`.plant`, pivot friction).  This module measures the
+difference and what it does to a noise-free seek of the fixed inverse:
+
+* :func:`pivot_summary`: the pre-sliding resonance at both amplitudes and the
+  seek loop over the identified loop, ``L_seek/L_id``, at a few frequencies;
+* :func:`loop_ratio`: that ratio over frequency;
+* :func:`noise_free_period`: one encoder period of noise-free seeks with the
+  fixed inverse, and :func:`error_table`, per seek: its settling time and the
+  extremes of its error after the ideal settling time (the low-frequency
+  overshoot and the undershoot after it, Fig. 5).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from .model import freqresp
+from .plant import SEEK_AMPLITUDE, Plant, identification_amplitude, pivot_resonance
+from .seeks import SeekRun, SeekSettings, paper_variant, run_seeks
+
+
+def identified_and_seeking(plant: Plant, identification_rms: float) -> tuple[Plant, Plant]:
+    """The plant as the identification sees it and as the seeks do."""
+    return plant.at_amplitude(identification_amplitude(identification_rms)), plant.seeking()
+
+
+def loop_ratio(plant: Plant, identification_rms: float, freqs_hz) -> np.ndarray:
+    """``L_seek(f)/L_id(f)``: the loop during the seeks over the identified one."""
+    ident, seek = identified_and_seeking(plant, identification_rms)
+    dt = plant.sample_time
+    return freqresp(*seek.loop_polys, freqs_hz, dt) / freqresp(*ident.loop_polys, freqs_hz, dt)
+
+
+def pivot_summary(plant: Plant, identification_rms: float, at_hz=(100.0, 1000.0, 3000.0)):
+    """Rows ``(quantity, identification, seeks, unit)``: motion amplitude, pivot
+    resonance and its damping at each, and ``|L_seek/L_id|`` at ``at_hz``."""
+    p = plant.params
+    a_id = identification_amplitude(identification_rms)
+    rows = [("motion amplitude", a_id, SEEK_AMPLITUDE, "track")]
+    if p.pivot_freq_hz > 0:
+        (f_i, z_i), (f_s, z_s) = pivot_resonance(p, a_id), pivot_resonance(p, SEEK_AMPLITUDE)
+        rows += [
+            ("pivot resonance", f_i, f_s, "Hz"),
+            ("pivot damping ratio", z_i, z_s, "-"),
+        ]
+    ratio = loop_ratio(plant, identification_rms, np.asarray(at_hz, float))
+    rows += [
+        (f"|L| at {f:g} Hz over the identified", 1.0, abs(r), "-")
+        for f, r in zip(at_hz, ratio, strict=True)
+    ]
+    return rows
+
+
+def noise_free_period(plant: Plant, model, settings: SeekSettings, period: float) -> SeekRun:
+    """One encoder period of consecutive seeks (from ``settings.first_track``) with the
+    fixed inverse of ``model``, without noise, disturbance or quantisation."""
+    quiet = plant.with_params(sensor_noise=0.0, quantisation=0.0, disturbance_rms=0.0)
+    n = max(int(np.ceil(period)), 1)
+    return run_seeks(quiet, paper_variant("nonadaptive"), replace(settings, n_seeks=n), model=model)
+
+
+def error_table(run: SeekRun, ideal_settling: int) -> list[dict]:
+    """Per seek: track, encoder gain, settling time, and the largest and smallest error
+    ``y - 1`` after the ideal settling time with the samples where they occur."""
+    rows = []
+    after = slice(ideal_settling + 1, None)
+    for i in range(run.y.shape[0]):
+        e = run.y[i, after] - 1.0
+        k_hi, k_lo = int(np.argmax(e)), int(np.argmin(e))
+        rows.append(
+            {
+                "seek": i + 1,
+                "track": int(run.track[i]),
+                "encoder_gain": float(run.encoder_gain[i]),
+                "settling_time": int(run.settling[i]),
+                "overshoot": float(e[k_hi]),
+                "overshoot_sample": ideal_settling + 1 + k_hi,
+                "undershoot": float(e[k_lo]),
+                "undershoot_sample": ideal_settling + 1 + k_lo,
+            }
+        )
+    return rows

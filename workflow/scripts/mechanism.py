@@ -1,0 +1,36 @@
+"""Rule mechanism: the pivot friction's two loops, noise-free fixed-inverse seeks (Fig. S9)."""
+
+import numpy as np
+import pandas as pd
+
+from adaptive_inverse.figures import fig_mechanism
+from adaptive_inverse.io import load_model, log_to, save_csv, save_figure
+from adaptive_inverse.mechanism import error_table, loop_ratio, noise_free_period, pivot_summary
+from adaptive_inverse.plant import plant_from_config
+from adaptive_inverse.seeks import ideal_settling_time, settings_from_params
+
+p = snakemake.params
+with log_to(snakemake.log[0]) as log:
+    plant = plant_from_config(p.plant, snakemake.input.loop)
+    settings = settings_from_params(p.settings)
+    B, A = load_model(snakemake.input.model)
+    rms = float(p.identification_rms)
+    summary = pd.DataFrame(
+        pivot_summary(plant, rms), columns=["quantity", "identification", "seeks", "unit"]
+    )
+    run = noise_free_period(plant, (B, A), settings, p.plant["encoder_period"])
+    ideal = ideal_settling_time(B, A, settings)
+    errors = pd.DataFrame(error_table(run, ideal))
+    log.info("\n%s\n%s", summary.to_string(), errors.describe().to_string())
+    save_csv(snakemake.output.pivot, summary)
+    save_csv(snakemake.output.errors, errors)
+    f = np.logspace(1, np.log10(0.45 / plant.sample_time), 400)
+    fig = fig_mechanism(
+        f,
+        loop_ratio(plant, rms, f),
+        run,
+        settings.window,
+        ideal,
+        "Fig. S9. The mechanism: pivot friction seen by the identification and by the seeks",
+    )
+    save_figure(fig, [snakemake.output.pdf, snakemake.output.png])
