@@ -94,7 +94,7 @@ def test_report_holds_the_description_the_paper_every_table_and_figure(study):
     for label in ("Table I", "Table II", "Table III", "Table IV", "Table V"):
         assert f'"table": "{label}"' in report, label
     figures = sorted((study / "results" / "figures").glob("*.png"))
-    assert len(figures) == 21
+    assert len(figures) == 22  # 13 of the paper, 9 beyond it (S1-S9)
     for png in figures:  # every figure, labelled with its number
         assert png.name in report, png.name
     assert '"figure": "Fig. \\u20074", "shows": "settling time, fixed inverse"' in report

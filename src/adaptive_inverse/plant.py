@@ -28,7 +28,7 @@ below its break-away displacement it acts as a spring, stiffer the smaller the
 motion.  Linearised by its describing function at the motion's amplitude, it
 makes the loop depend on how far the arm moves (:func:`pivot_factor`): the
 low-level identification (0.2 track rms) sees a stiffer pivot than a one-track
-seek.  The nominal loop is the loop at the paper's identification amplitude
+seek.  The nominal loop is the loop at the reference identification's amplitude
 (``pivot_reference_rms``); :meth:`Plant.at_amplitude` and :meth:`Plant.seeking`
 give the loop at another amplitude and during the seeks.
 """
@@ -90,7 +90,8 @@ class PlantParams:
         (0 disables the friction), the Dahl break-away displacement
         ``x_b = F_c/sigma0`` (track), the viscous damping ratio of that
         resonance, and the injection rms (track) of the identification that
-        gave the nominal loop (the paper's, Section III-A).
+        gave the nominal loop (``identification.rms``'s default; the paper does
+        not state its own).
     loop_gain_drift : float
         Relative change of the loop gain during the seek runs with respect to
         the identification experiment (e.g. the VCM torque constant falling

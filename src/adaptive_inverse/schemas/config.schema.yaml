@@ -186,8 +186,10 @@ properties:
         description: >
           Injection rms (track) of the identification that gave plant.model_file's
           loop: the loop is that file's at this motion, and differs from it at
-          any other (identification.rms, the seeks).  0.2 track: the paper's
-          experiment (Section III-A), which gave eq. (10).
+          any other (identification.rms, the seeks).  0.2 track: the default
+          identification.rms.  The paper does not state the amplitude of its
+          "pseudo-random sinusoidal injection" (Section III-A); a low-level
+          identification well below a track is what such an experiment uses.
         type: number
         exclusiveMinimum: 0
         default: 0.2
@@ -254,7 +256,8 @@ properties:
         default: 0.2
         description: >
           RMS of the injected reference (track).  0.2 track: small against the
-          1-track seeks, yet each of the ~900 excited lines then carries about
+          1-track seeks (the paper does not state its own amplitude), yet each
+          of the ~900 excited lines then carries about
           0.01 track, so the 56-track variation of |H| near 1 kHz (about +-0.1)
           stands well above the noise in Fig. 3 (at 0.05 track the line-by-line
           noise is as large as the variation).

@@ -75,6 +75,9 @@ set-resources:
   longrun_table:
     runtime: 5
     mem_mb: 1000
+  mechanism:
+    runtime: 5
+    mem_mb: 1000
   nmp_tracking:
     runtime: 5
     mem_mb: 1000
