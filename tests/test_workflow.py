@@ -670,7 +670,7 @@ def test_workflow_runs_as_a_module_from_another_directory(study, tmp_path):
     )
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
     # the deployed run's results are the workflow's own, byte for byte
-    assert len(_same_bytes(study / "results", deployed / "results", "tables/*.csv")) == 11
+    assert len(_same_bytes(study / "results", deployed / "results", "tables/*.csv")) == 13
     _same_bytes(study / "results", deployed / "results", "seeks/*.csv")
     assert (deployed / "results" / "paper" / "paper.pdf").read_bytes()[:4] == b"%PDF"
     assert not (deployed / "data").exists() and not (deployed / "src").exists()
