@@ -128,13 +128,21 @@ def cases():
         (
             "population ripple reaching the gain",
             {
-                "plant": {"encoder_gain_offset": 0.6, "encoder_gain_variation": 0.4},
+                "plant": {"encoder_gain_variation": 0.5},
                 "population": {"spread": {"ripple_amplitude": 1.0}},
             },
             "population.spread.ripple_amplitude",
         ),
     ]
     out += [(label, cfg, key, {}) for label, cfg, key in cross]
+    out.append(
+        (
+            "unstable truth (pivot friction)",
+            {"plant": {"pivot_freq_hz": 1000.0, "pivot_breakaway": 0.2, "pivot_damping": 0.05}},
+            "plant.pivot_freq_hz",
+            {},
+        )
+    )
     loops = {
         "unstable loop": {"num": [0.5], "den": [1.0, -1.5], "dt": 1e-4},
         "improper loop": {"num": [1.0, 0.5, 0.1], "den": [1.0, -0.5], "dt": 1e-4},
