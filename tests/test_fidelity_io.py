@@ -186,15 +186,11 @@ def test_fidelity_bands_change_only_with_their_source(root):
 
 
 def test_start_up_and_shape_metrics():
-    from adaptive_inverse.fidelity import MetricContext, convergence_seek, leaves_band_after
+    from adaptive_inverse.fidelity import MetricContext, convergence_seek
 
     assert convergence_seek([25, 20, 15] + [8] * 30, 8) == 1  # a median of 10 seeks
     assert convergence_seek([25] * 12 + [8] * 30, 8) == 9  # 6 of seeks 9-18 at 8
     assert np.isnan(convergence_seek([12] * 30, 8))
-    y = np.r_[np.zeros(8), np.ones(20)]
-    assert not leaves_band_after(y, 8, 0.05)
-    y[15] = 1.06
-    assert leaves_band_after(y, 8, 0.05) and not leaves_band_after(y, 16, 0.05)
 
     plant = Plant()
     s = SeekSettings(n_seeks=120)

@@ -23,19 +23,12 @@ class MetricContext:
     example_seeks : Fig. 5's example seeks (1-based; ``figures.example_seeks``)
     startup_seeks : seeks ``1..startup_seeks`` are the start-up (``sweeps.startup_seeks``)
     B_true : numerator of the true loop (its NMP zeros)
-    window : the settling band's half-width (track)
     """
 
     ideal: np.ndarray
     example_seeks: tuple[int, ...] = (552, 572)
     startup_seeks: int = 100
     B_true: np.ndarray | None = None
-    window: float = 0.05
-
-    @property
-    def ideal_settling(self) -> int:
-        """t_s of the ideal response (8 samples for eq. 10, d = 3)."""
-        return int(settling_time(self.ideal, 1.0, self.window).samples)
 
 
 def convergence_seek(ts, ideal: int, span: int = 10, slack: int = 1) -> float:
@@ -48,12 +41,6 @@ def convergence_seek(ts, ideal: int, span: int = 10, slack: int = 1) -> float:
     windows = np.lib.stride_tricks.sliding_window_view(ts, span)
     ok = np.flatnonzero(np.median(windows, axis=1) <= ideal + slack)
     return float(ok[0] + 1) if ok.size else float("nan")
-
-
-def leaves_band_after(y, k0: int, window: float) -> bool:
-    """Whether the trajectory ``y`` is outside the band ``1 +- window`` at a sample after
-    ``k0`` (the ideal t_s: the last sample the ideal response is outside)."""
-    return bool(np.any(np.abs(np.asarray(y, float)[k0 + 1 :] - 1.0) > window))
 
 
 def theta_periodic_amplitude(theta, period: float = 56.0) -> float:
@@ -169,16 +156,15 @@ def context_metrics(runs: dict[str, SeekRun], window: float, c: MetricContext) -
     2 % of the ideal, the start-up's length (Fig. 11, 13), the NMP zeros of the estimates."""
     m = {}
     k = c.startup_seeks
-    ideal = c.ideal_settling
+    ideal = ideal_metrics(c.ideal, window)["ideal_settling"]  # 8 for eq. (10), d = 3
     na = runs.get("nonadaptive")
     if na is not None:
         ts = na.settling
         m["nonadaptive_startup_mean"] = float(ts[:k].mean())
         m["nonadaptive_steady_mean"] = float(ts[k:].mean())
+        # an example seek leaves the band after the ideal t_s: it settles later than it
         examples = [i for i in c.example_seeks if 1 <= i <= ts.size]
-        m["nonadaptive_examples_leave_band"] = float(
-            sum(leaves_band_after(na.y[i - 1], ideal, window) for i in examples)
-        )
+        m["nonadaptive_examples_leave_band"] = float(sum(ts[i - 1] > ideal for i in examples))
     bl = runs.get("adaptive_baseline")
     if bl is not None:
         m["baseline_startup_median"] = float(np.median(bl.settling[:k]))

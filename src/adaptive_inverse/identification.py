@@ -302,12 +302,10 @@ def identify_from_config(plant: Plant, identification: dict, seed: int) -> Track
     """:func:`identify_tracks` as configured by the pipeline's ``identification`` section.
 
     The plant is linearised at the injection's amplitude (pivot friction,
-    :func:`~adaptive_inverse.plant.identification_amplitude`).
+    :meth:`~adaptive_inverse.plant.Plant.identifying`).
     """
-    from .plant import identification_amplitude
-
     cfg = identification
-    plant = plant.at_amplitude(identification_amplitude(float(cfg["rms"])))
+    plant = plant.identifying(float(cfg["rms"]))
     excitation = multisine(
         int(cfg["period_samples"]),
         band_hz(cfg, plant.sample_time),

@@ -24,14 +24,9 @@ from .plant import SEEK_AMPLITUDE, Plant, identification_amplitude, pivot_resona
 from .seeks import SeekRun, SeekSettings, paper_variant, run_seeks
 
 
-def identified_and_seeking(plant: Plant, identification_rms: float) -> tuple[Plant, Plant]:
-    """The plant as the identification sees it and as the seeks do."""
-    return plant.at_amplitude(identification_amplitude(identification_rms)), plant.seeking()
-
-
 def loop_ratio(plant: Plant, identification_rms: float, freqs_hz) -> np.ndarray:
     """``L_seek(f)/L_id(f)``: the loop during the seeks over the identified one."""
-    ident, seek = identified_and_seeking(plant, identification_rms)
+    ident, seek = plant.identifying(identification_rms), plant.seeking()
     dt = plant.sample_time
     return freqresp(*seek.loop_polys, freqs_hz, dt) / freqresp(*ident.loop_polys, freqs_hz, dt)
 

@@ -228,10 +228,7 @@ def pivot_factor(params: PlantParams, dt: float, amplitude: float | None):
     wr, wa = 2 * np.pi * fr, 2 * np.pi * fa
     num_c = np.array([1.0, 2 * zr * wr, wr**2])
     den_c = np.array([1.0, 2 * za * wa, wa**2])
-    t_warp = 2 * np.tan(wa * dt / 2) / wa
-    numd, dend, _ = signal.cont2discrete((num_c, den_c), t_warp, method="bilinear")
-    num, den = trim_leading_zeros(numd[0, :]), trim_leading_zeros(dend)
-    return num / den[0], den / den[0]
+    return tustin_prewarped(num_c, den_c, wa, dt)
 
 
 def encoder_gain(track, params: PlantParams) -> np.ndarray:
@@ -259,7 +256,13 @@ def structural_mode(params: PlantParams, dt: float) -> tuple[np.ndarray, np.ndar
     z = params.mode_damping
     num_c = np.array([1 / wz**2, 2 * z / wz, 1.0])
     den_c = np.array([1 / wp**2, 2 * z / wp, 1.0])
-    t_warp = 2 * np.tan(wp * dt / 2) / wp
+    return tustin_prewarped(num_c, den_c, wp, dt)
+
+
+def tustin_prewarped(num_c, den_c, w: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(num, den)`` (``den`` monic) of ``num_c(s)/den_c(s)`` by Tustin prewarped at ``w``
+    (rad/s): ``scipy.signal.cont2discrete`` at the warped sample time ``2 tan(w T/2)/w``."""
+    t_warp = 2 * np.tan(w * dt / 2) / w
     numd, dend, _ = signal.cont2discrete((num_c, den_c), t_warp, method="bilinear")
     num, den = trim_leading_zeros(numd[0, :]), trim_leading_zeros(dend)
     return num / den[0], den / den[0]
@@ -343,6 +346,11 @@ class Plant:
     def seeking(self) -> Plant:
         """The plant during single-track seeks (:data:`SEEK_AMPLITUDE`)."""
         return self.at_amplitude(SEEK_AMPLITUDE)
+
+    def identifying(self, rms: float) -> Plant:
+        """The plant during an identification with a multisine of ``rms`` track
+        (:func:`identification_amplitude`)."""
+        return self.at_amplitude(identification_amplitude(rms))
 
     def gain(self, track) -> np.ndarray:
         """Loop gain factor ``k(x)`` at track(s) ``x`` during identification."""
@@ -466,8 +474,13 @@ def plant_from_config(plant: dict, loop_file) -> Plant:
     read from the config, so that every file a result depends on is declared.
     """
     loop = load_closed_loop(loop_file, normalise_dc=bool(plant.get("normalise_dc", False)))
-    params = PlantParams(**{k: v for k, v in plant.items() if k not in LOOP_KEYS})
-    return Plant(params=params, nominal=loop)
+    return Plant(params=params_from_config(plant), nominal=loop)
+
+
+def params_from_config(plant: dict) -> PlantParams:
+    """The :class:`PlantParams` of the config's ``plant`` section (the keys that are
+    not :data:`LOOP_KEYS`); ``ValueError`` names the keys out of range."""
+    return PlantParams(**{k: v for k, v in plant.items() if k not in LOOP_KEYS})
 
 
 def narrowband_disturbance(rng, n_samples, rms, freq_hz, damping, dt) -> np.ndarray:

@@ -228,21 +228,18 @@ def truth_problems(config: dict, loop) -> list[str]:
     import numpy as np
 
     from .defaults import DEFAULTS
-    from .plant import LOOP_KEYS, Plant, PlantParams, identification_amplitude
+    from .plant import Plant, params_from_config
 
     plant = config["plant"]
     try:
-        params = PlantParams(**{k: v for k, v in plant.items() if k not in LOOP_KEYS})
+        params = params_from_config(plant)
     except ValueError as exc:
         return [f"plant: {exc}"]
     base = Plant(params=params, nominal=loop)
     k0, dk = params.encoder_gain_offset, params.encoder_gain_variation
     gains = np.array([k0 - dk, k0, k0 + dk])
     cases = {
-        "the identification": (
-            base.at_amplitude(identification_amplitude(config["identification"]["rms"])),
-            gains,
-        ),
+        "the identification": (base.identifying(config["identification"]["rms"]), gains),
         "the seeks": (base.seeking(), gains * (1 + params.loop_gain_drift)),
     }
     for what, (truth, ks) in cases.items():

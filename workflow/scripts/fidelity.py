@@ -38,7 +38,6 @@ with log_to(snakemake.log[0]) as log:
             example_seeks=tuple(p.example_seeks),
             startup_seeks=int(p.startup_seeks),
             B_true=truth.num,
-            window=settings.window,
         )
         row.update(run_metrics(runs, settings.window, p.encoder_period, context))
         rows.append(row)

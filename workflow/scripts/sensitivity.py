@@ -26,7 +26,6 @@ with log_to(snakemake.log[0]) as log:
             example_seeks=tuple(p.example_seeks),
             startup_seeks=int(p.startup_seeks),
             B_true=truth.num,
-            window=settings.window,
         )
         per_seed = [
             scenario_metrics(
