@@ -63,7 +63,7 @@ seeks:
   kf: 49
   seed: 2
   tail_seeks: 8
-  variants: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset]
+  variants: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset, adaptive_safe]
 
 rls:                            # Section IV, eq. (11)-(16)
   p0: 1.0
@@ -86,6 +86,14 @@ prefilter:                      # Section V-B
 
 covariance_reset:               # Section V-C
   seek: 2
+
+acceptance:                     # not in the paper: adaptive_safe's supervisor
+  rule: supervised              # or always (= adaptive_lpf_reset, a check)
+  prediction: true              # a candidate must explain the last seeks (output error)
+  window: 50                    # seeks of each branch the revert test compares
+  confidence: 2.0               # z of the one-sided revert test
+  probe_seeks: 10               # wait after a revert before the next try (doubles)
+  min_fixed_seeks: 5            # seeks of the fixed inverse first
 
 figures:
   example_seeks: [552, 572]     # Fig. 5

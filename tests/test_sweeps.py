@@ -40,8 +40,16 @@ def test_override_sets_one_key_and_leaves_the_config_alone():
 
 def test_a_key_concerns_the_variants_that_read_its_section():
     assert swept_variants("trajectory.d", VARIANTS) == list(VARIANTS)
-    assert swept_variants("prefilter.corner_hz", VARIANTS) == ["adaptive_lpf", "adaptive_lpf_reset"]
-    assert swept_variants("covariance_reset.seek", VARIANTS) == ["adaptive_lpf_reset"]
+    assert swept_variants("prefilter.corner_hz", VARIANTS) == [
+        "adaptive_lpf",
+        "adaptive_lpf_reset",
+        "adaptive_safe",
+    ]
+    assert swept_variants("covariance_reset.seek", VARIANTS) == [
+        "adaptive_lpf_reset",
+        "adaptive_safe",
+    ]
+    assert swept_variants("acceptance.window", VARIANTS) == ["adaptive_safe"]
     assert swept_variants("rls.forgetting", VARIANTS) == list(VARIANTS[1:])
 
 
@@ -85,7 +93,13 @@ def test_sweep_names_are_unique_and_the_startup_leaves_a_steady_state():
 def test_sweep_summary_splits_start_up_and_steady_state_and_averages_the_seeds():
     def run(seed, ts):
         return pd.DataFrame(
-            {"variant": "adaptive_lpf", "seed": seed, "seek": np.arange(1, 7), "settling_time": ts}
+            {
+                "variant": "adaptive_lpf",
+                "seed": seed,
+                "seek": np.arange(1, 7),
+                "settling_time": ts,
+                "structure_changed": [True, False, False, False, True, False][: len(ts)],
+            }
         )
 
     frame = pd.concat([run(1, [20, 10, 8, 8, 8, 8]), run(2, [30, 12, 9, 9, 9, 9])])
@@ -95,6 +109,7 @@ def test_sweep_summary_splits_start_up_and_steady_state_and_averages_the_seeds()
     assert row["steady_mean"] == pytest.approx((8 + 9) / 2)
     assert row["steady_spread"] == pytest.approx(np.std([8, 9], ddof=1))
     assert row["worst"] == 30 and row["n_seeds"] == 2 and row["value"] == "50"
+    assert row["steady_structure_changed_percent"] == pytest.approx(25.0)  # 1 of 4 steady seeks
     one = sweep_summary({"50": run(1, [20, 10, 8, 8, 8, 8])}, startup_seeks=2).iloc[0]
     assert one["steady_spread"] == 0.0 and one["startup_spread"] == 0.0
 

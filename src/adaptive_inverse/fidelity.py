@@ -13,6 +13,7 @@ import numpy as np
 
 from .seeks import SeekRun
 from .settling import periodicity_peak_ratio, settling_time
+from .structure import changed_percent
 
 
 @dataclass(frozen=True)
@@ -103,6 +104,8 @@ def run_metrics(
     start-up and steady-state metrics of each variant and the shape claims
     (:func:`context_metrics`)."""
     m = {}
+    for name, run in runs.items():
+        m[f"{name}_structure_changed_percent"] = structure_changed_percent(run)
     na = runs.get("nonadaptive")
     if na is not None:
         ts = na.settling
@@ -190,6 +193,29 @@ def context_metrics(runs: dict[str, SeekRun], window: float, c: MetricContext) -
     return m
 
 
+def structure_changed_percent(run: SeekRun, seeks=slice(None)) -> float:
+    """Percentage of a run's seeks (``seeks``) whose held model's structure differs from the
+    identified model's (:mod:`.structure`); NaN when the run had no reference."""
+    return changed_percent(run.structure_changed[seeks], run.meta.get("structure_reference"))
+
+
+#: The run a fidelity metric describes, by its name's prefix (for its structure column).
+METRIC_RUNS = (
+    ("nonadaptive_", "nonadaptive"),
+    ("baseline_", "adaptive_baseline"),
+    ("lpf_periodicity_over_reset", "adaptive_lpf"),
+    ("lpf_", "adaptive_lpf"),
+    ("reset_", "adaptive_lpf_reset"),
+    ("mean_reduction_percent", "adaptive_lpf_reset"),
+    ("std_reduction_percent", "adaptive_lpf_reset"),
+)
+
+
+def metric_run(metric: str) -> str | None:
+    """The variant whose run a fidelity metric measures (None: the fit or the ideal)."""
+    return next((run for prefix, run in METRIC_RUNS if metric.startswith(prefix)), None)
+
+
 def fidelity_table(per_seed, targets, not_applicable: str | None = None):
     """Average per-seed metrics and check them against their bands.
 
@@ -208,9 +234,11 @@ def fidelity_table(per_seed, targets, not_applicable: str | None = None):
     -------
     pandas.DataFrame
         metric, paper, band_low, band_high, reproduced_mean, spread (std over
-        seeds), n_seeds, pass, unit, description, source (where the band comes
-        from).  ``pass`` is False where the mean is outside the band or the
-        metric could not be computed.
+        seeds), n_seeds, pass, structure_changed_percent (of the run the metric
+        measures: its seeks whose held model's structure differs from the identified
+        model's, mean over the seeds; empty for the fit's and the ideal's metrics),
+        unit, description, source (where the band comes from).  ``pass`` is False
+        where the mean is outside the band or the metric could not be computed.
     """
     import pandas as pd
 
@@ -219,6 +247,9 @@ def fidelity_table(per_seed, targets, not_applicable: str | None = None):
         values = per_seed[t.metric].dropna() if t.metric in per_seed else pd.Series(dtype=float)
         mean = float(values.mean()) if len(values) else np.nan
         spread = float(values.std(ddof=1)) if len(values) > 1 else np.nan
+        run = metric_run(t.metric)
+        column = f"{run}_structure_changed_percent"
+        changed = per_seed[column].mean() if run and column in per_seed else np.nan
         lo = -np.inf if pd.isna(t.band_low) else float(t.band_low)
         hi = np.inf if pd.isna(t.band_high) else float(t.band_high)
         rows.append(
@@ -231,6 +262,7 @@ def fidelity_table(per_seed, targets, not_applicable: str | None = None):
                 "spread": spread,
                 "n_seeds": int(len(values)),
                 "pass": bool(np.isfinite(mean) and lo <= mean <= hi),
+                "structure_changed_percent": float(changed),
                 "unit": t.unit,
                 "description": t.description,
                 "source": getattr(t, "source", ""),
@@ -283,7 +315,8 @@ def block_summary(run: SeekRun, block: int, ideal: int, period: float) -> list[d
 
     Per block: mean and std of t_s, seeks slower than ``ideal + 1``, censored
     seeks, the fraction of seeks whose inverse had the most common NMP-zero
-    count of the first block, the distance of the block's mean theta from the
+    count of the first block, the percentage whose held model's structure differs
+    from the identified model's (:mod:`.structure`), the distance of the block's mean theta from the
     first block's, and the mean amplitude of the ``period``-seek sinusoid in
     theta (tracking of the encoder variation).
     """
@@ -310,6 +343,7 @@ def block_summary(run: SeekRun, block: int, ideal: int, period: float) -> list[d
                 "censored": int(np.sum(run.censored[s])),
                 "usual_nmp_zeros": usual,
                 "fraction_usual_nmp_zeros": float(np.mean(run.n_nmp[s] == usual)),
+                "structure_changed_percent": structure_changed_percent(run, s),
                 "theta_drift": float(np.linalg.norm(run.theta[s].mean(axis=0) - theta0)),
                 "theta_amplitude_56": theta_periodic_amplitude(run.theta[s], period),
             }

@@ -300,15 +300,23 @@ def simulate_chunk(
     return drives, run_batched(batch, variant, settings, model=model)
 
 
-def drive_statistics(settling, censored, startup_seeks: int):
+def drive_statistics(settling, censored, startup_seeks: int, n_nmp=None, reference_nmp=None):
     """Per-drive settling statistics (samples) of a (D, S) array of settling times:
     ``mean``, ``std``, ``p90``, ``worst`` over all seeks, ``steady_mean`` and
     ``steady_p90`` and ``steady_worst`` over seeks ``startup_seeks + 1 ..``,
-    ``censored`` (count)."""
+    ``censored`` (count); with the held inverses' NMP-zero counts ``n_nmp`` (D, S) and the
+    fitted model's ``reference_nmp``, ``structure_changed_percent``: the seeks whose held
+    inverse has another number of NMP zeros (the batched loop's part of the structure
+    monitor, :mod:`.structure`: it does not count cancelled pairs)."""
     import pandas as pd
 
     ts = np.asarray(settling, float)
     steady = ts[:, startup_seeks:]
+    extra = {}
+    if n_nmp is not None:
+        extra["structure_changed_percent"] = 100.0 * np.mean(
+            np.asarray(n_nmp) != int(reference_nmp), axis=1
+        )
     return pd.DataFrame(
         {
             "mean": ts.mean(axis=1),
@@ -319,6 +327,7 @@ def drive_statistics(settling, censored, startup_seeks: int):
             "steady_p90": np.percentile(steady, 90, axis=1),
             "steady_worst": steady.max(axis=1).astype(int),
             "censored": np.asarray(censored).sum(axis=1).astype(int),
+            **extra,
         }
     )
 
@@ -396,6 +405,13 @@ def population_summary(table, variants, tracks_per_surface: int):
         row("p90 t_s (samples)", v, f"{v}_p90", np.max)
         row("worst t_s (samples)", v, f"{v}_worst", np.max)
         row("steady-state worst t_s (samples)", v, f"{v}_steady_worst", np.max)
+        if f"{v}_structure_changed_percent" in table:
+            row(
+                "seeks with a changed structure (%)",
+                v,
+                f"{v}_structure_changed_percent",
+                np.max,
+            )
     for v in variants:
         if v == "nonadaptive":
             continue

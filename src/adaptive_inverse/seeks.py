@@ -47,6 +47,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 from scipy import signal
 
+from .acceptance import HISTORY_SEEKS, AcceptanceRule, SeekPredictor, Supervisor
 from .defaults import DEFAULTS
 from .errors import StudyError
 from .estimators import RLS_FORMS, FixedModel
@@ -59,6 +60,7 @@ from .plant import Plant
 from .prefilter import ButterworthPrefilter, NoPrefilter
 from .rls import stacked_regressors
 from .settling import settling_time
+from .structure import monitor_run
 from .trajectory import desired_trajectory
 from .variants import VARIANTS
 
@@ -109,6 +111,9 @@ class Variant:
         ``leak_start`` on, ``theta`` moves a fraction ``leak`` towards its
         exponential average over ``leak_seeks`` seeks.  A remedy for the slow
         degradation of covariance resetting over long runs (the long-run study).
+    acceptance : AcceptanceRule or None
+        ``adaptive_safe`` (not in the paper): which estimates the seeks hold
+        (:mod:`.acceptance`); None re-inverts every estimate, as the paper does.
     """
 
     name: str
@@ -129,6 +134,7 @@ class Variant:
     leak: float = _D["rls"]["leak"]
     leak_seeks: float = _D["rls"]["leak_seeks"]
     leak_start: int = _D["rls"]["leak_start"]
+    acceptance: AcceptanceRule | None = None
 
     def __post_init__(self):
         if not (0 <= self.leak < 1 and self.leak_seeks >= 1 and self.leak_start >= 1):
@@ -188,6 +194,9 @@ def paper_variant(name: str, **overrides) -> Variant:
         "adaptive_lpf": lpf,
         "adaptive_lpf_reset": dict(lpf, covariance_reset_seek=_D["covariance_reset"]["seek"]),
     }
+    base["adaptive_safe"] = dict(
+        base["adaptive_lpf_reset"], acceptance=AcceptanceRule(**_D["acceptance"])
+    )
     if name not in base:
         raise ValueError(f"unknown variant {name!r}; choose from {VARIANTS}")
     return Variant(name=name, **{**base[name], **overrides})
@@ -250,6 +259,12 @@ class SeekRun:
     theta : (S, n+m+1) float -- ``theta_hat(i, kf)`` (NaN if nonadaptive)
     p_trace : (S,) float -- trace of ``P(i, kf)`` in regressor units (NaN if
         nonadaptive): how much the estimator can still move
+    k_p : (S,) int -- the delay ``k_p`` (eq. 7) of the inverse used in the seek
+    cancelled_pairs, estimate_nmp, structure_changed : (S,) -- the structure monitor
+        (:mod:`.structure`): nearly cancelled pairs of the held model, NMP zeros of the
+        estimate after the seek (-1 nonadaptive), the held model's structure differs from
+        the identified model's (all False without one: ``meta["structure_reference"]``)
+    fixed_held : (S,) bool -- ``adaptive_safe``: the seek held the fixed inverse
     meta : dict -- seed, RLS form, orders, number of distinct seek maps
     """
 
@@ -265,6 +280,11 @@ class SeekRun:
     estimate_rejected: np.ndarray
     theta: np.ndarray
     p_trace: np.ndarray
+    k_p: np.ndarray
+    cancelled_pairs: np.ndarray
+    estimate_nmp: np.ndarray
+    structure_changed: np.ndarray
+    fixed_held: np.ndarray
     meta: dict = field(default_factory=dict)
 
 
@@ -396,7 +416,9 @@ def run_seeks(
         Seed of the noise stream (``numpy.random.default_rng``).  The same
         seed gives the same noise for every variant.
     model : (B, A) or control.TransferFunction, optional
-        Model of the fixed inverse (nonadaptive; required there).
+        The identified (fitted) model: the fixed inverse's (nonadaptive; required there),
+        the reference of the structure monitor (:mod:`.structure`; every variant), and the
+        fixed inverse ``adaptive_safe`` starts from and falls back to (required there).
     theta0 : array_like, optional
         Initial estimate (adaptive); default unity gain.
     rls : {"fast", "reference"}
@@ -410,24 +432,33 @@ def run_seeks(
     """
     s = settings
     plant = plant.seeking()  # linearised at a single-track seek's motion (pivot friction)
-    estimator = _estimator(variant, s, model, theta0, rls, rls_dtype)
+    fixed = None if model is None else tf_polys(model) if hasattr(model, "num") else model
+    estimator = _estimator(variant, s, fixed, theta0, rls, rls_dtype)
     prefilter = _prefilter(variant, s, plant.sample_time) if estimator.adaptive else None
+    supervisor = _supervisor(variant, s, fixed) if estimator.adaptive else None
     N, S = s.kf + 1, s.n_seeks
     noise = plant.noise(np.random.default_rng(seed), S * N).reshape(S, N)
     tracks = s.first_track + np.arange(S)
     gains = plant.seek_gain(tracks)
     command = SeekCommand(s)
-    command.invert(*estimator.model())
+    initial = fixed if supervisor is not None else estimator.model()
+    command.invert(*initial)
+    initial_inverse = command.inverse
     loop = PlantLoop(plant, N)
 
     y_rec = np.empty((S, N))
     r_rec = np.empty((S, N))
     n_nmp = np.empty(S, int)
+    k_p = np.empty(S, int)
+    held = np.full(S, -1)  # the estimate each seek holds (-1: the initial model)
+    current = -1
     failed = np.zeros(S, bool)
     rejected = np.zeros(S, bool)
     thetas = np.full((S, s.n + s.m + 1), np.nan)
     for i in range(S):
         n_nmp[i] = command.inverse.n_nmp
+        k_p[i] = command.inverse.delay
+        held[i] = current
         r = r_rec[i] = command.next_seek()
         y = y_rec[i] = loop.seek(gains[i], r, noise[i])
         if not np.all(np.isfinite(y)):
@@ -449,13 +480,35 @@ def run_seeks(
         # re-invert for the next seek; keep the held inverse if impossible
         if i + 1 < S:
             model = estimator.model()
-            if variant.rejects(*model):
+            if supervisor is not None:
+                st = settling_time(y, 1.0, s.window)
+                first = max(0, i + 1 - HISTORY_SEEKS)  # the prediction gate's data
+                base = tracks[first] - 1.0
+                shift = (tracks[first : i + 1] - 1.0 - base)[:, None]
+                action = supervisor.after_seek(
+                    int(st.samples),
+                    bool(st.censored),
+                    *model,
+                    (r_rec[first : i + 1] + shift).ravel(),
+                    (y_rec[first : i + 1] + shift).ravel(),
+                )
+                if action == "fixed":
+                    command.hold(initial_inverse)
+                    current = -1
+                    continue
+                if action == "keep":
+                    rejected[i + 1] = True
+                    continue
+            elif variant.rejects(*model):
                 rejected[i + 1] = True
                 continue
             try:
                 command.invert(*model)
+                current = i
             except InversionError:
                 failed[i + 1] = True
+                if supervisor is not None:
+                    supervisor.inversion_failed()
 
     if failed.mean() > MAX_INVERSE_FAILURES:
         raise RunError(
@@ -465,6 +518,7 @@ def run_seeks(
         )
     p_trace = estimator.traces() if estimator.adaptive else np.full(S, np.nan)
     st = settling_time(y_rec, 1.0, s.window)
+    monitor = monitor_run(n_nmp, held, thetas, initial, s.n, s.m, fixed, variant.guard_cancellation)
     return SeekRun(
         variant=variant.name,
         track=tracks,
@@ -478,7 +532,49 @@ def run_seeks(
         estimate_rejected=rejected,
         theta=thetas,
         p_trace=p_trace,
-        meta=dict(seed=seed, rls=rls, n=s.n, m=s.m, guard=variant.guard, n_plants=len(loop.maps)),
+        k_p=k_p,
+        cancelled_pairs=monitor.cancelled_pairs,
+        estimate_nmp=monitor.estimate_nmp,
+        structure_changed=monitor.structure_changed,
+        fixed_held=(held < 0) if supervisor is not None else np.zeros(S, bool),
+        meta=dict(
+            seed=seed,
+            rls=rls,
+            n=s.n,
+            m=s.m,
+            guard=variant.guard,
+            n_plants=len(loop.maps),
+            structure_reference=monitor.reference is not None,
+            acceptance=None if variant.acceptance is None else variant.acceptance.rule,
+        ),
+    )
+
+
+def _supervisor(variant: Variant, settings: SeekSettings, fixed):
+    """``adaptive_safe``'s :class:`.acceptance.Supervisor` (None: every estimate is inverted)."""
+    rule = variant.acceptance
+    if rule is None or rule.rule == "always":
+        return None
+    if fixed is None:
+        raise ValueError(
+            f"{variant.name} needs the identified model: it starts from and falls back to "
+            "its fixed inverse"
+        )
+    from .structure import Structure
+
+    return Supervisor(
+        rule,
+        Structure.of(*fixed, cancellation=variant.guard_cancellation),
+        pole_radius=variant.guard_pole_radius,
+        cancellation=variant.guard_cancellation,
+        censored_value=settings.kf + 1,
+        predictor=SeekPredictor(
+            settings.kf + 1,
+            settings.d,
+            settings.inverse_method,
+            settings.taylor_order,
+            settings.window,
+        ),
     )
 
 
@@ -525,6 +621,7 @@ def variant_from_config(
     rls: dict | None = None,
     prefilter: dict | None = None,
     covariance_reset: dict | None = None,
+    acceptance: dict | None = None,
 ) -> Variant:
     """The named paper variant configured by the config sections that concern it
     (pass ``None`` for a section it does not use; see ``VARIANT_SECTIONS``)."""
@@ -554,6 +651,17 @@ def variant_from_config(
         )
     if covariance_reset is not None:
         overrides.update(covariance_reset_seek=int(covariance_reset["seek"]))
+    if acceptance is not None:
+        overrides.update(
+            acceptance=AcceptanceRule(
+                rule=str(acceptance["rule"]),
+                prediction=bool(acceptance["prediction"]),
+                window=int(acceptance["window"]),
+                confidence=float(acceptance["confidence"]),
+                probe_seeks=int(acceptance["probe_seeks"]),
+                min_fixed_seeks=int(acceptance["min_fixed_seeks"]),
+            )
+        )
     return paper_variant(name, **overrides)
 
 
@@ -573,6 +681,14 @@ def seek_table(run: SeekRun):
         "settling_time": run.settling,
         "censored": run.censored,
         "nmp_zeros": run.n_nmp,
+        "k_p": run.k_p,
+        "cancelled_pairs": run.cancelled_pairs,
+        **(
+            {"structure_changed": run.structure_changed}
+            if run.meta.get("structure_reference")
+            else {}
+        ),
+        **({"fixed_inverse_held": run.fixed_held} if run.meta.get("acceptance") else {}),
         "inverse_failed": run.inverse_failed,
         **(
             {"estimate_rejected": run.estimate_rejected}
@@ -586,6 +702,7 @@ def seek_table(run: SeekRun):
         for j, nm in enumerate(theta_names(run.meta["n"], run.meta["m"])):
             cols[f"theta_{nm}"] = run.theta[:, j]
         cols["p_trace"] = run.p_trace
+        cols["estimate_nmp_zeros"] = run.estimate_nmp
     return pd.DataFrame(cols)
 
 

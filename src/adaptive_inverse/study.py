@@ -177,8 +177,7 @@ def run_study(
         run_plant, settings, variant = run_setup_from_config(
             step_params.seek_params(cfg, name), loop_file
         )
-        model = None if variant.adaptive else (fit.B, fit.A)
-        study.runs[name] = run_seeks(run_plant, variant, settings, seed=seed, model=model)
+        study.runs[name] = run_seeks(run_plant, variant, settings, seed=seed, model=(fit.B, fit.A))
         ts = study.runs[name].settling
         say(f"{name}: t_s mean {ts.mean():.3f} over {ts.size} seeks")
     return study

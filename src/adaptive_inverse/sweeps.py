@@ -107,8 +107,9 @@ def point_rows(runs) -> list[dict]:
     rows = []
     for run in runs:
         seed = int(run.meta["seed"])
-        for i, (ts, cens, nmp) in enumerate(
-            zip(run.settling, run.censored, run.n_nmp, strict=True), start=1
+        for i, (ts, cens, nmp, changed) in enumerate(
+            zip(run.settling, run.censored, run.n_nmp, run.structure_changed, strict=True),
+            start=1,
         ):
             rows.append(
                 {
@@ -118,6 +119,7 @@ def point_rows(runs) -> list[dict]:
                     "settling_time": int(ts),
                     "censored": bool(cens),
                     "nmp_zeros": int(nmp),
+                    "structure_changed": bool(changed),
                 }
             )
     return rows
@@ -129,7 +131,9 @@ def sweep_summary(points: dict, startup_seeks: int, order=VARIANTS):
     One row per value and variant: the mean t_s over the start-up seeks
     (``1..startup_seeks``), over the steady state (the rest) and over all
     seeks, each the mean over the seeds with its spread (sample std over the
-    seeds, 0 for one seed), the worst seek and the seeds' count.
+    seeds, 0 for one seed), the worst seek, the percentage of steady-state seeks whose
+    held model's structure differs from the fitted model's (:mod:`.structure`; mean over
+    the seeds) and the seeds' count.
     """
     import pandas as pd
 
@@ -146,6 +150,9 @@ def sweep_summary(points: dict, startup_seeks: int, order=VARIANTS):
                         "steady": run.settling_time[~start].mean(),
                         "all": run.settling_time.mean(),
                         "max": run.settling_time.max(),
+                        "changed": 100.0 * run.structure_changed[~start].mean()
+                        if "structure_changed" in run
+                        else float("nan"),
                     }
                 )
             seeds = pd.DataFrame(per_seed)
@@ -161,6 +168,7 @@ def sweep_summary(points: dict, startup_seeks: int, order=VARIANTS):
                     "mean": seeds["all"].mean(),
                     "spread": spread["all"],
                     "worst": int(seeds["max"].max()),
+                    "steady_structure_changed_percent": seeds["changed"].mean(),
                     "n_seeds": len(seeds),
                 }
             )

@@ -7,6 +7,7 @@ import pandas as pd
 
 from .seeks import SeekRun, SeekSettings, ideal_settling_time
 from .settling import summarise
+from .structure import changed_percent
 
 
 def reported_value(paper: pd.DataFrame | None, quantity: str, variant: str) -> float:
@@ -23,7 +24,8 @@ def settling_summary(
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """``(summary, nmp_zeros)``: ``results/tables/settling_summary.csv`` and ``nmp_zeros.csv``.
 
-    One summary row per run (t_s mean, sample std, median, max, censored;
+    One summary row per run (t_s mean, sample std, median, max, censored; the percentage
+    of seeks whose held model's structure differs from the fitted model's, :mod:`.structure`;
     the ideal simulated t_s of the fitted model ``B/A``; the paper's numbers, empty
     when ``paper`` is None)
     and, with a nonadaptive run, each variant's reductions of the mean and
@@ -37,6 +39,9 @@ def settling_summary(
             {
                 "variant": run.variant,
                 **summarise(run.settling, run.censored),
+                "structure_changed_percent": changed_percent(
+                    run.structure_changed, run.meta.get("structure_reference")
+                ),
                 "ideal_simulated": ideal_ts,
                 "paper_mean": reported_value(paper, "settling_mean", run.variant),
                 "paper_std": reported_value(paper, "settling_std", run.variant),

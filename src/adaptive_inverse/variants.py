@@ -4,8 +4,17 @@ Kept free of heavy imports: the workflow reads it while building the DAG.
 """
 
 #: The paper's runs: fixed inverse (III-B), baseline RLS (V-A), with low-pass
-#: prefilters (V-B), and with covariance resetting as well (V-C).
-VARIANTS = ("nonadaptive", "adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset")
+#: prefilters (V-B), and with covariance resetting as well (V-C); and this study's
+#: ``adaptive_safe`` (V-C's with supervised acceptance, :mod:`.acceptance`).
+VARIANTS = (
+    "nonadaptive",
+    "adaptive_baseline",
+    "adaptive_lpf",
+    "adaptive_lpf_reset",
+    "adaptive_safe",
+)
+#: The paper's four.
+PAPER_VARIANTS = VARIANTS[:4]
 
 #: How figures and tables name each variant (words, not identifiers).
 VARIANT_LABELS = {
@@ -13,6 +22,7 @@ VARIANT_LABELS = {
     "adaptive_baseline": "baseline adaptive inverse (RLS)",
     "adaptive_lpf": "adaptive inverse with low-pass prefilters",
     "adaptive_lpf_reset": "adaptive inverse with prefilters and covariance resetting",
+    "adaptive_safe": "adaptive inverse with supervised acceptance (this study's)",
 }
 
 #: Config sections each variant depends on, beyond plant/seeks/trajectory/inverse/settling.
@@ -21,4 +31,5 @@ VARIANT_SECTIONS = {
     "adaptive_baseline": ("rls",),
     "adaptive_lpf": ("rls", "prefilter"),
     "adaptive_lpf_reset": ("rls", "prefilter", "covariance_reset"),
+    "adaptive_safe": ("rls", "prefilter", "covariance_reset", "acceptance"),
 }

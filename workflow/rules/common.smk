@@ -125,7 +125,8 @@ def figure_files(stem):
 
 def seek_run(variant, seed=MAIN_SEED, iseed=ID_SEED):
     """A run's file.  The nonadaptive run's path names the identification (and
-    fit) its fixed inverse comes from; the adaptive runs do not use the fit."""
+    fit) its fixed inverse comes from; the adaptive runs use the main fit (the structure
+    monitor's reference, adaptive_safe's fallback), an input of their rule."""
     if variant == "nonadaptive":
         return f"results/seeks/nonadaptive/id{iseed}/seed{seed}.npz"
     return f"results/seeks/{variant}/seed{seed}.npz"
@@ -235,10 +236,12 @@ def sensitivity_runs(variant):
 
 
 def sensitivity_run_inputs(wildcards):
-    inputs = {"code": src("seeks", "plant", "io"), "loop": LOOP_FILE}
-    if wildcards.anyvariant == "nonadaptive":
-        inputs["fits"] = "results/sensitivity/fits.json"  # the adaptive runs do not use the fits
-    return inputs
+    # every run reads its scenario's fit: the fixed inverse, the structure monitor's reference
+    return {
+        "code": src("seeks", "plant", "io"),
+        "loop": LOOP_FILE,
+        "fits": "results/sensitivity/fits.json",
+    }
 
 
 def sensitivity_run_params(wildcards):

@@ -18,6 +18,7 @@ rule longrun_run:
     input:
         src("seeks", "plant", "io"),
         loop=LOOP_FILE,
+        model=model_file(),
     output:
         "results/longrun/{longrun}.npz",
     log:

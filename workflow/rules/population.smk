@@ -28,7 +28,8 @@ rule population_table:
     """The per-drive table, the summary over the drives and Fig. S8."""
     input:
         **POPULATION_CHUNKS,
-        code=src("population", "figures", "io"),
+        code=src("population", "figures", "structure", "io"),
+        model=model_file(),
     output:
         table=POPULATION_TABLE,
         summary=POPULATION_SUMMARY,

@@ -5,10 +5,13 @@
 
 
 rule seek_runs:
-    """All runs of one adaptive variant: the main noise seed and the fidelity seeds."""
+    """All runs of one adaptive variant: the main noise seed and the fidelity seeds (each
+    with its identification's fit: the structure monitor's reference, adaptive_safe's
+    fallback)."""
     input:
         src("seeks", "plant", "io"),
         loop=LOOP_FILE,
+        models=[model_file(), *[model_file(s) for s in FIDELITY_SEEDS]],
     output:
         seek_run("{variant}"),
         [fidelity_run("{variant}", s) for s in FIDELITY_SEEDS],

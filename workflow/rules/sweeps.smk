@@ -13,7 +13,7 @@ rule sweep_point:
     input:
         src("seeks", "plant", "sweeps", "io"),
         loop=LOOP_FILE,
-        model=model_file(),  # the nonadaptive runs' fixed inverse: the main fit
+        model=model_file(),  # the fixed inverse, the monitor's reference: the main fit
     output:
         "results/sweeps/{sweep}/{value}.csv",
     log:

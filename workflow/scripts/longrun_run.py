@@ -2,13 +2,14 @@
 
 import numpy as np
 
-from adaptive_inverse.io import log_to
+from adaptive_inverse.io import load_model, log_to
 from adaptive_inverse.seeks import run_seeks, run_setup_from_config, save_run
 
 cfg = snakemake.params.cfg
 with log_to(snakemake.log[0]) as log:
     plant, settings, variant = run_setup_from_config(cfg, snakemake.input.loop)
-    run = run_seeks(plant, variant, settings, seed=int(cfg["seed"]))
+    model = load_model(snakemake.input.model)  # the structure monitor's reference
+    run = run_seeks(plant, variant, settings, seed=int(cfg["seed"]), model=model)
     run.meta["label"] = cfg["label"]
     log.info(
         "%s: %d seeks, t_s mean %.3f std %.3f, censored %d",

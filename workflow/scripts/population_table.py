@@ -4,18 +4,24 @@ import numpy as np
 import pandas as pd
 
 from adaptive_inverse.figures import fig_population
-from adaptive_inverse.io import load_npz, log_to, save_csv, save_figure
+from adaptive_inverse.io import load_model, load_npz, log_to, save_csv, save_figure
 from adaptive_inverse.population import (
     DRIVE_COLUMNS,
     drive_statistics,
     population_summary,
     population_table,
 )
+from adaptive_inverse.structure import Structure
 
 p = snakemake.params.population
 variants = list(p["variants"])
 with log_to(snakemake.log[0]) as log:
-    need = [*DRIVE_COLUMNS, "sample_time", "settling", "censored", "inverse_failed", "run_failed"]
+    need = [
+        *DRIVE_COLUMNS,
+        *("sample_time", "settling", "censored", "n_nmp", "inverse_failed", "run_failed"),
+    ]
+    # the structure monitor's reference: the nominal drive's fit (every drive's fixed inverse)
+    reference_nmp = Structure.of(*load_model(snakemake.input.model)).n_nmp
     chunks = {
         v: [load_npz(f, require=need, finite=["settling"]) for f in snakemake.input[v]]
         for v in variants
@@ -28,7 +34,9 @@ with log_to(snakemake.log[0]) as log:
             drives = this
         elif not this.equals(drives):
             raise ValueError(f"{v}: its chunks hold other drives than {variants[0]}'s")
-        stats[v] = drive_statistics(got["settling"], got["censored"], int(p["startup_seeks"]))
+        stats[v] = drive_statistics(
+            got["settling"], got["censored"], int(p["startup_seeks"]), got["n_nmp"], reference_nmp
+        )
         failures[v] = got["inverse_failed"].sum(axis=1)
         flagged = int(got["run_failed"].sum())
         if flagged:

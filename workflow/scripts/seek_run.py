@@ -1,7 +1,8 @@
 """Rules seek_runs, seek_run_nonadaptive, fidelity_runs_nonadaptive: one variant's seeks.
 
-One run per noise seed (params.seeds, aligned with the outputs and, nonadaptive,
-the fitted models).
+One run per noise seed (params.seeds, aligned with the outputs and the fitted models: the
+nonadaptive run's fixed inverse, every run's reference of the structure monitor, and
+adaptive_safe's fallback).
 """
 
 import numpy as np
@@ -15,15 +16,13 @@ outputs = list(snakemake.output)
 name = cfg["variant"]
 with log_to(snakemake.log[0]) as log:
     plant, settings, variant = run_setup_from_config(cfg, snakemake.input.loop)
-    models = snakemake.input.get("models", []) if not variant.adaptive else []
+    models = snakemake.input.models
     models = [models] if isinstance(models, str) else list(models)
-    if models and len(models) != len(seeds) or len(outputs) != len(seeds):
+    if len(models) != len(seeds) or len(outputs) != len(seeds):
         raise ValueError(f"{len(seeds)} seeds, {len(models)} models and {len(outputs)} outputs")
     for k, (seed, out) in enumerate(zip(seeds, outputs, strict=True)):
-        model = load_model(models[k]) if models else None
-        run = run_seeks(plant, variant, settings, seed=seed, model=model)
-        if models:
-            run.meta["model"] = str(models[k])
+        run = run_seeks(plant, variant, settings, seed=seed, model=load_model(models[k]))
+        run.meta["model"] = str(models[k])
         ts = run.settling
         log.info(
             "%s seed %s: t_s mean %.3f std %.3f median %.1f max %d, censored %d",

@@ -13,9 +13,7 @@ with log_to(snakemake.log[0]) as log:
     for cfg in point["runs"]:
         plant, settings, variant = run_setup_from_config(cfg, snakemake.input.loop)
         for seed in point["seeds"]:
-            run = run_seeks(
-                plant, variant, settings, seed=int(seed), model=None if variant.adaptive else model
-            )
+            run = run_seeks(plant, variant, settings, seed=int(seed), model=model)
             log.info(
                 "%s = %s, %s seed %s: t_s mean %.3f",
                 point["key"],

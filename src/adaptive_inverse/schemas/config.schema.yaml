@@ -350,12 +350,13 @@ properties:
         type: array
         minItems: 1
         uniqueItems: true
-        items: {enum: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset]}
-        default: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset]
+        items: {enum: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset, adaptive_safe]}
+        default: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset, adaptive_safe]
         description: >
           The variants run: the fixed inverse of the fitted model (Section III-B), baseline
           RLS (V-A), RLS with low-pass prefilters (V-B) and with covariance resetting as
-          well (V-C).
+          well (V-C); and this study's adaptive_safe (V-C's with supervised acceptance, see
+          acceptance).
   rls:
     description: Section IV, eq. (11)-(16).
     type: object
@@ -445,6 +446,38 @@ properties:
     default: {}
     properties:
       seek: {type: integer, minimum: 1, default: 2, description: "P at the start of every later seek is preloaded to P at the end of this seek."}
+  acceptance:
+    description: >
+      Not in the paper: the rule of the variant adaptive_safe (adaptive_lpf_reset whose
+      estimates are held only while the evidence says they are no worse than the fixed
+      inverse of the identified model; adaptive_inverse.acceptance).  After each seek the new
+      estimate must pass a structure gate (the identified model's number of NMP zeros, no
+      more nearly cancelled pole-zero pairs than it within rls.guard_cancellation, every pole
+      inside rls.guard_pole_radius); the adaptive branch reverts to the fixed inverse when
+      the mean settling time of its last `window` seeks exceeds the fixed inverse's by more
+      than confidence * max(std, 0.5 sample) * sqrt(1/n_A + 1/n_F).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rule:
+        enum: [supervised, always]
+        default: supervised
+        description: >
+          supervised: the rule above; always: every estimate accepted from the first seek
+          on, which is adaptive_lpf_reset bit for bit (a check, not a method).
+      prediction:
+        type: boolean
+        default: true
+        description: >
+          The prediction gate: a candidate must explain the last seek (its output error on
+          the measured r and y, added to its ideal response, eq. 9, must settle sooner than
+          the fixed inverse's measured mean) before it is held.  false: the structure gate
+          and the measured revert test only.
+      window: {type: integer, minimum: 1, maximum: 10000, default: 50, description: "Seeks of each branch (at most) whose settling times the revert test compares."}
+      confidence: {type: number, minimum: 0, maximum: 10, default: 2.0, description: "z of the one-sided revert test: larger holds a worse adaptive inverse longer, smaller reverts on noise."}
+      probe_seeks: {type: integer, minimum: 1, maximum: 100000, default: 10, description: "Seeks after a revert before the adaptive branch is tried again; the wait doubles at every revert."}
+      min_fixed_seeks: {type: integer, minimum: 1, maximum: 10000, default: 5, description: "Seeks the fixed inverse runs first, so that the revert test has its statistics."}
   figures:
     description: >
       Choices of what the figures show (not of what is computed).

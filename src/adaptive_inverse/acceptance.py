@@ -1,0 +1,199 @@
+"""Safe acceptance of the adaptive inverse (variant ``adaptive_safe``; not in the paper).
+
+The paper re-inverts every RLS estimate (Section IV).  On the loop it was tuned on that wins;
+on other loops the prefiltered equation-error estimate can lose the loop's structure (NMP zeros
+gained or lost, :mod:`.structure`) and the adaptive inverse then settles far worse than the
+fixed inverse of the identified model.  ``adaptive_safe`` runs the same RLS, prefilters and
+covariance resetting as ``adaptive_lpf_reset``, and a supervisor decides which inverse each
+seek holds, as in supervisory (switching) control with hysteresis [Morse 1996; Hespanha,
+Liberzon & Morse 2003] and performance-based falsification of candidate controllers [Safonov
+& Tsao 1997]: a candidate is kept only while the data it produced do not show it worse.
+
+The rule (``acceptance.rule: supervised``), after every seek:
+
+1. **Structure gate.**  The new estimate is a candidate only if it has the identified
+   model's number of NMP zeros, no more nearly cancelled pole-zero pairs than it (within
+   ``rls.guard_cancellation``), and every pole inside ``rls.guard_pole_radius``.
+2. **Prediction gate** (``prediction: true``).  The candidate must explain the seeks just
+   run: its output error ``e = y - B/A r`` over the last seek (simulated over the last
+   :data:`HISTORY_SEEKS` seeks' measured ``r`` and ``y``, so that the seek's initial state
+   is the model's own) added to its ideal response (eq. 9) must settle sooner than the fixed
+   inverse's measured mean.  This is the output error, not the equation error RLS minimises,
+   and the test a candidate can fail before it runs: if ``B/A`` were the loop, the seek
+   with its inverse would be its ideal response plus what ``B/A`` fails to explain.
+3. **Start on the fixed inverse** of the identified model: it is held until it has run
+   ``min_fixed_seeks`` seeks (its settling statistics exist).
+4. **Probe.**  On the fixed inverse, a candidate that passes the gates is inverted and held
+   (the adaptive branch) -- at once the first time, then no sooner than ``probe_seeks`` seeks
+   after the last revert, the wait doubling at each revert (so a loop on which the adaptive
+   branch never wins pays a number of probe seeks that grows with the log of the run).
+5. **Revert.**  On the adaptive branch, after each seek the mean settling time of its last
+   ``window`` seeks (at most) is compared with the fixed inverse's over its last ``window``
+   seeks; it reverts to the fixed inverse when
+   ``mean_A > mean_F + confidence * max(std_F, 0.5) * sqrt(1/n_A + 1/n_F)``
+   (a one-sided test; a censored seek counts ``k_f + 1`` samples; the 0.5-sample floor keeps a
+   fixed inverse that settles in the same sample every seek from making any difference fatal).
+   Otherwise a candidate that passes the gates replaces the held adaptive inverse; one that
+   fails keeps it.
+
+RLS itself is never touched: it learns from every seek, whichever inverse ran.  Why no
+prediction-error test: the RLS estimate minimises the equation error over the data it was
+fitted to, so comparing its error on those data with the held model's always favours it; the
+measured settling of the seeks run with it is the evidence that matters to the user.
+
+``acceptance.rule: always`` accepts every estimate from the first seek on (``theta0``'s
+inverse first): the run is then ``adaptive_lpf_reset`` bit for bit (tested).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from .structure import Structure
+
+#: ``acceptance.rule`` choices.
+RULES = ("supervised", "always")
+#: Floor of the fixed inverse's settling-time spread in the revert test (samples).
+STD_FLOOR = 0.5
+#: Seeks of measured ``r`` and ``y`` the prediction gate simulates a candidate over (the last
+#: one is compared; the earlier ones let the model's initial state settle).
+HISTORY_SEEKS = 5
+#: The last seeks of the history whose predicted settling times must all beat the fixed
+#: inverse's mean (the worst of them is the candidate's prediction).
+PREDICTED_SEEKS = 3
+
+
+class SeekPredictor:
+    """Step 2 of the rule: the settling time a candidate ``B/A`` predicts for its own inverse
+    from the last seeks' measured data (module doc).  ``None`` when it cannot be inverted."""
+
+    def __init__(self, N: int, d: int, method: str, taylor_order: int, window: float):
+        from .trajectory import desired_trajectory
+
+        self.N = N
+        self.yd = desired_trajectory(d, N)
+        self.method, self.taylor_order, self.window = method, taylor_order, window
+
+    def __call__(self, B, A, u, y) -> int | None:
+        from scipy import signal
+
+        from .inversion import InversionError
+        from .nmp_inverses import nmp_inverse
+        from .settling import settling_time
+
+        try:
+            inv = nmp_inverse(B, A, self.method, self.taylor_order)
+        except InversionError:
+            return None
+        Bp = np.concatenate((np.zeros(len(A) - len(B)), B))
+        ideal = signal.lfilter(Bp, A, signal.lfilter(inv.num, inv.den, self.yd))
+        N = self.N
+        error = (y - signal.lfilter(Bp, A, u)).reshape(-1, N)[-PREDICTED_SEEKS:]
+        st = settling_time(ideal[None] + error, 1.0, self.window)
+        return int(np.where(st.censored, N, st.samples).max())
+
+
+@dataclass(frozen=True)
+class AcceptanceRule:
+    """``adaptive_safe``'s rule (the config's ``acceptance`` section; see the module doc)."""
+
+    rule: str = "supervised"
+    prediction: bool = True
+    window: int = 50
+    confidence: float = 2.0
+    probe_seeks: int = 10
+    min_fixed_seeks: int = 5
+
+    def __post_init__(self):
+        if self.rule not in RULES:
+            raise ValueError(f"acceptance rule must be one of {RULES}, got {self.rule!r}")
+        if self.window < 1 or self.probe_seeks < 1 or self.min_fixed_seeks < 1:
+            raise ValueError("acceptance window, probe_seeks and min_fixed_seeks must be >= 1")
+        if not self.confidence >= 0:
+            raise ValueError(f"acceptance confidence must be >= 0, got {self.confidence}")
+
+
+class Supervisor:
+    """Which inverse the next seek holds: the fixed one or the adaptive one (module doc).
+
+    ``after_seek`` returns ``"fixed"`` (hold the fixed inverse again), ``"adapt"`` (invert the
+    new estimate and hold it) or ``"keep"`` (hold what is held).
+    """
+
+    def __init__(
+        self,
+        rule: AcceptanceRule,
+        reference: Structure,
+        pole_radius: float,
+        cancellation: float,
+        censored_value: int,
+        predictor: SeekPredictor | None = None,
+    ):
+        self.rule = rule
+        self.predictor = predictor if rule.prediction else None
+        self.reference = reference
+        self.pole_radius = pole_radius
+        self.cancellation = cancellation
+        self.censored_value = censored_value
+        self.adaptive = False  # the branch held in the seek just run
+        self._fixed = deque(maxlen=rule.window)
+        self._adapt = deque(maxlen=rule.window)
+        self._seek = 0
+        self._next_probe = 0
+        self._wait = rule.probe_seeks
+
+    def passes(self, B, A, u=None, y=None) -> bool:
+        """The structure gate (step 1) and, with a predictor and the last seeks' data
+        ``u``, ``y``, the prediction gate (step 2)."""
+        s = Structure.of(B, A, cancellation=self.cancellation)
+        if not (
+            s.n_nmp == self.reference.n_nmp
+            and s.cancelled_pairs <= self.reference.cancelled_pairs
+            and s.max_pole < self.pole_radius
+        ):
+            return False
+        if self.predictor is None or u is None:
+            return True
+        predicted = self.predictor(B, A, u, y)
+        return predicted is not None and predicted < float(np.mean(self._fixed))
+
+    def _worse(self) -> bool:
+        """Step 5: the mean of the adaptive branch's last ``k`` seeks, for every ``k`` up to
+        ``window``, against the fixed inverse's (so one seek far worse reverts at once, and a
+        small excess reverts once enough seeks show it)."""
+        a, f = np.asarray(self._adapt, float)[::-1], np.asarray(self._fixed, float)
+        spread = max(float(f.std(ddof=1)) if f.size > 1 else 0.0, STD_FLOOR)
+        k = np.arange(1, a.size + 1)
+        means = np.cumsum(a) / k
+        margin = self.rule.confidence * spread * np.sqrt(1.0 / k + 1.0 / f.size)
+        return bool(np.any(means > f.mean() + margin))
+
+    def after_seek(self, settling: int, censored: bool, B, A, u=None, y=None) -> str:
+        """Record the seek just run; decide the next seek's inverse (estimate ``B/A``; the
+        last seeks' measured input and output ``u``, ``y`` for the prediction gate)."""
+        self._seek += 1
+        t = self.censored_value if censored else int(settling)
+        (self._adapt if self.adaptive else self._fixed).append(t)
+        if self.adaptive and self._worse():
+            self.adaptive = False
+            self._adapt.clear()
+            self._next_probe = self._seek + self._wait
+            self._wait *= 2
+            return "fixed"
+        if not self.adaptive and (
+            len(self._fixed) < self.rule.min_fixed_seeks or self._seek < self._next_probe
+        ):
+            return "keep"
+        if not self.passes(B, A, u, y):
+            return "keep"
+        self.adaptive = True
+        return "adapt"
+
+    def inversion_failed(self) -> None:
+        """The estimate ``after_seek`` chose could not be inverted: the held inverse stays
+        (on the fixed branch that is the fixed inverse)."""
+        if not self._adapt:
+            self.adaptive = False

@@ -1,0 +1,179 @@
+"""The structure monitor (adaptive_inverse.structure) and adaptive_safe's supervisor
+(adaptive_inverse.acceptance): constructed estimates, the rule's defining properties, and the
+always-accept rule against adaptive_lpf_reset."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from paper_loop import A as A_TRUE
+from paper_loop import B as B_TRUE
+from paper_loop import M, N
+
+from adaptive_inverse.acceptance import AcceptanceRule, SeekPredictor, Supervisor
+from adaptive_inverse.inversion import _roots
+from adaptive_inverse.model import polys_to_theta
+from adaptive_inverse.plant import Plant
+from adaptive_inverse.seeks import SeekSettings, paper_variant, run_seeks
+from adaptive_inverse.structure import Structure, monitor_run, stacked_roots
+
+
+def _with_zeros(zeros, A=A_TRUE, dc=1.0):
+    """A model with denominator ``A`` and these zeros, at DC gain ``dc``."""
+    B = np.real(np.poly(zeros))
+    return B * dc * np.polyval(A, 1.0) / np.polyval(B, 1.0), A
+
+
+def test_the_true_loop_has_two_nmp_zeros_and_no_cancelled_pair():
+    s = Structure.of(B_TRUE, A_TRUE)
+    assert s.n_nmp == 2 and s.cancelled_pairs == 0 and s.max_pole < 1
+
+
+def test_a_lost_nmp_zero_and_a_cancelled_pair_are_changed_structures():
+    ref = Structure.of(B_TRUE, A_TRUE)
+    zeros = _roots(B_TRUE)
+    # mirror one conjugate NMP pair inside the unit circle: two NMP zeros lost
+    nmp = np.abs(zeros) > 1
+    lost = np.where(nmp, 1 / np.conj(zeros), zeros)
+    s_lost = Structure.of(*_with_zeros(lost))
+    assert s_lost.n_nmp == 0 and ref.differs(s_lost.n_nmp, s_lost.cancelled_pairs)
+    # move a MP zero onto a pole: a nearly cancelled pair
+    pole = _roots(A_TRUE)[np.argmin(np.abs(_roots(A_TRUE).imag))]  # a real pole
+    mp_real = np.flatnonzero(~nmp & (np.abs(zeros.imag) < 1e-12))[0]
+    cancelled = zeros.copy()
+    cancelled[mp_real] = pole.real + 1e-5
+    s_pair = Structure.of(*_with_zeros(cancelled))
+    assert s_pair.n_nmp == 2 and s_pair.cancelled_pairs == 1
+    assert ref.differs(s_pair.n_nmp, s_pair.cancelled_pairs)
+    assert not ref.differs(ref.n_nmp, ref.cancelled_pairs)
+
+
+def test_stacked_roots_are_the_single_polynomial_roots():
+    rng = np.random.default_rng(0)
+    P = rng.normal(size=(20, 6))
+    P[3, 0] = 0.0  # a leading zero: done alone, padded with inf
+    got = stacked_roots(P)
+    for i, row in enumerate(P):
+        want = np.sort_complex(_roots(row[1:] if i == 3 else row))
+        have = np.sort_complex(got[i][np.isfinite(got[i])])
+        np.testing.assert_allclose(have, want, atol=1e-9)
+    assert np.isinf(got[3]).sum() == 1
+
+
+def test_monitor_of_a_run_follows_the_held_estimates():
+    """Seek 1 holds the initial model, seek k the estimate made after seek k-1 (or an older one
+    when the new one was not inverted); the monitor reads the held one's structure."""
+    good = polys_to_theta(B_TRUE, A_TRUE, N, M)
+    zeros = _roots(B_TRUE)
+    lost = np.where(np.abs(zeros) > 1, 1 / np.conj(zeros), zeros)
+    bad = polys_to_theta(*_with_zeros(lost), N, M)
+    thetas = np.stack([bad, good, bad])
+    held = np.array([-1, 0, 1])  # seek 1: initial; seek 2: after seek 1 (bad); seek 3: good
+    n_nmp_held = np.array([2, 0, 2])
+    mon = monitor_run(n_nmp_held, held, thetas, (B_TRUE, A_TRUE), N, M, (B_TRUE, A_TRUE))
+    assert mon.structure_changed.tolist() == [False, True, False]
+    assert mon.estimate_nmp.tolist() == [0, 2, 0]
+    no_ref = monitor_run(n_nmp_held, held, thetas, (B_TRUE, A_TRUE), N, M, None)
+    assert not no_ref.structure_changed.any() and no_ref.reference is None
+
+
+def _supervisor(**rule):
+    return Supervisor(
+        AcceptanceRule(**rule),
+        Structure.of(B_TRUE, A_TRUE),
+        pole_radius=0.995,
+        cancellation=1e-3,
+        censored_value=50,
+    )
+
+
+def test_the_gate_rejects_a_deliberately_bad_estimate_and_accepts_the_true_loop():
+    sup = _supervisor(prediction=False)
+    assert sup.passes(B_TRUE, A_TRUE)
+    zeros = _roots(B_TRUE)
+    assert not sup.passes(*_with_zeros(np.where(np.abs(zeros) > 1, 1 / np.conj(zeros), zeros)))
+    unstable = A_TRUE.copy()
+    unstable[-1] *= 40  # poles pushed outside the unit circle
+    assert Structure.of(B_TRUE, unstable).max_pole > 1 and not sup.passes(B_TRUE, unstable)
+
+
+def test_the_prediction_gate_accepts_a_model_that_explains_the_data():
+    """Data from the true loop: the true model's output error is nil, so it predicts its own
+    ideal t_s (8 samples for eq. 10, d = 3); a model with a wrong gain explains nothing."""
+    from scipy import signal
+
+    from adaptive_inverse.trajectory import desired_trajectory
+
+    Nk = 50
+    predictor = SeekPredictor(Nk, 3, "taylor", 0, 0.05)
+    r = np.concatenate([desired_trajectory(3, Nk) + k for k in range(4)])  # four seeks
+    Bp = np.concatenate((np.zeros(len(A_TRUE) - len(B_TRUE)), B_TRUE))
+    y = signal.lfilter(Bp, A_TRUE, r)
+    assert predictor(B_TRUE, A_TRUE, r, y) == 8
+    assert predictor(1.3 * B_TRUE, A_TRUE, r, y) == Nk  # off by 30 %: never settles
+
+
+def test_revert_on_one_far_worse_seek_and_keep_on_noise():
+    sup = _supervisor(prediction=False, min_fixed_seeks=5)
+    for t in [10, 9, 11, 10, 10]:  # the fixed inverse's seeks
+        action = sup.after_seek(t, False, B_TRUE, A_TRUE)
+    assert action == "adapt" and sup.adaptive
+    assert sup.after_seek(9, False, B_TRUE, A_TRUE) == "adapt"  # as good: keep adapting
+    assert sup.after_seek(11, False, B_TRUE, A_TRUE) == "adapt"  # within the noise
+    assert sup.after_seek(30, False, B_TRUE, A_TRUE) == "fixed"  # far worse: revert at once
+    assert not sup.adaptive
+    # the next try waits probe_seeks (10) seeks, then the wait doubles
+    actions = [sup.after_seek(10, False, B_TRUE, A_TRUE) for _ in range(10)]
+    assert actions[:9] == ["keep"] * 9 and actions[9] == "adapt"
+    assert sup.after_seek(25, True, B_TRUE, A_TRUE) == "fixed"  # a censored seek counts k_f + 1
+    waited = 0
+    while sup.after_seek(10, False, B_TRUE, A_TRUE) == "keep":
+        waited += 1
+    assert waited == 19  # 20 seeks: the doubled wait
+
+
+def test_always_accept_is_adaptive_lpf_reset_bit_for_bit():
+    settings = SeekSettings(n_seeks=40)
+    reset = run_seeks(Plant(), paper_variant("adaptive_lpf_reset"), settings, seed=5)
+    always = paper_variant("adaptive_safe")
+    always = replace(always, acceptance=replace(always.acceptance, rule="always"))
+    safe = run_seeks(Plant(), always, settings, seed=5, model=(B_TRUE, A_TRUE))
+    for field in ("y", "r", "settling", "theta", "n_nmp", "k_p", "p_trace"):
+        np.testing.assert_array_equal(getattr(safe, field), getattr(reset, field), err_msg=field)
+    assert not safe.fixed_held.any()
+
+
+def test_safe_starts_on_the_fixed_inverse_and_needs_the_model():
+    settings = SeekSettings(n_seeks=30)
+    variant = paper_variant("adaptive_safe")
+    with pytest.raises(ValueError, match="identified model"):
+        run_seeks(Plant(), variant, settings, seed=5)
+    model = (B_TRUE, A_TRUE)
+    run = run_seeks(Plant(), variant, settings, seed=5, model=model)
+    fixed = run_seeks(Plant(), paper_variant("nonadaptive"), settings, seed=5, model=model)
+    k = AcceptanceRule().min_fixed_seeks
+    assert run.fixed_held[:k].all()
+    np.testing.assert_array_equal(run.y[:k], fixed.y[:k])  # the fixed inverse's seeks
+    assert not run.structure_changed.any()  # it held only models of the loop's structure
+
+
+def test_safe_never_loses_to_the_fixed_inverse_on_a_loop_where_adaptation_fails():
+    """The HDD-like loop (9 poles, 8 zeros, one NMP zero) without the paper's pivot friction:
+    the prefiltered estimates gain NMP zeros and LPF + reset settles several times slower;
+    the supervisor keeps the fixed inverse."""
+    from adaptive_inverse.hdd_loop import hdd_closed_loop
+    from adaptive_inverse.loop import ClosedLoop
+    from adaptive_inverse.plant import PlantParams
+
+    num, den = hdd_closed_loop()
+    loop = ClosedLoop(num=num, den=den, dt=37.9e-6, name="HDD-like", dc_gain_file=1.0)
+    plant = Plant(PlantParams(pivot_freq_hz=0.0, mode_freq_hz=0.0), nominal=loop)
+    settings = SeekSettings(n_seeks=200, n=9, m=8)
+    model = (num, den)  # the identified model stands in: the loop itself
+    fixed = run_seeks(plant, paper_variant("nonadaptive"), settings, seed=3, model=model)
+    reset = run_seeks(plant, paper_variant("adaptive_lpf_reset"), settings, seed=3, model=model)
+    safe = run_seeks(plant, paper_variant("adaptive_safe"), settings, seed=3, model=model)
+    assert reset.settling[50:].mean() > 2 * fixed.settling[50:].mean()
+    assert reset.structure_changed[50:].mean() > 0.5
+    assert safe.settling[50:].mean() <= fixed.settling[50:].mean() + 0.2
+    assert safe.censored.sum() <= fixed.censored.sum()
