@@ -73,6 +73,7 @@ include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/inverses.smk"
 include: "workflow/rules/mechanism.smk"
 include: "workflow/rules/population.smk"
+include: "workflow/rules/loop_suite.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/report.smk"
 
@@ -93,5 +94,6 @@ rule all:
         NMP_TRACKING_TABLE,
         MECHANISM_TABLES,
         POPULATION_TABLE,
+        LOOP_SUITE_TABLE,
         REPORT_TABLES,
         expand("results/seeks/{variant}.csv", variant=VARIANTS),

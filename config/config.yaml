@@ -90,6 +90,7 @@ covariance_reset:               # Section V-C
 acceptance:                     # not in the paper: adaptive_safe's supervisor
   rule: supervised              # or always (= adaptive_lpf_reset, a check)
   prediction: true              # a candidate must explain the last seeks (output error)
+  projection: true              # an estimate that loses the structure returns to the last accepted
   window: 50                    # seeks of each branch the revert test compares
   confidence: 2.0               # z of the one-sided revert test
   probe_seeks: 10               # wait after a revert before the next try (doubles)
@@ -101,7 +102,7 @@ figures:
 longrun:                        # far more seeks than the paper's 1000 (main noise seed)
   n_seeks: 20000
   block_seeks: 2000
-  variants: [adaptive_lpf, adaptive_lpf_reset]
+  variants: [adaptive_lpf, adaptive_lpf_reset, adaptive_safe]
   leak: 0.05                    # the remedy's rls.leak, run beside adaptive_lpf_reset
 
 fidelity:                       # multi-seed calibration check
@@ -183,3 +184,11 @@ sensitivity:                    # what else was tried: each scenario changes a f
       prefilter: {initial_state: zero}
     - name: structural estimate guard (not in the paper)
       rls: {guard: structural}
+
+loop_suite:                     # other closed loops, with and without the STW effects
+  file: data/loop_suite.yaml    # eq. (10) and loops built from physical parameters
+  loops: []                     # empty: every entry of the file
+  seeds: [2, 3, 4]
+  stw_effects: [false, true]
+  variants: [nonadaptive, adaptive_lpf, adaptive_lpf_reset, adaptive_safe]
+  slack: 0.2                    # adaptive_safe's check against the fixed inverse (samples)

@@ -24,9 +24,12 @@ The rule (``acceptance.rule: supervised``), after every seek:
 3. **Start on the fixed inverse** of the identified model: it is held until it has run
    ``min_fixed_seeks`` seeks (its settling statistics exist).
 4. **Probe.**  On the fixed inverse, a candidate that passes the gates is inverted and held
-   (the adaptive branch) -- at once the first time, then no sooner than ``probe_seeks`` seeks
-   after the last revert, the wait doubling at each revert (so a loop on which the adaptive
-   branch never wins pays a number of probe seeks that grows with the log of the run).
+   (the adaptive branch; when the new estimate fails them, the last accepted estimate is
+   the candidate, through the same gates) -- at once the first time, then no sooner than
+   ``probe_seeks`` seeks after the last revert, the wait doubling at each revert (so a loop on
+   which the adaptive branch never wins pays a number of probe seeks that grows with the log
+   of the run) and starting again from ``probe_seeks`` once the adaptive branch has held for
+   ``window`` seeks.
 5. **Revert.**  On the adaptive branch, after each seek the mean settling time of its last
    ``window`` seeks (at most) is compared with the fixed inverse's over its last ``window``
    seeks; it reverts to the fixed inverse when
@@ -36,10 +39,17 @@ The rule (``acceptance.rule: supervised``), after every seek:
    Otherwise a candidate that passes the gates replaces the held adaptive inverse; one that
    fails keeps it.
 
-RLS itself is never touched: it learns from every seek, whichever inverse ran.  Why no
-prediction-error test: the RLS estimate minimises the equation error over the data it was
+6. **Projection** (``projection: true``).  RLS learns from every seek, whichever inverse
+   ran; but when its estimate leaves the admissible set (fails the structure gate) after an
+   estimate has been accepted, the estimate is returned to the last accepted one (parameter
+   projection onto the models with the identified structure, a standard modification of
+   robust adaptive laws [Ioannou & Sun 1996, Sec. 4.10 and 8.5]).  Without it, the estimate
+   of eq. (10)'s loop drifts within a few thousand seeks to models without the loop's NMP
+   zeros (the long runs), and the supervisor could only fall back to the fixed inverse.
+
+Why no equation-error test: the RLS estimate minimises the equation error over the data it was
 fitted to, so comparing its error on those data with the held model's always favours it; the
-measured settling of the seeks run with it is the evidence that matters to the user.
+output error of step 2 and the measured settling of the seeks run with it are the evidence.
 
 ``acceptance.rule: always`` accepts every estimate from the first seek on (``theta0``'s
 inverse first): the run is then ``adaptive_lpf_reset`` bit for bit (tested).
@@ -102,6 +112,7 @@ class AcceptanceRule:
 
     rule: str = "supervised"
     prediction: bool = True
+    projection: bool = True
     window: int = 50
     confidence: float = 2.0
     probe_seeks: int = 10
@@ -120,7 +131,8 @@ class Supervisor:
     """Which inverse the next seek holds: the fixed one or the adaptive one (module doc).
 
     ``after_seek`` returns ``"fixed"`` (hold the fixed inverse again), ``"adapt"`` (invert the
-    new estimate and hold it) or ``"keep"`` (hold what is held).
+    new estimate and hold it), ``"readopt"`` (hold the last accepted estimate again) or
+    ``"keep"`` (hold what is held).
     """
 
     def __init__(
@@ -139,21 +151,27 @@ class Supervisor:
         self.cancellation = cancellation
         self.censored_value = censored_value
         self.adaptive = False  # the branch held in the seek just run
+        self.accepted = None  # the last estimate accepted (B, A)
+        self.structure_ok = True  # the last estimate passed the structure gate
         self._fixed = deque(maxlen=rule.window)
         self._adapt = deque(maxlen=rule.window)
         self._seek = 0
         self._next_probe = 0
         self._wait = rule.probe_seeks
 
-    def passes(self, B, A, u=None, y=None) -> bool:
-        """The structure gate (step 1) and, with a predictor and the last seeks' data
-        ``u``, ``y``, the prediction gate (step 2)."""
+    def admissible(self, B, A) -> bool:
+        """The structure gate (step 1): ``B/A`` has the identified model's structure."""
         s = Structure.of(B, A, cancellation=self.cancellation)
-        if not (
+        return (
             s.n_nmp == self.reference.n_nmp
             and s.cancelled_pairs <= self.reference.cancelled_pairs
             and s.max_pole < self.pole_radius
-        ):
+        )
+
+    def passes(self, B, A, u=None, y=None) -> bool:
+        """The structure gate (step 1) and, with a predictor and the last seeks' data
+        ``u``, ``y``, the prediction gate (step 2)."""
+        if not self.admissible(B, A):
             return False
         if self.predictor is None or u is None:
             return True
@@ -175,8 +193,11 @@ class Supervisor:
         """Record the seek just run; decide the next seek's inverse (estimate ``B/A``; the
         last seeks' measured input and output ``u``, ``y`` for the prediction gate)."""
         self._seek += 1
+        self.structure_ok = self.admissible(B, A) if self.rule.projection else True
         t = self.censored_value if censored else int(settling)
         (self._adapt if self.adaptive else self._fixed).append(t)
+        if self.adaptive and len(self._adapt) == self.rule.window:
+            self._wait = self.rule.probe_seeks  # it held a whole window: back-off forgiven
         if self.adaptive and self._worse():
             self.adaptive = False
             self._adapt.clear()
@@ -187,10 +208,17 @@ class Supervisor:
             len(self._fixed) < self.rule.min_fixed_seeks or self._seek < self._next_probe
         ):
             return "keep"
-        if not self.passes(B, A, u, y):
-            return "keep"
-        self.adaptive = True
-        return "adapt"
+        if self.passes(B, A, u, y):
+            self.adaptive = True
+            return "adapt"
+        if not self.adaptive and self.accepted is not None and self.passes(*self.accepted, u, y):
+            self.adaptive = True  # probe with the last accepted estimate (step 4)
+            return "readopt"
+        return "keep"
+
+    def accept(self, B, A) -> None:
+        """The estimate ``B/A`` was inverted and is held: the last accepted estimate."""
+        self.accepted = (np.asarray(B, float).copy(), np.asarray(A, float).copy())
 
     def inversion_failed(self) -> None:
         """The estimate ``after_seek`` chose could not be inverted: the held inverse stays

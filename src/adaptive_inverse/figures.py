@@ -565,3 +565,51 @@ def fig_mechanism(freqs_hz, ratio, run, window: float, ideal: int, title: str):
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def fig_loop_suite(table, ideal_label: str = "ideal $t_s$ of the fit"):
+    """Fig. S10: the loop suite -- per loop, the steady-state mean settling time of each
+    variant (bars; the whiskers: the spread over the seeds) against the ideal of the loop's
+    fit (a tick), without and with the paper drive's STW effects (one panel each)."""
+    from .variants import VARIANT_LABELS
+
+    settings = list(dict.fromkeys(table["stw_effects"]))
+    variants = list(dict.fromkeys(table["variant"]))
+    loops = list(dict.fromkeys(table["loop"]))
+    fig, axes = plt.subplots(
+        len(settings), 1, figsize=(10.0, 2.9 * len(settings) + 0.9), squeeze=False
+    )
+    width = 0.8 / len(variants)
+    x = np.arange(len(loops))
+    titles = {
+        "stw_off": "without the paper drive's STW effects (generic STW)",
+        "stw_on": "with the paper drive's pivot friction and structural mode",
+    }
+    for ax, stw in zip(axes[:, 0], settings, strict=True):
+        part = table[table["stw_effects"] == stw].set_index(["loop", "variant"])
+        for n, v in enumerate(variants):
+            mean = [part.loc[(lp, v), "steady_mean"] for lp in loops]
+            spread = [part.loc[(lp, v), "steady_spread"] for lp in loops]
+            ax.bar(
+                x + (n - (len(variants) - 1) / 2) * width,
+                mean,
+                width,
+                yerr=spread,
+                color=f"C{n}",
+                label=VARIANT_LABELS.get(v, v),
+                error_kw={"lw": 0.8},
+            )
+        ideal = [part.loc[(lp, variants[0]), "ideal"] for lp in loops]
+        ax.hlines(ideal, x - 0.42, x + 0.42, color="k", lw=1.2, zorder=3, label=ideal_label)
+        ax.set_xticks(x, loops, fontsize=8)
+        ax.set_ylabel("steady-state mean $t_s$ (samples)")
+        ax.set_title(titles.get(stw, stw), fontsize=9)
+        ax.grid(axis="y", alpha=0.3)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
+    fig.suptitle(
+        "Fig. S10. The loop suite: steady-state settling time of each variant on each loop",
+        fontsize=10,
+    )
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    return fig

@@ -23,8 +23,9 @@ import numpy as np
 DEFAULT_MODES = ((4200.0, 0.02, 0.35), (7800.0, 0.015, -0.25))
 
 
-def actuator(gain: float = 6.4e7, modes=DEFAULT_MODES, amplifier_hz: float = 9000.0):
-    """Continuous-time actuator ``P(s)`` (track per unit input)."""
+def actuator(gain: float = 6.4e7, modes=DEFAULT_MODES, amplifier_hz: float | None = 9000.0):
+    """Continuous-time actuator ``P(s)`` (track per unit input); ``amplifier_hz`` None: no
+    amplifier pole."""
     import control  # here, not at the top: ``--help`` need not wait for python-control
 
     s = control.tf("s")
@@ -32,34 +33,55 @@ def actuator(gain: float = 6.4e7, modes=DEFAULT_MODES, amplifier_hz: float = 900
     for f, zeta, residue in modes:
         w = 2 * np.pi * f
         P = P + gain * residue / (s**2 + 2 * zeta * w * s + w**2)
-    return control.minreal(P / (s / (2 * np.pi * amplifier_hz) + 1), verbose=False)
+    if amplifier_hz is not None:
+        P = P / (s / (2 * np.pi * amplifier_hz) + 1)
+    return control.minreal(P, verbose=False)
 
 
-def compensator(kc: float, crossover_hz: float):
-    """Integrator plus lead around ``crossover_hz``."""
+def compensator(
+    kc: float, crossover_hz: float, integrator_ratio: float | None = 10.0, lead_ratio: float = 4.0
+):
+    """Lead around ``crossover_hz`` (zero at ``w_c/lead_ratio``, pole at ``lead_ratio w_c``),
+    with an integrator whose zero is at ``w_c/integrator_ratio`` (None: no integrator)."""
     import control
 
     s = control.tf("s")
     wc = 2 * np.pi * crossover_hz
-    return kc * (1 + wc / 10 / s) * (s / (wc / 4) + 1) / (s / (4 * wc) + 1)
+    if integrator_ratio is None:
+        return kc * (s / (wc / lead_ratio) + 1) / (s / (lead_ratio * wc) + 1)
+    return (
+        kc
+        * (1 + wc / integrator_ratio / s)
+        * (s / (wc / lead_ratio) + 1)
+        / (s / (lead_ratio * wc) + 1)
+    )
 
 
-def _discrete_loop(dt, kc, crossover_hz, **actuator_kw):
+def _discrete_loop(
+    dt, kc, crossover_hz, integrator_ratio=10.0, lead_ratio=4.0, delay_samples=0, **actuator_kw
+):
     import control
 
     Pd = control.sample_system(actuator(**actuator_kw), dt, method="zoh")
-    Cd = control.sample_system(compensator(kc, crossover_hz), dt, method="zoh")
-    return Cd * Pd
+    Cd = control.sample_system(
+        compensator(kc, crossover_hz, integrator_ratio, lead_ratio), dt, method="zoh"
+    )
+    L = Cd * Pd
+    for _ in range(delay_samples):  # the computation delay: z^-1 per sample
+        L = L * control.tf([1.0], [1.0, 0.0], dt)
+    return L
 
 
-def hdd_closed_loop(dt: float = 37.9e-6, crossover_hz: float = 600.0, **actuator_kw):
+def hdd_closed_loop(dt: float = 37.9e-6, crossover_hz: float = 600.0, **loop_kw):
     """``(num, den)`` of the discrete closed loop ``H = L/(1 + L)``.
 
-    Descending powers of z; ``den`` is monic.
+    Descending powers of z; ``den`` is monic.  ``loop_kw``: the compensator's
+    ``integrator_ratio`` and ``lead_ratio``, a computation delay ``delay_samples`` and the
+    actuator's ``gain``, ``modes``, ``amplifier_hz`` (defaults: the HDD-like loop above).
     """
-    L1 = _discrete_loop(dt, 1.0, crossover_hz, **actuator_kw)
+    L1 = _discrete_loop(dt, 1.0, crossover_hz, **loop_kw)
     kc = 1.0 / abs(complex(L1(np.exp(2j * np.pi * crossover_hz * dt))))
-    L = _discrete_loop(dt, kc, crossover_hz, **actuator_kw)
+    L = _discrete_loop(dt, kc, crossover_hz, **loop_kw)
     Ln = np.asarray(L.num[0][0], float)
     Ld = np.asarray(L.den[0][0], float)
     Ln = Ln[np.flatnonzero(np.abs(Ln) > 1e-10 * np.abs(Ln).max())[0] :]

@@ -415,7 +415,12 @@ class Plant:
         for j in range(N):
             O[j], Wg[:, j] = row, col
             row, col = row @ Ac, Ac @ col
-        AcN = np.linalg.matrix_power(Ac, N)
+        # Ac^N by N products, not by squaring: a companion form's Ac has a large norm, and
+        # the squares' round-off (eps ||Ac^(2^k)||^2) gives a fast-sampled loop an Ac^N of
+        # spectral radius > 1 (4.4 instead of 0.49 on a 20 us loop), a divergence
+        AcN = np.eye(nx)
+        for _ in range(N):
+            AcN = Ac @ AcN
         # Markov parameters m_l = C Ac^(l-1) g; Toeplitz: y(j) gets m_(j-i) r(i), i < j
         markov = np.concatenate(([0.0], O[:-1] @ g))
         T = linalg.toeplitz(markov, np.zeros(N))

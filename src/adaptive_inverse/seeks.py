@@ -452,6 +452,7 @@ def run_seeks(
     k_p = np.empty(S, int)
     held = np.full(S, -1)  # the estimate each seek holds (-1: the initial model)
     current = -1
+    accepted, accepted_at = None, -1  # adaptive_safe: the last estimate it accepted
     failed = np.zeros(S, bool)
     rejected = np.zeros(S, bool)
     thetas = np.full((S, s.n + s.m + 1), np.nan)
@@ -496,8 +497,14 @@ def run_seeks(
                     command.hold(initial_inverse)
                     current = -1
                     continue
-                if action == "keep":
+                if action != "adapt":
                     rejected[i + 1] = True
+                    if not supervisor.structure_ok and accepted is not None:
+                        estimator.theta = accepted.copy()  # projection (.acceptance, step 6)
+                if action == "readopt":
+                    command.invert(*supervisor.accepted)
+                    current = accepted_at
+                if action != "adapt":
                     continue
             elif variant.rejects(*model):
                 rejected[i + 1] = True
@@ -505,6 +512,9 @@ def run_seeks(
             try:
                 command.invert(*model)
                 current = i
+                if supervisor is not None:
+                    accepted, accepted_at = thetas[i].copy(), i
+                    supervisor.accept(*model)
             except InversionError:
                 failed[i + 1] = True
                 if supervisor is not None:
@@ -656,6 +666,7 @@ def variant_from_config(
             acceptance=AcceptanceRule(
                 rule=str(acceptance["rule"]),
                 prediction=bool(acceptance["prediction"]),
+                projection=bool(acceptance["projection"]),
                 window=int(acceptance["window"]),
                 confidence=float(acceptance["confidence"]),
                 probe_seeks=int(acceptance["probe_seeks"]),

@@ -147,13 +147,20 @@ def run_study(
     """
     cfg = load_config(config)
     variants = list(cfg["seeks"]["variants"] if variants is None else variants)
+    loop_file = find_loop_file(cfg["plant"]["model_file"], PACKAGE_DATA.parent)
+    return run_resolved(cfg, loop_file, variants, progress)
+
+
+def run_resolved(cfg: dict, loop_file, variants, progress=None, where: str | None = None) -> Study:
+    """:func:`run_study`'s steps on a config already completed, resolved for its loop
+    (:func:`.scope.resolve`) and checked, with ``plant.model_file`` found at ``loop_file``
+    (the loop suite's runs come in here); ``where`` names the run in a fit's failure."""
     unknown = [v for v in variants if v not in VARIANTS]
     if unknown:
         raise ConfigError(
             f"unknown variant(s) {', '.join(unknown)}; allowed: {', '.join(VARIANTS)}"
         )
     say = progress or (lambda text: None)
-    loop_file = find_loop_file(cfg["plant"]["model_file"], PACKAGE_DATA.parent)
 
     plant = plant_from_config(cfg["plant"], loop_file)
     frf = identify_from_config(
@@ -167,11 +174,11 @@ def run_study(
         cfg["fit"],
         plant.sample_time,
         loop=plant.nominal,
-        where=f"identification seed {cfg['identification']['seed']}",
+        where=where or f"identification seed {cfg['identification']['seed']}",
     )
     say(f"fit converged in {fit.iterations} iterations")
 
-    study = Study(config=cfg, loop_file=loop_file, frf=frf, fit=fit)
+    study = Study(config=cfg, loop_file=str(loop_file), frf=frf, fit=fit)
     seed = int(cfg["seeks"]["seed"])
     for name in variants:
         run_plant, settings, variant = run_setup_from_config(

@@ -6,6 +6,8 @@ from pathlib import Path
 
 from adaptive_inverse import params as study_params
 from adaptive_inverse.loop import find_loop_file
+from adaptive_inverse.loop_suite import RUN_SECTIONS as SUITE_RUN_SECTIONS
+from adaptive_inverse.loop_suite import STW_NAMES, load_suite
 from adaptive_inverse.population import chunk_bounds
 from adaptive_inverse.sweeps import override, swept_variants, value_label
 from adaptive_inverse.variants import VARIANT_SECTIONS

@@ -32,6 +32,7 @@ FIGURE_TITLES = {
     "figS7_nmp_tracking": "NMP zeros of the adaptive estimates, seek by seek",
     "figS8_population": "a population of drives: settling time and time saved",
     "figS9_mechanism": "the mechanism: pivot friction in the identification and the seeks",
+    "figS10_loop_suite": "the loop suite: settling time of each variant on each loop",
 }
 
 # figure stem -> (kind, variant, caption); the paper's number where it has one

@@ -23,6 +23,11 @@ PAPER_INPUTS["population"] = [
     "results/figures/figS8_population.png",
 ]
 PAPER_INPUTS["mechanism"] = [*MECHANISM_TABLES, "results/figures/figS9_mechanism.png"]
+PAPER_INPUTS["loop_suite"] = [
+    LOOP_SUITE_TABLE,
+    LOOP_SUITE_CHECK,
+    "results/figures/figS10_loop_suite.png",
+]
 PAPER_INPUTS["sweeps"] = [*SWEEP_TABLES, *(f for f in SWEEP_FIGURES if f.endswith(".png"))]
 
 

@@ -474,6 +474,13 @@ properties:
           the measured r and y, added to its ideal response, eq. 9, must settle sooner than
           the fixed inverse's measured mean) before it is held.  false: the structure gate
           and the measured revert test only.
+      projection:
+        type: boolean
+        default: true
+        description: >
+          When the RLS estimate fails the structure gate after an estimate was accepted, it
+          is returned to the last accepted estimate (parameter projection onto the models
+          with the identified structure); false: RLS runs untouched.
       window: {type: integer, minimum: 1, maximum: 10000, default: 50, description: "Seeks of each branch (at most) whose settling times the revert test compares."}
       confidence: {type: number, minimum: 0, maximum: 10, default: 2.0, description: "z of the one-sided revert test: larger holds a worse adaptive inverse longer, smaller reverts on noise."}
       probe_seeks: {type: integer, minimum: 1, maximum: 100000, default: 10, description: "Seeks after a revert before the adaptive branch is tried again; the wait doubles at every revert."}
@@ -505,8 +512,8 @@ properties:
         type: array
         minItems: 1
         uniqueItems: true
-        items: {enum: [adaptive_lpf, adaptive_lpf_reset]}
-        default: [adaptive_lpf, adaptive_lpf_reset]
+        items: {enum: [adaptive_lpf, adaptive_lpf_reset, adaptive_safe]}
+        default: [adaptive_lpf, adaptive_lpf_reset, adaptive_safe]
         description: The adaptive variants run long.
       leak: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "rls.leak of the long run's remedy (adaptive_lpf_reset with leakage)."}
   fidelity:
@@ -741,3 +748,60 @@ properties:
               type: object
               propertyNames:
                 enum: [order, corner_hz, initial_state]
+  loop_suite:
+    description: >
+      Not in the paper: the study's seek runs on other closed loops (file), each with and
+      without the paper drive's STW effects (its pivot friction and structural mode:
+      plant.calibration paper against generic), each identified, fitted at its own orders
+      and run as configured here (plant, identification, fit, seeks, rls, prefilter,
+      covariance_reset, acceptance ...), on every seed.  The table is
+      results/tables/loop_suite.csv; the start-up is sweeps.startup_seeks.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      file:
+        type: string
+        minLength: 1
+        default: data/loop_suite.yaml
+        description: >
+          The suite: eq. (10) and loops built from physical parameters (actuator, modes,
+          compensator, computation delay, sample time); each entry says why it is there.
+      loops:
+        type: array
+        items: {type: string, minLength: 1}
+        uniqueItems: true
+        default: []
+        description: The entries of the file run (their names); empty runs every entry.
+      seeds:
+        type: array
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
+        default: [2, 3, 4]
+        description: Identification and seek-noise seeds of every loop's runs.
+      stw_effects:
+        type: array
+        items: {type: boolean}
+        minItems: 1
+        uniqueItems: true
+        default: [false, true]
+        description: >
+          Without (false) and with (true) the paper drive's pivot friction and structural
+          mode (the mode steps aside on a loop whose Nyquist frequency it is not below).
+      variants:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset, adaptive_safe]}
+        default: [nonadaptive, adaptive_lpf, adaptive_lpf_reset, adaptive_safe]
+        description: The variants run on every loop (nonadaptive is the reference of the check).
+      slack:
+        type: number
+        minimum: 0
+        maximum: 10
+        default: 0.2
+        description: >
+          The check of adaptive_safe (results/tables/loop_suite_check.csv): its steady-state
+          mean t_s at most this many samples above the fixed inverse's, and no more
+          censored seeks.

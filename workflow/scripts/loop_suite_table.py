@@ -1,0 +1,26 @@
+"""Rule loop_suite: the suite's table, adaptive_safe's check against the fixed inverse, Fig. S10."""
+
+import pandas as pd
+
+from adaptive_inverse.figures import fig_loop_suite
+from adaptive_inverse.io import log_to, save_csv, save_figure
+from adaptive_inverse.loop import load_closed_loop
+from adaptive_inverse.loop_suite import SuiteLoop, loop_structure, safe_against_fixed, suite_table
+
+p = snakemake.params
+with log_to(snakemake.log[0]) as log:
+    loops, structures = [], {}
+    for name, description, path in zip(p.names, p.descriptions, snakemake.input.loops, strict=True):
+        loops.append(SuiteLoop(name=name, description=description, why="", expect={}))
+        closed = load_closed_loop(path)
+        structures[name] = {**loop_structure(closed.num, closed.den), "dt_us": closed.dt * 1e6}
+    rows = pd.concat([pd.read_csv(f) for f in snakemake.input.runs], ignore_index=True)
+    table = suite_table(rows.to_dict("records"), loops, structures)
+    check = safe_against_fixed(table, float(p.slack))
+    save_csv(snakemake.output.table, table)
+    save_csv(snakemake.output.check, check)
+    if len(check):
+        log.info(
+            "adaptive_safe holds on %d of %d loop settings", int(check.holds.sum()), len(check)
+        )
+    save_figure(fig_loop_suite(table), [snakemake.output.pdf, snakemake.output.png])
