@@ -14,7 +14,9 @@ loops:
   - name: paper_eq10
     description: "eq. (10): the paper's STW loop (68 us)"
     model_file: data/paper_model.json
-    why: The loop the study is calibrated on.
+    why: >
+      The loop the study is calibrated on, as the paper prints it: its two NMP zeros and
+      relative degree 2 are the paper's Section III-A model.
     expect: {poles: 7, zeros: 5, relative_degree: 2, nmp_zeros: 2}
   - name: hdd_37us
     description: "HDD-like loop: two modes, integrator plus lead (37.9 us)"

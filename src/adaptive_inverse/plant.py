@@ -286,6 +286,36 @@ def _default_nominal():
     return load_closed_loop(DEFAULT_MODEL_FILE)  # eq. (10), its stated unity DC gain
 
 
+#: Largest condition number of the closed loop's eigenvector matrix for which
+#: :func:`modal_coordinates` changes coordinates (above it the modes are nearly defective).
+MODAL_CONDITION_LIMIT = 1e10
+
+
+def modal_coordinates(F, g, h):
+    """``(F, g, h)`` in the real modal coordinates of the closed loop ``F - g h``.
+
+    ``scipy.signal.tf2ss`` gives the controllable companion form, whose states for a loop
+    with integrators and poles near ``z = 1`` differ by orders of magnitude: on a 20 us
+    loop ``cond(I - Ac)`` is 1e11 and the rest state per track 2e6, so the seek maps'
+    products lose the response to round-off (a 0.01-track error, a divergent ``Ac^N``).  In
+    the closed loop's modal coordinates (one real 1x1 or 2x2 block per pole, ``cdf2rdf``)
+    ``cond(I - Ac)`` is 20-100 on every loop tried.  The transfer function is the same; a
+    nearly defective closed loop keeps the companion form."""
+    Ac = F - np.outer(g, h)
+    w, V = linalg.eig(Ac)
+    if not np.all(np.isfinite(w)) or np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
+        return F, g, h
+    order = np.lexsort((-w.imag, np.round(w.real, 12), np.abs(w.imag) == 0))
+    w, V = w[order], V[:, order]
+    try:
+        _, Vr = linalg.cdf2rdf(w, V)
+    except ValueError:  # conjugates not paired as cdf2rdf needs them
+        return F, g, h
+    Vr = np.real(Vr)
+    Ti = linalg.inv(Vr)
+    return Ti @ F @ Vr, Ti @ g, h @ Vr
+
+
 @dataclass(frozen=True)
 class Plant:
     """The synthetic STW: a closed-loop model plus :class:`PlantParams`.
@@ -393,7 +423,7 @@ class Plant:
         F, g, h, D = signal.tf2ss(Ln, Ld)
         if np.any(np.abs(D) > 0):
             raise ValueError("loop must be strictly proper")
-        return F, g[:, 0], h[0]
+        return modal_coordinates(F, g[:, 0], h[0])
 
     def seek_maps(self, k: float, n_samples: int) -> SeekMaps:
         """Stacked response of a seek at encoder gain ``k`` (see :class:`SeekMaps`).
