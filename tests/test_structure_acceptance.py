@@ -177,3 +177,41 @@ def test_safe_never_loses_to_the_fixed_inverse_on_a_loop_where_adaptation_fails(
     assert reset.structure_changed[50:].mean() > 0.5
     assert safe.settling[50:].mean() <= fixed.settling[50:].mean() + 0.2
     assert safe.censored.sum() <= fixed.censored.sum()
+
+
+def test_on_the_fixed_branch_the_last_accepted_estimate_is_probed_again():
+    sup = _supervisor(prediction=False, min_fixed_seeks=2, probe_seeks=3)
+    for t in [10, 10]:
+        action = sup.after_seek(t, False, B_TRUE, A_TRUE)
+    assert action == "adapt"
+    sup.accept(B_TRUE, A_TRUE)
+    assert sup.after_seek(40, False, B_TRUE, A_TRUE) == "fixed"  # far worse: revert
+    zeros = _roots(B_TRUE)
+    lost = _with_zeros(np.where(np.abs(zeros) > 1, 1 / np.conj(zeros), zeros))
+    actions = [sup.after_seek(10, False, *lost) for _ in range(3)]
+    # the new estimates fail the structure gate; after the wait the accepted one is probed
+    assert actions == ["keep", "keep", "readopt"] and sup.adaptive
+    assert not sup.structure_ok  # what the seek loop projects on
+
+
+@pytest.mark.slow
+def test_projection_keeps_the_adaptive_inverse_where_rls_drifts_off_the_structure():
+    """Eq. (10), the calibrated STW, 4000 seeks: from about seek 2000 the LPF + reset estimates
+    have lost the loop's NMP zeros; without projection the supervisor holds the fixed inverse
+    whenever the last accepted estimate's inverse is not re-probed, with it the adaptive
+    inverse stays."""
+    from adaptive_inverse.study import run_study
+
+    on = run_study({"seeks": {"n_seeks": 4000}}, variants=["nonadaptive", "adaptive_safe"])
+    off = run_study(
+        {"seeks": {"n_seeks": 4000}, "acceptance": {"projection": False}},
+        variants=["adaptive_safe"],
+    )
+    late = slice(2500, 4000)
+    fixed = on.runs["nonadaptive"].settling[late].mean()
+    safe_on, safe_off = on.runs["adaptive_safe"], off.runs["adaptive_safe"]
+    assert safe_off.fixed_held[late].mean() > 0.3  # 0.44 measured
+    assert safe_on.fixed_held[late].mean() < 0.1  # 0.034 measured
+    assert safe_on.settling[late].mean() < safe_off.settling[late].mean() - 0.5
+    assert safe_on.settling[late].mean() < fixed - 1.5
+    assert not safe_on.structure_changed.any() and not safe_off.structure_changed.any()

@@ -118,8 +118,8 @@ def _with_config(study, tmp_path, text):
 def test_lpf_corner_change_reruns_only_the_lpf_runs(study, tmp_path):
     jobs = _with_config(study, tmp_path, "prefilter:\n  corner_hz: 80.0\n")
     runs = seek_runs(jobs)
-    # the main runs and the fidelity runs (seeds 101, 102) of the two LPF variants
-    lpf = ("adaptive_lpf", "adaptive_lpf_reset")
+    # the main runs and the fidelity runs (seeds 101, 102) of the variants with prefilters
+    lpf = ("adaptive_lpf", "adaptive_lpf_reset", "adaptive_safe")
     assert runs == (
         {f"results/seeks/{v}/seed2.npz" for v in lpf}
         | {f"results/fidelity/{v}/seed{s}.npz" for v in lpf for s in (101, 102)}
@@ -247,9 +247,16 @@ def test_identification_seed_change_reruns_identification_onward(study, tmp_path
     rules = {rule for rule, _ in jobs}
     assert {"identify", "fit_model", "figure_frf", "figure_magnitude_vs_track", "paper"} <= rules
     runs = seek_runs(jobs)
-    # the adaptive runs start from the unity-gain estimate: they do not use the fit; the
-    # fidelity seeds' nonadaptive runs use their own seeds' fits, which did not change
-    assert runs == {"results/seeks/nonadaptive/id7/seed2.npz"}
+    # the nonadaptive run uses the new fit; every adaptive variant's job reads it as the
+    # structure monitor's reference (adaptive_safe: its fallback) and writes the main seed's
+    # run with the fidelity seeds' (whose own fits did not change); the fidelity seeds'
+    # nonadaptive runs use their own fits: not planned
+    adaptive = ("adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset", "adaptive_safe")
+    assert runs == (
+        {"results/seeks/nonadaptive/id7/seed2.npz"}
+        | {f"results/seeks/{v}/seed2.npz" for v in adaptive}
+        | {f"results/fidelity/{v}/seed{s}.npz" for v in adaptive for s in (101, 102)}
+    )
     # the fidelity seeds' own identifications are untouched; the new main one runs
     assert {out for rule, out in jobs if rule == "identify"} == {
         "results/identification/seed7/frf.npz"
@@ -264,7 +271,7 @@ def test_code_change_reruns_exactly_its_users(study, tmp_path):
     jobs = planned_jobs(work)
     rules = {rule for rule, _ in jobs}
     runs = seek_runs(jobs)
-    assert len(runs) == 4 * 3  # seeks.py imports rls.py: every seek run (3 seeds) uses it
+    assert len(runs) == 5 * 3  # seeks.py imports rls.py: every seek run (3 seeds) uses it
     assert not rules & {"identify", "fit_model", "figure_frf", "block_diagram"}
     shutil.copytree(study, tmp_path / "copy2", symlinks=True)
     fig = tmp_path / "copy2" / "src" / "adaptive_inverse" / "figures.py"
