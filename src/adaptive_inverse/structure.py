@@ -10,7 +10,7 @@ The monitor counts, per seek:
 * ``n_nmp`` -- zeros of the held model with ``|z| > 1 - unit_circle_tol`` (``m_n`` of eq. 2,
   the count :func:`.inversion.taylor_inverse` uses);
 * ``cancelled_pairs`` -- zeros within ``cancellation`` of a pole (a pair the data cannot
-  identify, :mod:`.guards`);
+  identify, :mod:`.guards`; the distance taken as the Newton step ``|A(z)/A'(z)|``);
 * ``estimate_nmp`` -- the NMP zeros of the estimate made after the seek (whether or not it
   was inverted);
 
@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .inversion import _roots
-from .model import theta_to_polys, trim_leading_zeros
+from .model import trim_leading_zeros
 
 #: The distance (in the z-plane) below which a zero and a pole count as cancelled
 #: (the default of ``rls.guard_cancellation``).
@@ -53,11 +53,12 @@ class Structure:
 
     @classmethod
     def of(cls, B, A, cancellation: float = CANCELLATION) -> Structure:
+        A = trim_leading_zeros(np.asarray(A, float))
         z = _roots(trim_leading_zeros(np.asarray(B, float)))
-        p = _roots(trim_leading_zeros(np.asarray(A, float)))
+        p = _roots(A)
         return cls(
             n_nmp=int(np.sum(np.abs(z) > 1.0 - UNIT_CIRCLE_TOL)),
-            cancelled_pairs=_cancelled(z[None], p[None], cancellation)[0],
+            cancelled_pairs=int(_cancelled(z[None], A[None], cancellation)[0]),
             max_pole=float(np.abs(p).max()) if p.size else 0.0,
         )
 
@@ -69,12 +70,23 @@ class Structure:
         )
 
 
-def _cancelled(z: np.ndarray, p: np.ndarray, cancellation: float) -> np.ndarray:
-    """Per row: zeros (S, m) within ``cancellation`` of some pole (S, n)."""
-    if z.shape[1] == 0 or p.shape[1] == 0:
+def _cancelled(z: np.ndarray, A: np.ndarray, cancellation: float) -> np.ndarray:
+    """Per row: zeros ``z`` (S, m) within ``cancellation`` of a root of ``A`` (S, n + 1).
+
+    The distance from a zero to the nearest pole is taken as the Newton step
+    ``|A(z) / A'(z)|``, exact to first order when the pair is close (the case that matters):
+    no eigenvalues of ``A`` are needed, so the whole run's estimates are checked at once."""
+    if z.shape[1] == 0 or A.shape[1] < 2:
         return np.zeros(z.shape[0], int)
-    gap = np.abs(z[:, :, None] - p[:, None, :]).min(axis=2)
-    return np.sum(gap < cancellation, axis=1).astype(int)
+    n = A.shape[1] - 1
+    with np.errstate(all="ignore"):
+        powers = z[:, :, None] ** np.arange(n, -1, -1)[None, None, :]  # z^n .. z^0
+        value = np.einsum("smk,sk->sm", powers, A)
+        dA = A[:, :-1] * np.arange(n, 0, -1)[None, :]
+        slope = np.einsum("smk,sk->sm", powers[:, :, 1:], dA)
+        step = np.abs(value / slope)
+    near = np.isfinite(z) & (step < cancellation)
+    return np.sum(near, axis=1).astype(int)
 
 
 def stacked_roots(P) -> np.ndarray:
@@ -156,12 +168,13 @@ def monitor_run(
     est_nmp = np.full(S, -1, int)
     if adaptive.any():
         rows = np.flatnonzero(adaptive)
-        polys = [theta_to_polys(thetas[i], n, m) for i in rows]
-        zb = stacked_roots(np.array([b for b, _ in polys]))
-        pa = stacked_roots(np.array([a for _, a in polys]))
+        # theta_to_polys of every row at once (eq. 13): A = [1, a_1..a_n], B = [b_0..b_m]
+        est = thetas[rows]
+        zb = stacked_roots(est[:, n:])
         est_nmp[rows] = np.sum(np.abs(zb) > 1.0 - UNIT_CIRCLE_TOL, axis=1)
         pairs = np.zeros(S, int)
-        pairs[rows] = _cancelled(zb, pa, cancellation)
+        A_rows = np.concatenate((np.ones((rows.size, 1)), est[:, :n]), axis=1)
+        pairs[rows] = _cancelled(zb, A_rows, cancellation)
         from_estimate = held_index >= 0
         cancelled[from_estimate] = pairs[held_index[from_estimate]]
     changed = (ref.differs(n_nmp_held, cancelled) if ref is not None else np.zeros(S, bool)).astype(
