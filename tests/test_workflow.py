@@ -54,6 +54,7 @@ def test_end_to_end_outputs(study):
         "adaptive_baseline",
         "adaptive_lpf",
         "adaptive_lpf_reset",
+        "adaptive_safe",
     ]
     assert summary.set_index("variant").loc["nonadaptive", "paper_mean"] == 10.1
     assert pd.isna(summary.set_index("variant").loc["adaptive_lpf", "paper_mean"])
@@ -76,7 +77,13 @@ def test_end_to_end_outputs(study):
     assert (fidelity["n_seeds"] == 2).all()
     assert "Table III" in html
     longrun = pd.read_csv(study / "results" / "tables" / "longrun.csv")
-    assert set(longrun.variant) == {"adaptive_lpf", "adaptive_lpf_reset", "adaptive_lpf_reset_leak"}
+    assert set(longrun.variant) == {
+        "adaptive_lpf",
+        "adaptive_lpf_reset",
+        "adaptive_lpf_reset_leak",
+        "adaptive_safe",
+    }
+    assert longrun["structure_changed_percent"].notna().all()
     assert (longrun.groupby("variant").size() == 4).all()  # 400 seeks in blocks of 100
     assert "Long runs" in html and (study / "results" / "figures" / "figS5_longrun.png").exists()
 
@@ -91,10 +98,10 @@ def test_report_holds_the_description_the_paper_every_table_and_figure(study):
     tables = sorted(p.stem for p in (study / "results" / "tables").glob("*.csv"))
     for stem in tables:  # every table, as an HTML page shown in place
         assert f"{stem}.html" in report, stem
-    for label in ("Table I", "Table II", "Table III", "Table IV", "Table V"):
+    for label in ("Table I", "Table II", "Table III", "Table IV", "Table V", "Table L2"):
         assert f'"table": "{label}"' in report, label
     figures = sorted((study / "results" / "figures").glob("*.png"))
-    assert len(figures) == 22  # 13 of the paper, 9 beyond it (S1-S9)
+    assert len(figures) == 23  # 13 of the paper, 10 beyond it (S1-S10)
     for png in figures:  # every figure, labelled with its number
         assert png.name in report, png.name
     assert '"figure": "Fig. \\u20074", "shows": "settling time, fixed inverse"' in report
@@ -140,18 +147,18 @@ def test_lpf_corner_change_reruns_only_the_lpf_runs(study, tmp_path):
 def test_sweep_outputs(study):
     tables = study / "results" / "tables" / "sweeps"
     corner = pd.read_csv(tables / "prefilter_corner.csv")
-    # the values of .test/config/config.yaml, each with the two variants that read the corner
-    assert list(corner.value) == [50, 50, 100, 100, 200, 200]
-    assert set(corner.variant) == {"adaptive_lpf", "adaptive_lpf_reset"}
+    # the values of .test/config/config.yaml, each with the three variants that read the corner
+    assert list(corner.value) == [50] * 3 + [100] * 3 + [200] * 3
+    assert set(corner.variant) == {"adaptive_lpf", "adaptive_lpf_reset", "adaptive_safe"}
     d = pd.read_csv(tables / "trajectory_d.csv")
-    assert len(d) == 2 * 4 and (d.n_seeds == 2).all()
+    assert len(d) == 2 * 5 and (d.n_seeds == 2).all()
     for col in ("startup_mean", "startup_spread", "steady_mean", "steady_spread", "worst"):
         assert d[col].notna().all(), col
     for name in ("prefilter_corner", "trajectory_d"):
         assert (study / "results" / "figures" / "sweeps" / f"{name}.png").exists()
     # a point holds the per-seek records of its variants on the sweep seeds
     point = pd.read_csv(study / "results" / "sweeps" / "prefilter_corner" / "100.csv")
-    assert len(point) == 2 * 2 * 60 and set(point.seed) == {101, 102}
+    assert len(point) == 3 * 2 * 60 and set(point.seed) == {101, 102}
     html = (study / "results" / "paper" / "paper.html").read_text()
     assert "Table W1" in html and "Table W2" in html and "a wide range of LPFs" in html
 
@@ -217,7 +224,12 @@ def test_inverse_comparison_outputs(study):
     assert (diff.abs() < 0.1).all()
     assert (study / "results" / "figures" / "figS6_inverse_comparison.png").exists()
     tracking = pd.read_csv(study / "results" / "tables" / "nmp_tracking.csv")
-    assert list(tracking.variant) == ["adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset"]
+    assert list(tracking.variant) == [
+        "adaptive_baseline",
+        "adaptive_lpf",
+        "adaptive_lpf_reset",
+        "adaptive_safe",
+    ]
     counts = tracking.seeks_with_true_count + tracking.seeks_with_more + tracking.seeks_with_fewer
     assert (counts == tracking.seeks).all() and (tracking.seeks == 60).all()
     assert (study / "results" / "figures" / "figS7_nmp_tracking.png").exists()
@@ -535,7 +547,7 @@ def test_api_reproduces_the_pipeline_tables_to_the_last_digit(study, tmp_path, m
     result.write_tables(tmp_path)
     assert _same_bytes(study / "results", tmp_path, "tables/settling_summary.csv")
     _same_bytes(study / "results", tmp_path, "tables/nmp_zeros.csv")
-    assert len(_same_bytes(tmp_path, study / "results", "seeks/*.csv")) == 4
+    assert len(_same_bytes(tmp_path, study / "results", "seeks/*.csv")) == 5
 
 
 def test_cli_prints_and_writes_the_pipeline_summary(study, tmp_path):
@@ -617,7 +629,7 @@ def test_workflow_runs_as_a_module_from_another_directory(study, tmp_path):
     )
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
     # the deployed run's results are the workflow's own, byte for byte
-    assert len(_same_bytes(study / "results", deployed / "results", "tables/*.csv")) == 13
+    assert len(_same_bytes(study / "results", deployed / "results", "tables/*.csv")) == 15
     _same_bytes(study / "results", deployed / "results", "seeks/*.csv")
     _same_bytes(study / "results", deployed / "results", "tables/sweeps/*.csv")
     assert not (deployed / "data").exists() and not (deployed / "src").exists()
@@ -686,3 +698,27 @@ def test_a_module_without_its_src_on_disk_is_refused_with_the_remedy(tmp_path):
     assert code != 0
     assert "src/ is not on disk" in out and "local clone" in out
     assert "ModuleNotFoundError" not in out
+
+
+def test_loop_suite_outputs(study):
+    """.test: two loops of the suite, without and with the STW effects, one seed."""
+    tables = study / "results" / "tables"
+    suite = pd.read_csv(tables / "loop_suite.csv")
+    assert list(dict.fromkeys(suite.loop)) == ["hdd_37us", "noncollocated_50us"]
+    assert set(suite.stw_effects) == {"stw_off", "stw_on"}
+    assert set(suite.variant) == {
+        "nonadaptive",
+        "adaptive_lpf",
+        "adaptive_lpf_reset",
+        "adaptive_safe",
+    }
+    assert (suite.n_seeds == 1).all() and suite.steady_mean.notna().all()
+    # the fixed inverse holds the fitted model: its structure never changes
+    assert (suite[suite.variant == "nonadaptive"].structure_changed_percent == 0).all()
+    check = pd.read_csv(tables / "loop_suite_check.csv")
+    assert len(check) == 4 and check.holds.dtype == bool
+    # the built loops are written for the user to reuse
+    for name in ("hdd_37us", "noncollocated_50us"):
+        assert (study / "results" / "loop_suite" / "loops" / f"{name}.json").is_file()
+    html = (study / "results" / "paper" / "paper.html").read_text()
+    assert "The loop suite" in html and "Table L2" in html

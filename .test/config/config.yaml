@@ -24,5 +24,5 @@ population:
   n_drives: 6
   chunk_drives: 4
 loop_suite:
-  loops: [paper_eq10, hdd_37us, noncollocated_50us]
+  loops: [hdd_37us, noncollocated_50us]
   seeds: [2]

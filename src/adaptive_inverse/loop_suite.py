@@ -132,6 +132,36 @@ def load_suite(path) -> list[SuiteLoop]:
     return loops
 
 
+def selected_loops(section: dict, root):
+    """``(file, loops by name, names run)`` of the config's ``loop_suite`` section, the file
+    found as ``plant.model_file`` is (the working directory, then ``root``); a
+    :class:`.validation.ConfigError` naming the key for a missing file, a bad file or a name
+    the file does not hold."""
+    from .loop import find_loop_file
+    from .validation import ConfigError
+
+    path = Path(find_loop_file(section["file"], root))
+    if not path.is_file():
+        raise ConfigError(f"loop_suite.file = {section['file']!r}: no such file")
+    try:
+        loops = {lp.name: lp for lp in load_suite(path)}
+    except SuiteError as exc:
+        raise ConfigError(f"loop_suite.file = {section['file']!r}: {exc}") from None
+    unknown = [n for n in section["loops"] if n not in loops]
+    if unknown:
+        raise ConfigError(
+            f"loop_suite.loops: {unknown} not in {section['file']}; allowed: {sorted(loops)}"
+        )
+    for name in section["loops"] or loops:
+        lp = loops[name]
+        if not lp.built and not Path(find_loop_file(lp.model_file, root)).is_file():
+            raise ConfigError(
+                f"loop_suite.file = {section['file']!r}: loop {name!r}: model_file "
+                f"{lp.model_file!r} not found"
+            )
+    return str(path), loops, list(section["loops"]) or list(loops)
+
+
 def build_loop(loop: SuiteLoop):
     """``(num, den, dt)`` of a built loop (:func:`.hdd_loop.hdd_closed_loop`)."""
     from .hdd_loop import hdd_closed_loop

@@ -84,6 +84,17 @@ TABLES = {
         "One encoder period of noise-free seeks with the fixed inverse: settling time, and the "
         "largest overshoot and undershoot after the ideal settling time with their samples.",
     ),
+    "loop_suite": (
+        "Table L2",
+        "The loop suite: per loop, STW setting and variant, the start-up and steady-state mean "
+        "settling time, p99, censored seeks and the seeks with a changed structure, over the "
+        "suite's seeds.",
+    ),
+    "loop_suite_check": (
+        "Table L2, check",
+        "The loop suite: adaptive_safe against the fixed inverse per loop and STW setting (its "
+        "steady-state mean within loop_suite.slack, no more censored seeks).",
+    ),
     "nmp_zeros": (
         "Table II, NMP zeros",
         "Seeks per number of NMP zeros of the inverse in use, per variant.",

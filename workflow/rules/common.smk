@@ -7,7 +7,7 @@ from pathlib import Path
 from adaptive_inverse import params as study_params
 from adaptive_inverse.loop import find_loop_file
 from adaptive_inverse.loop_suite import RUN_SECTIONS as SUITE_RUN_SECTIONS
-from adaptive_inverse.loop_suite import STW_NAMES, load_suite
+from adaptive_inverse.loop_suite import STW_NAMES, selected_loops
 from adaptive_inverse.population import chunk_bounds
 from adaptive_inverse.sweeps import override, swept_variants, value_label
 from adaptive_inverse.variants import VARIANT_SECTIONS
@@ -424,5 +424,49 @@ def population_table_params():
     """The table's keys; the start-up is the sweeps' (sweeps.startup_seeks)."""
     return {
         **{k: POP[k] for k in ("n_drives", "variants", "tracks_per_surface")},
+        "startup_seeks": config["sweeps"]["startup_seeks"],
+    }
+
+
+# The loop suite (workflow/rules/loop_suite.smk)
+
+SUITE = config["loop_suite"]
+# the file's loops, checked before any job (a ConfigError naming loop_suite.file or .loops)
+SUITE_FILE, SUITE_LOOPS, SUITE_NAMES = selected_loops(SUITE, ROOT)
+SUITE_STW = [STW_NAMES[bool(on)] for on in SUITE["stw_effects"]]
+LOOP_SUITE_TABLE = "results/tables/loop_suite.csv"
+LOOP_SUITE_CHECK = "results/tables/loop_suite_check.csv"
+
+
+def suite_loop_file(name):
+    """A suite loop's model file: the entry's own, or the one built from its parameters."""
+    entry = SUITE_LOOPS[name]
+    if entry.built:
+        return f"results/loop_suite/loops/{name}.json"
+    return find_loop_file(entry.model_file, ROOT)
+
+
+def suite_loop_params(wildcards):
+    """What a built loop depends on: its entry's parameters, description and expectation."""
+    entry = SUITE_LOOPS[wildcards.suite_loop]
+    return {"build": entry.build, "description": entry.description, "expect": entry.expect}
+
+
+def suite_run_inputs(wildcards):
+    return {
+        "code": src("loop_suite", "study", "io"),
+        "loop": suite_loop_file(wildcards.suite_loop),
+    }
+
+
+def suite_run_params(wildcards):
+    """What one loop's runs depend on: the run sections, the entry's fit keys, the seeds,
+    the variants, the STW setting and the start-up length."""
+    return {
+        "base": sections(*SUITE_RUN_SECTIONS),
+        "fit": SUITE_LOOPS[wildcards.suite_loop].fit,
+        "seeds": SUITE["seeds"],
+        "variants": SUITE["variants"],
+        "stw_effects": wildcards.stw == STW_NAMES[True],
         "startup_seeks": config["sweeps"]["startup_seeks"],
     }

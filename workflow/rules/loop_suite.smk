@@ -3,46 +3,10 @@
 # parameters, one job per loop and STW setting runs every seed and variant, one job makes
 # the table, adaptive_safe's check against the fixed inverse and Fig. S10.
 
-SUITE = config["loop_suite"]
-SUITE_FILE = find_loop_file(SUITE["file"], ROOT)
-SUITE_LOOPS = {lp.name: lp for lp in load_suite(SUITE_FILE)}
-SUITE_NAMES = list(SUITE["loops"]) or list(SUITE_LOOPS)
-SUITE_STW = [STW_NAMES[bool(on)] for on in SUITE["stw_effects"]]
-LOOP_SUITE_TABLE = "results/tables/loop_suite.csv"
-LOOP_SUITE_CHECK = "results/tables/loop_suite_check.csv"
-
 
 wildcard_constraints:
     suite_loop="|".join(SUITE_NAMES) or "none",
     stw="|".join(SUITE_STW) or "none",
-
-
-def suite_loop_file(name):
-    """A suite loop's model file: the entry's own, or the one built from its parameters."""
-    entry = SUITE_LOOPS[name]
-    if entry.built:
-        return f"results/loop_suite/loops/{name}.json"
-    return find_loop_file(entry.model_file, ROOT)
-
-
-def suite_run_inputs(wildcards):
-    return {
-        "code": src("loop_suite", "study", "io"),
-        "loop": suite_loop_file(wildcards.suite_loop),
-    }
-
-
-def suite_run_params(wildcards):
-    """What one loop's runs depend on: the run sections, the entry's fit keys, the seeds,
-    the variants, the STW setting and the start-up length."""
-    return {
-        "base": sections(*SUITE_RUN_SECTIONS),
-        "fit": SUITE_LOOPS[wildcards.suite_loop].fit,
-        "seeds": SUITE["seeds"],
-        "variants": SUITE["variants"],
-        "stw_effects": wildcards.stw == STW_NAMES[True],
-        "startup_seeks": config["sweeps"]["startup_seeks"],
-    }
 
 
 rule loop_suite_loop:
@@ -56,11 +20,7 @@ rule loop_suite_loop:
     benchmark:
         "results/benchmarks/loop_suite/loops/{suite_loop}.tsv"
     params:
-        entry=lambda wildcards: {
-            "build": SUITE_LOOPS[wildcards.suite_loop].build,
-            "description": SUITE_LOOPS[wildcards.suite_loop].description,
-            "expect": SUITE_LOOPS[wildcards.suite_loop].expect,
-        },
+        entry=suite_loop_params,
     script:
         "../scripts/loop_suite_loop.py"
 
