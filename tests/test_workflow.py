@@ -701,11 +701,11 @@ def test_a_module_without_its_src_on_disk_is_refused_with_the_remedy(tmp_path):
 
 
 def test_loop_suite_outputs(study):
-    """.test: two loops of the suite, without and with the STW effects, one seed."""
+    """.test: a loop file (eq. 10) and a built loop of the suite, without the STW effects."""
     tables = study / "results" / "tables"
     suite = pd.read_csv(tables / "loop_suite.csv")
-    assert list(dict.fromkeys(suite.loop)) == ["hdd_37us", "noncollocated_50us"]
-    assert set(suite.stw_effects) == {"stw_off", "stw_on"}
+    assert list(dict.fromkeys(suite.loop)) == ["paper_eq10", "noncollocated_50us"]
+    assert set(suite.stw_effects) == {"stw_off"}
     assert set(suite.variant) == {
         "nonadaptive",
         "adaptive_lpf",
@@ -716,9 +716,9 @@ def test_loop_suite_outputs(study):
     # the fixed inverse holds the fitted model: its structure never changes
     assert (suite[suite.variant == "nonadaptive"].structure_changed_percent == 0).all()
     check = pd.read_csv(tables / "loop_suite_check.csv")
-    assert len(check) == 4 and check.holds.dtype == bool
-    # the built loops are written for the user to reuse
-    for name in ("hdd_37us", "noncollocated_50us"):
-        assert (study / "results" / "loop_suite" / "loops" / f"{name}.json").is_file()
+    assert len(check) == 2 and check.holds.dtype == bool
+    # a built loop is written for the user to reuse; eq. (10) is read from its own file
+    loops = study / "results" / "loop_suite" / "loops"
+    assert sorted(p.name for p in loops.iterdir()) == ["noncollocated_50us.json"]
     html = (study / "results" / "paper" / "paper.html").read_text()
     assert "The loop suite" in html and "Table L2" in html

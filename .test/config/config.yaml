@@ -23,6 +23,7 @@ sweeps:
 population:
   n_drives: 6
   chunk_drives: 4
-loop_suite:
-  loops: [hdd_37us, noncollocated_50us]
+loop_suite:                     # a loop file and a built loop, without the STW effects
+  loops: [paper_eq10, noncollocated_50us]
   seeds: [2]
+  stw_effects: [false]
