@@ -720,5 +720,12 @@ def test_loop_suite_outputs(study):
     # a built loop is written for the user to reuse; eq. (10) is read from its own file
     loops = study / "results" / "loop_suite" / "loops"
     assert sorted(p.name for p in loops.iterdir()) == ["noncollocated_50us.json"]
+    # the README's direction ("Which adaptive inverse to trust on your loop"): on a loop it
+    # was not tuned for LPF + reset settles slower than the fixed inverse, with another
+    # structure, and adaptive_safe does not
+    nc = suite[suite.loop == "noncollocated_50us"].set_index("variant")
+    assert nc.loc["adaptive_lpf_reset", "steady_mean"] > nc.loc["nonadaptive", "steady_mean"] + 1
+    assert nc.loc["adaptive_lpf_reset", "structure_changed_percent"] > 50
+    assert nc.loc["adaptive_safe", "steady_mean"] <= nc.loc["nonadaptive", "steady_mean"] + 0.2
     html = (study / "results" / "paper" / "paper.html").read_text()
     assert "The loop suite" in html and "Table L2" in html
