@@ -168,10 +168,10 @@ class Supervisor:
             and s.max_pole < self.pole_radius
         )
 
-    def passes(self, B, A, u=None, y=None) -> bool:
-        """The structure gate (step 1) and, with a predictor and the last seeks' data
-        ``u``, ``y``, the prediction gate (step 2)."""
-        if not self.admissible(B, A):
+    def passes(self, B, A, u=None, y=None, admissible: bool | None = None) -> bool:
+        """The structure gate (step 1; ``admissible``: its result when already known) and,
+        with a predictor and the last seeks' data ``u``, ``y``, the prediction gate (step 2)."""
+        if not (self.admissible(B, A) if admissible is None else admissible):
             return False
         if self.predictor is None or u is None:
             return True
@@ -193,7 +193,8 @@ class Supervisor:
         """Record the seek just run; decide the next seek's inverse (estimate ``B/A``; the
         last seeks' measured input and output ``u``, ``y`` for the prediction gate)."""
         self._seek += 1
-        self.structure_ok = self.admissible(B, A) if self.rule.projection else True
+        admissible = self.admissible(B, A)  # once per seek: the gate and the projection
+        self.structure_ok = admissible if self.rule.projection else True
         t = self.censored_value if censored else int(settling)
         (self._adapt if self.adaptive else self._fixed).append(t)
         if self.adaptive and len(self._adapt) == self.rule.window:
@@ -208,7 +209,7 @@ class Supervisor:
             len(self._fixed) < self.rule.min_fixed_seeks or self._seek < self._next_probe
         ):
             return "keep"
-        if self.passes(B, A, u, y):
+        if self.passes(B, A, u, y, admissible):
             self.adaptive = True
             return "adapt"
         if not self.adaptive and self.accepted is not None and self.passes(*self.accepted, u, y):

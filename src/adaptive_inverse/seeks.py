@@ -60,7 +60,7 @@ from .plant import Plant
 from .prefilter import ButterworthPrefilter, NoPrefilter
 from .rls import stacked_regressors
 from .settling import settling_time
-from .structure import monitor_run
+from .structure import Structure, monitor_run
 from .trajectory import desired_trajectory
 from .variants import VARIANTS
 
@@ -452,7 +452,7 @@ def run_seeks(
     k_p = np.empty(S, int)
     held = np.full(S, -1)  # the estimate each seek holds (-1: the initial model)
     current = -1
-    accepted, accepted_at = None, -1  # adaptive_safe: the last estimate it accepted
+    accepted_at = -1  # adaptive_safe: the seek whose estimate it accepted last (-1: none)
     failed = np.zeros(S, bool)
     rejected = np.zeros(S, bool)
     thetas = np.full((S, s.n + s.m + 1), np.nan)
@@ -499,12 +499,12 @@ def run_seeks(
                     continue
                 if action != "adapt":
                     rejected[i + 1] = True
-                    if not supervisor.structure_ok and accepted is not None:
-                        estimator.theta = accepted.copy()  # projection (.acceptance, step 6)
-                if action == "readopt":
-                    command.invert(*supervisor.accepted)
-                    current = accepted_at
-                if action != "adapt":
+                    if not supervisor.structure_ok and accepted_at >= 0:
+                        # projection (.acceptance, step 6)
+                        estimator.theta = thetas[accepted_at].copy()
+                    if action == "readopt":
+                        command.invert(*supervisor.accepted)
+                        current = accepted_at
                     continue
             elif variant.rejects(*model):
                 rejected[i + 1] = True
@@ -513,7 +513,7 @@ def run_seeks(
                 command.invert(*model)
                 current = i
                 if supervisor is not None:
-                    accepted, accepted_at = thetas[i].copy(), i
+                    accepted_at = i
                     supervisor.accept(*model)
             except InversionError:
                 failed[i + 1] = True
@@ -570,8 +570,6 @@ def _supervisor(variant: Variant, settings: SeekSettings, fixed):
             f"{variant.name} needs the identified model: it starts from and falls back to "
             "its fixed inverse"
         )
-    from .structure import Structure
-
     return Supervisor(
         rule,
         Structure.of(*fixed, cancellation=variant.guard_cancellation),
