@@ -95,6 +95,7 @@ acceptance:                     # not in the paper: adaptive_safe's supervisor
   confidence: 2.0               # z of the one-sided revert test
   probe_seeks: 10               # wait after a revert before the next try (doubles)
   min_fixed_seeks: 5            # seeks of the fixed inverse first
+  band_margin: 0.3              # the prediction must settle into 0.7 of the band (2 sigma of noise)
 
 figures:
   example_seeks: [552, 572]     # Fig. 5

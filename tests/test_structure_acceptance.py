@@ -113,6 +113,27 @@ def test_the_prediction_gate_accepts_a_model_that_explains_the_data():
     assert predictor(1.3 * B_TRUE, A_TRUE, r, y) == Nk  # off by 30 %: never settles
 
 
+def test_the_band_margin_refuses_a_prediction_that_ends_at_the_band_edge():
+    """An output error that creeps to 0.8 of the band by the seek's end: inside the band
+    (t_s as the true model's own), outside the band narrowed by band_margin 0.3 (censored)."""
+    from scipy import signal
+
+    from adaptive_inverse.trajectory import desired_trajectory
+
+    Nk, w = 50, 0.05
+    r = np.concatenate([desired_trajectory(3, Nk) + k for k in range(4)])
+    Bp = np.concatenate((np.zeros(len(A_TRUE) - len(B_TRUE)), B_TRUE))
+    creep = np.tile(np.linspace(0.0, 0.8 * w, Nk), 4)
+    y = signal.lfilter(Bp, A_TRUE, r) + creep
+    plain = SeekPredictor(Nk, 3, "taylor", 0, w)
+    narrowed = SeekPredictor(Nk, 3, "taylor", 0, w * (1 - AcceptanceRule().band_margin))
+    assert plain(B_TRUE, A_TRUE, r, y) < Nk
+    assert narrowed(B_TRUE, A_TRUE, r, y) == Nk
+    for bad in (-0.1, 1.0):
+        with pytest.raises(ValueError, match="band_margin"):
+            AcceptanceRule(band_margin=bad)
+
+
 def test_revert_on_one_far_worse_seek_and_keep_on_noise():
     sup = _supervisor(prediction=False, min_fixed_seeks=5)
     for t in [10, 9, 11, 10, 10]:  # the fixed inverse's seeks
@@ -210,8 +231,8 @@ def test_projection_keeps_the_adaptive_inverse_where_rls_drifts_off_the_structur
     late = slice(2500, 4000)
     fixed = on.runs["nonadaptive"].settling[late].mean()
     safe_on, safe_off = on.runs["adaptive_safe"], off.runs["adaptive_safe"]
-    assert safe_off.fixed_held[late].mean() > 0.3  # 0.44 measured
-    assert safe_on.fixed_held[late].mean() < 0.1  # 0.034 measured
-    assert safe_on.settling[late].mean() < safe_off.settling[late].mean() - 0.5
+    assert safe_off.fixed_held[late].mean() > 0.1  # 0.13 measured (0.44 without band_margin)
+    assert safe_on.fixed_held[late].mean() < 0.06  # 0.027 measured
+    assert safe_on.settling[late].mean() < safe_off.settling[late].mean() - 0.3  # 7.96, 8.52
     assert safe_on.settling[late].mean() < fixed - 1.5
     assert not safe_on.structure_changed.any() and not safe_off.structure_changed.any()

@@ -18,7 +18,9 @@ The rule (``acceptance.rule: supervised``), after every seek:
    run: its output error ``e = y - B/A r`` over the last seek (simulated over the last
    :data:`HISTORY_SEEKS` seeks' measured ``r`` and ``y``, so that the seek's initial state
    is the model's own) added to its ideal response (eq. 9) must settle sooner than the fixed
-   inverse's measured mean.  This is the output error, not the equation error RLS minimises,
+   inverse's measured mean, into the settling band narrowed by ``band_margin`` (a fraction
+   of ``settling.window``: the next seek's sensor noise must not carry the prediction out
+   of the band).  This is the output error, not the equation error RLS minimises,
    and the test a candidate can fail before it runs: if ``B/A`` were the loop, the seek
    with its inverse would be its ideal response plus what ``B/A`` fails to explain.
 3. **Start on the fixed inverse** of the identified model: it is held until it has run
@@ -117,6 +119,7 @@ class AcceptanceRule:
     confidence: float = 2.0
     probe_seeks: int = 10
     min_fixed_seeks: int = 5
+    band_margin: float = 0.3
 
     def __post_init__(self):
         if self.rule not in RULES:
@@ -125,6 +128,8 @@ class AcceptanceRule:
             raise ValueError("acceptance window, probe_seeks and min_fixed_seeks must be >= 1")
         if not self.confidence >= 0:
             raise ValueError(f"acceptance confidence must be >= 0, got {self.confidence}")
+        if not 0 <= self.band_margin < 1:
+            raise ValueError(f"acceptance band_margin must be in [0, 1), got {self.band_margin}")
 
 
 class Supervisor:

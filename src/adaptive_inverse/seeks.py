@@ -581,7 +581,7 @@ def _supervisor(variant: Variant, settings: SeekSettings, fixed):
             settings.d,
             settings.inverse_method,
             settings.taylor_order,
-            settings.window,
+            settings.window * (1.0 - rule.band_margin),
         ),
     )
 
@@ -669,6 +669,7 @@ def variant_from_config(
                 confidence=float(acceptance["confidence"]),
                 probe_seeks=int(acceptance["probe_seeks"]),
                 min_fixed_seeks=int(acceptance["min_fixed_seeks"]),
+                band_margin=float(acceptance["band_margin"]),
             )
         )
     return paper_variant(name, **overrides)

@@ -485,6 +485,18 @@ properties:
       confidence: {type: number, minimum: 0, maximum: 10, default: 2.0, description: "z of the one-sided revert test: larger holds a worse adaptive inverse longer, smaller reverts on noise."}
       probe_seeks: {type: integer, minimum: 1, maximum: 100000, default: 10, description: "Seeks after a revert before the adaptive branch is tried again; the wait doubles at every revert."}
       min_fixed_seeks: {type: integer, minimum: 1, maximum: 10000, default: 5, description: "Seeks the fixed inverse runs first, so that the revert test has its statistics."}
+      band_margin:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.3
+        description: >
+          Fraction of the settling band (settling.window) the prediction gate leaves free: a
+          candidate's predicted seek must settle into (1 - band_margin) * window.  0.3 is two
+          standard deviations of the paper's sensor noise (2 * 0.0075 = 0.015 track of the
+          0.05-track band), so that the next seek's noise does not carry a prediction that
+          settled at the band's edge out of it (0: the band itself; larger holds the fixed
+          inverse more often).
   figures:
     description: >
       Choices of what the figures show (not of what is computed).
