@@ -82,6 +82,7 @@ rls:                            # Section IV, eq. (11)-(16)
 prefilter:                      # Section V-B
   order: 2
   corner_hz: 100.0
+  auto_fraction: 0.05            # corner_hz: auto -> this fraction of the loop's -3 dB bandwidth
   initial_state: rest            # the filters start at the arm's rest position
 
 covariance_reset:               # Section V-C
@@ -192,4 +193,5 @@ loop_suite:                     # other closed loops, with and without the STW e
   seeds: [2, 3, 4]
   stw_effects: [false, true]
   variants: [nonadaptive, adaptive_lpf, adaptive_lpf_reset, adaptive_safe]
+  corners: [study, auto]        # prefilter corners: the study's, and one from each loop's bandwidth
   slack: 0.2                    # adaptive_safe's check against the fixed inverse (samples)

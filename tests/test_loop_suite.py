@@ -105,6 +105,49 @@ def test_a_suite_run_is_the_study_on_that_loop(loops, root, tmp_path):
     assert base["plant"]["model_file"] == "data/paper_model.json"  # not changed in place
 
 
+def test_the_auto_corner_is_a_fraction_of_each_loop_s_bandwidth(loops, root, tmp_path):
+    """prefilter.corner_hz auto: auto_fraction of the loop's -3 dB bandwidth, resolved with
+    a scope note; the study's corner kept otherwise; a sweep value auto refused; a loop
+    without a -3 dB crossing a ConfigError naming the key."""
+    from adaptive_inverse.defaults import defaults
+    from adaptive_inverse.loop import load_closed_loop, write_closed_loop
+    from adaptive_inverse.model import bandwidth_hz
+    from adaptive_inverse.scope import resolve
+    from adaptive_inverse.validation import ConfigError, cross_problems
+
+    base = defaults()
+    eq10 = load_closed_loop(root / "data" / "paper_model.json")
+    entry = next(lp for lp in loops if lp.name == "rigid_100us")
+    num, den, dt = build_loop(entry)
+    path = tmp_path / "rigid.json"
+    write_closed_loop(path, num, den, dt)
+    rigid = load_closed_loop(path)
+    for loop, file in ((eq10, root / "data" / "paper_model.json"), (rigid, path)):
+        cfg = suite_config(base, file, loop, False, 2, corner="auto")
+        want = 0.05 * bandwidth_hz(loop.num, loop.den, loop.dt)
+        assert cfg["prefilter"]["corner_hz"] == pytest.approx(want, abs=0.05)
+        assert suite_config(base, file, loop, False, 2)["prefilter"]["corner_hz"] == 100.0
+        assert (
+            suite_config(base, file, loop, False, 2, corner=250.0)["prefilter"]["corner_hz"]
+            == 250.0
+        )
+    assert (
+        80
+        < suite_config(base, root / "data" / "paper_model.json", eq10, False, 2, corner="auto")[
+            "prefilter"
+        ]["corner_hz"]
+        < 90
+    )  # eq. (10): 0.05 of 1.72 kHz, near the paper's 100 Hz
+    auto = {**base, "prefilter": {**base["prefilter"], "corner_hz": "auto"}}
+    cfg, scope = resolve(auto, eq10)
+    assert any(n["study"] == "prefilter corner" for n in scope.notes)
+    assert any("auto" in line for line in cross_problems(auto, eq10))  # unresolved: refused
+    flat = tmp_path / "flat.json"
+    write_closed_loop(flat, [1.0], [1.0, 0.0], 1e-4)  # a pure delay: |H| = 1 at every frequency
+    with pytest.raises(ConfigError, match="prefilter.corner_hz"):
+        resolve(auto, load_closed_loop(flat))
+
+
 def _rows():
     rows = []
     for loop, fixed, safe, cens in (("a", 8.0, 8.1, 0), ("b", 8.0, 8.3, 0), ("c", 9.0, 7.0, 2)):

@@ -703,7 +703,14 @@ def test_a_module_without_its_src_on_disk_is_refused_with_the_remedy(tmp_path):
 def test_loop_suite_outputs(study):
     """.test: a loop file (eq. 10) and a built loop of the suite, without the STW effects."""
     tables = study / "results" / "tables"
-    suite = pd.read_csv(tables / "loop_suite.csv")
+    suite_all = pd.read_csv(tables / "loop_suite.csv", dtype={"corner": str})
+    # the corners: the study's (the main setting) and one taken from each loop's bandwidth
+    assert list(dict.fromkeys(suite_all.corner)) == ["study", "auto"]
+    assert (suite_all[suite_all.corner == "study"].corner_hz == 100.0).all()
+    auto = suite_all[suite_all.corner == "auto"].groupby("loop").corner_hz.first()
+    assert auto["paper_eq10"] == pytest.approx(0.05 * 1723, abs=1.0)  # eq. (10): 1.72 kHz
+    assert auto["noncollocated_50us"] != auto["paper_eq10"]
+    suite = suite_all[suite_all.corner == "study"]
     assert list(dict.fromkeys(suite.loop)) == ["paper_eq10", "noncollocated_50us"]
     assert set(suite.stw_effects) == {"stw_off"}
     assert set(suite.variant) == {
@@ -715,8 +722,8 @@ def test_loop_suite_outputs(study):
     assert (suite.n_seeds == 1).all() and suite.steady_mean.notna().all()
     # the fixed inverse holds the fitted model: its structure never changes
     assert (suite[suite.variant == "nonadaptive"].structure_changed_percent == 0).all()
-    check = pd.read_csv(tables / "loop_suite_check.csv")
-    assert len(check) == 2 and check.holds.dtype == bool
+    check = pd.read_csv(tables / "loop_suite_check.csv", dtype={"corner": str})
+    assert len(check) == 4 and check.holds.dtype == bool  # 2 loops x 2 corners
     # a built loop is written for the user to reuse; eq. (10) is read from its own file
     loops = study / "results" / "loop_suite" / "loops"
     assert sorted(p.name for p in loops.iterdir()) == ["noncollocated_50us.json"]
@@ -728,4 +735,4 @@ def test_loop_suite_outputs(study):
     assert nc.loc["adaptive_lpf_reset", "structure_changed_percent"] > 50
     assert nc.loc["adaptive_safe", "steady_mean"] <= nc.loc["nonadaptive", "steady_mean"] + 0.2
     html = (study / "results" / "paper" / "paper.html").read_text()
-    assert "The loop suite" in html and "Table L2" in html
+    assert "The loop suite" in html and "Table L2" in html and "Table L4" in html

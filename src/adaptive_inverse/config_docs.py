@@ -47,6 +47,10 @@ def _allowed(node: dict) -> str:
 
     if "enum" in node:
         return "one of " + ", ".join(f"`{v}`" for v in node["enum"])
+    if "const" in node:
+        return f"`{node['const']}`"
+    if "anyOf" in node:
+        return " or ".join(_allowed(alt) for alt in node["anyOf"])
     kinds = node.get("type")
     kinds = kinds if isinstance(kinds, list) else [kinds] if kinds else []
     parts = [" or ".join(k for k in kinds if k)] if kinds else []

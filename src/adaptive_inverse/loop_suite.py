@@ -208,15 +208,29 @@ RUN_SECTIONS = (
 )
 
 
+def corner_label(corner) -> str:
+    """A ``loop_suite.corners`` entry as its wildcard: ``study``, ``auto`` or the Hz."""
+    if isinstance(corner, str):
+        return corner
+    return f"{float(corner):g}"
+
+
 def suite_config(
-    base: dict, loop_file, closed_loop, stw_effects: bool, seed: int, fit: dict | None = None
+    base: dict,
+    loop_file,
+    closed_loop,
+    stw_effects: bool,
+    seed: int,
+    fit: dict | None = None,
+    corner="study",
 ) -> dict:
     """The study config of one suite run: ``base`` (the study's :data:`RUN_SECTIONS`) on
     ``loop_file``, a fit of the loop's own orders (and the entry's ``fit`` keys),
     identification and seek noise ``seed``, the paper's STW effects on or off (the
     structural mode off where the sampler cannot hold it); resolved for the loop
     (:func:`.scope.resolve`).  The sections a suite run does not read keep their defaults,
-    and no Fig. 5 example seeks."""
+    and no Fig. 5 example seeks.  ``corner``: a ``loop_suite.corners`` entry (``study``
+    keeps the study's ``prefilter.corner_hz``; ``auto`` is resolved for the loop)."""
     from .defaults import with_defaults
     from .scope import resolve
 
@@ -232,6 +246,8 @@ def suite_config(
     cfg["identification"]["seed"] = int(seed)
     cfg["seeks"]["seed"] = int(seed)
     cfg["figures"]["example_seeks"] = []
+    if corner != "study":
+        cfg["prefilter"]["corner_hz"] = corner
     cfg, _ = resolve(cfg, closed_loop)
     return cfg
 
@@ -267,8 +283,10 @@ def run_loop(
     variants,
     startup_seeks: int,
     log=None,
+    corner="study",
 ) -> list[dict]:
-    """Every seed's runs of ``variants`` on one loop of the suite: rows of :func:`run_rows`."""
+    """Every seed's runs of ``variants`` on one loop of the suite, at the prefilter
+    ``corner`` (a ``loop_suite.corners`` entry): rows of :func:`run_rows`."""
     from . import params as step_params
     from .loop import load_closed_loop
     from .seeks import ideal_settling_time, settings_from_params
@@ -278,8 +296,11 @@ def run_loop(
     closed = load_closed_loop(loop_file, normalise_dc=base["plant"]["normalise_dc"])
     rows = []
     for seed in seeds:
-        cfg = suite_config(base, loop_file, closed, stw_effects, int(seed), loop.fit)
-        where = f"loop suite: {loop.name}, {STW_NAMES[stw_effects]}, seed {seed}"
+        cfg = suite_config(base, loop_file, closed, stw_effects, int(seed), loop.fit, corner)
+        where = (
+            f"loop suite: {loop.name}, {STW_NAMES[stw_effects]}, corner "
+            f"{corner_label(corner)}, seed {seed}"
+        )
         problems = cross_problems(cfg, closed)
         if problems:
             raise ConfigError(f"{where}: invalid configuration:\n  " + "\n  ".join(problems))
@@ -295,6 +316,8 @@ def run_loop(
                     ideal,
                     loop=loop.name,
                     stw_effects=STW_NAMES[stw_effects],
+                    corner=corner_label(corner),
+                    corner_hz=float(study.config["prefilter"]["corner_hz"]),
                     seed=int(seed),
                     structural_mode="off" if (mode_off or not stw_effects) else "on",
                 )
@@ -302,7 +325,8 @@ def run_loop(
             if log is not None:
                 r = rows[-1]
                 log(
-                    f"{loop.name} {STW_NAMES[stw_effects]} seed {seed} {name}: steady "
+                    f"{loop.name} {STW_NAMES[stw_effects]} corner {r['corner_hz']:g} Hz "
+                    f"seed {seed} {name}: steady "
                     f"{r['steady_mean']:.3f}, censored {r['censored']}, changed "
                     f"{r['structure_changed_percent']:.1f} %"
                 )
@@ -319,8 +343,10 @@ def suite_table(rows, loops: list[SuiteLoop], structures: dict):
     frame = pd.DataFrame(rows)
     order = {lp.name: k for k, lp in enumerate(loops)}
     out = []
-    keys = ["loop", "stw_effects", "variant"]
-    for (name, stw, variant), g in frame.groupby(keys, sort=False):
+    if "corner" not in frame:  # rows of one corner, the study's
+        frame["corner"], frame["corner_hz"] = "study", float("nan")
+    keys = ["loop", "stw_effects", "corner", "variant"]
+    for (name, stw, corner, variant), g in frame.groupby(keys, sort=False):
         s = structures[name]
         out.append(
             {
@@ -333,6 +359,8 @@ def suite_table(rows, loops: list[SuiteLoop], structures: dict):
                 "dt_us": s["dt_us"],
                 "stw_effects": stw,
                 "structural_mode": g["structural_mode"].iloc[0],
+                "corner": corner,
+                "corner_hz": float(g["corner_hz"].iloc[0]),
                 "variant": variant,
                 "ideal": float(g["ideal"].mean()),
                 "startup_mean": float(g["startup_mean"].mean()),
@@ -352,13 +380,15 @@ def suite_table(rows, loops: list[SuiteLoop], structures: dict):
 
 
 def safe_against_fixed(table, slack: float = 0.2):
-    """Per loop and STW setting: ``adaptive_safe``'s steady-state mean and censored seeks
+    """Per loop, STW setting and corner: ``adaptive_safe``'s steady-state mean and censored seeks
     against the fixed inverse's, and whether it holds (steady mean within ``slack`` samples
     of the fixed inverse's or below, censored no more): the issue's acceptance check."""
     import pandas as pd
 
     rows = []
-    for (name, stw), g in table.groupby(["loop", "stw_effects"], sort=False):
+    if "corner" not in table:
+        table = table.assign(corner="study")
+    for (name, stw, corner), g in table.groupby(["loop", "stw_effects", "corner"], sort=False):
         g = g.set_index("variant")
         if not {"nonadaptive", "adaptive_safe"} <= set(g.index):
             continue
@@ -367,6 +397,7 @@ def safe_against_fixed(table, slack: float = 0.2):
             {
                 "loop": name,
                 "stw_effects": stw,
+                "corner": corner,
                 "fixed_steady": fixed.steady_mean,
                 "safe_steady": safe.steady_mean,
                 "excess": safe.steady_mean - fixed.steady_mean,

@@ -171,6 +171,38 @@ def _population(config: dict, loop: ClosedLoop, notes: list) -> None:
         spread["dominant_damping"] = limit
 
 
+def auto_corner_hz(fraction: float, loop: ClosedLoop) -> float:
+    """``prefilter.corner_hz: auto``: ``fraction`` of the loop's -3 dB bandwidth (Hz, to
+    0.1 Hz).  :class:`.validation.ConfigError` when the loop has no -3 dB crossing below
+    its Nyquist frequency."""
+    from .model import bandwidth_hz
+    from .validation import ConfigError
+
+    bandwidth = bandwidth_hz(loop.num, loop.den, loop.dt)
+    if not np.isfinite(bandwidth):
+        raise ConfigError(
+            "prefilter.corner_hz = auto: the closed loop of plant.model_file has no -3 dB "
+            "bandwidth below its Nyquist frequency; give the corner in Hz"
+        )
+    return round(float(fraction) * bandwidth, 1)
+
+
+def _auto_corner(prefilter: dict, loop: ClosedLoop, notes: list) -> None:
+    """Resolve ``prefilter.corner_hz: auto`` (in place) and say so in the notes."""
+    if prefilter["corner_hz"] != "auto":
+        return
+    corner = auto_corner_hz(prefilter["auto_fraction"], loop)
+    notes.append(
+        _note(
+            "prefilter corner",
+            "adapted",
+            f"prefilter.corner_hz is auto: {prefilter['auto_fraction']:g} of the loop's -3 dB "
+            f"bandwidth, {corner:g} Hz",
+        )
+    )
+    prefilter["corner_hz"] = corner
+
+
 def resolve(config: dict, loop: ClosedLoop) -> tuple[dict, StudyScope]:
     """The config the study runs with on ``loop`` (a copy; defaults set, schema checked)
     and its :class:`StudyScope`.
@@ -259,6 +291,7 @@ def resolve(config: dict, loop: ClosedLoop) -> tuple[dict, StudyScope]:
             )
         )
     _population(cfg, loop, notes)
+    _auto_corner(cfg["prefilter"], loop, notes)
     plant["calibration"] = calibration  # resolved: auto -> paper on eq. (10) reruns nothing
     scope = StudyScope(
         loop_name=loop.name, paper_loop=paper_loop, calibration=calibration, notes=tuple(notes)

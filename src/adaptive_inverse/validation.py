@@ -73,6 +73,10 @@ def schema_problems(config: dict, schema: dict) -> list[str]:
                 f"{_where(err.path)} = {err.instance!r}: outside the allowed range "
                 f"{_range(err.schema)}"
             )
+        elif err.validator == "anyOf":
+            from .config_docs import _allowed
+
+            lines.append(f"{_where(err.path)} = {err.instance!r}: must be {_allowed(err.schema)}")
         elif err.validator in _RULES:
             lines.append(
                 f"{_where(err.path)} = {err.instance!r}: must be "
@@ -110,6 +114,13 @@ def cross_problems(config: dict, loop=None) -> list[str]:
     lines = []
     fit, seeks, ident = config["fit"], config["seeks"], config["identification"]
     n, m = fit["n_poles"], fit["n_zeros"]
+    if config["prefilter"]["corner_hz"] == "auto":
+        # the study's own corner is resolved from its loop before these checks (scope.resolve)
+        lines.append(
+            "prefilter.corner_hz = auto: resolved for the study's config only; a sweep value "
+            "or a sensitivity scenario must give the corner in Hz"
+        )
+        return lines
     if not m < n:
         lines.append(f"fit.n_zeros = {m}: must be < fit.n_poles = {n} (relative degree >= 1)")
     if not seeks["kf"] > n:

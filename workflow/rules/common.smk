@@ -7,7 +7,7 @@ from pathlib import Path
 from adaptive_inverse import params as study_params
 from adaptive_inverse.loop import find_loop_file
 from adaptive_inverse.loop_suite import RUN_SECTIONS as SUITE_RUN_SECTIONS
-from adaptive_inverse.loop_suite import STW_NAMES, selected_loops
+from adaptive_inverse.loop_suite import STW_NAMES, corner_label, selected_loops
 from adaptive_inverse.population import chunk_bounds
 from adaptive_inverse.sweeps import override, swept_variants, value_label
 from adaptive_inverse.variants import VARIANT_SECTIONS
@@ -434,6 +434,7 @@ SUITE = config["loop_suite"]
 # the file's loops, checked before any job (a ConfigError naming loop_suite.file or .loops)
 SUITE_FILE, SUITE_LOOPS, SUITE_NAMES = selected_loops(SUITE, ROOT)
 SUITE_STW = [STW_NAMES[bool(on)] for on in SUITE["stw_effects"]]
+SUITE_CORNERS = {corner_label(c): c for c in SUITE["corners"]}
 LOOP_SUITE_TABLE = "results/tables/loop_suite.csv"
 LOOP_SUITE_CHECK = "results/tables/loop_suite_check.csv"
 
@@ -461,12 +462,13 @@ def suite_run_inputs(wildcards):
 
 def suite_run_params(wildcards):
     """What one loop's runs depend on: the run sections, the entry's fit keys, the seeds,
-    the variants, the STW setting and the start-up length."""
+    the variants, the STW setting, the prefilter corner and the start-up length."""
     return {
         "base": sections(*SUITE_RUN_SECTIONS),
         "fit": SUITE_LOOPS[wildcards.suite_loop].fit,
         "seeds": SUITE["seeds"],
         "variants": SUITE["variants"],
         "stw_effects": wildcards.stw == STW_NAMES[True],
+        "corner": SUITE_CORNERS[wildcards.corner],
         "startup_seeks": config["sweeps"]["startup_seeks"],
     }

@@ -1,12 +1,13 @@
 # The loop suite (config loop_suite): the study's seek runs on other closed loops, each with
 # and without the paper drive's STW effects.  One job builds each loop from its physical
-# parameters, one job per loop and STW setting runs every seed and variant, one job makes
-# the table, adaptive_safe's check against the fixed inverse and Fig. S10.
+# parameters, one job per loop, STW setting and prefilter corner runs every seed and variant,
+# one job makes the table, adaptive_safe's check against the fixed inverse and Fig. S10.
 
 
 wildcard_constraints:
     suite_loop="|".join(SUITE_NAMES) or "none",
     stw="|".join(SUITE_STW) or "none",
+    corner="|".join(SUITE_CORNERS) or "none",
 
 
 rule loop_suite_loop:
@@ -26,15 +27,16 @@ rule loop_suite_loop:
 
 
 rule loop_suite_run:
-    """Every seed and variant of the suite on one loop, without or with the STW effects."""
+    """Every seed and variant of the suite on one loop, without or with the STW effects, at
+    one prefilter corner."""
     input:
         unpack(suite_run_inputs),
     output:
-        "results/loop_suite/runs/{suite_loop}/{stw}.csv",
+        "results/loop_suite/runs/{suite_loop}/{stw}/{corner}.csv",
     log:
-        "results/logs/loop_suite/{suite_loop}/{stw}.log",
+        "results/logs/loop_suite/{suite_loop}/{stw}/{corner}.log",
     benchmark:
-        "results/benchmarks/loop_suite/{suite_loop}/{stw}.tsv"
+        "results/benchmarks/loop_suite/{suite_loop}/{stw}/{corner}.tsv"
     params:
         cfg=suite_run_params,
     script:
@@ -46,9 +48,10 @@ rule loop_suite:
     input:
         code=src("loop_suite", "figures", "io"),
         runs=expand(
-            "results/loop_suite/runs/{suite_loop}/{stw}.csv",
+            "results/loop_suite/runs/{suite_loop}/{stw}/{corner}.csv",
             suite_loop=SUITE_NAMES,
             stw=SUITE_STW,
+            corner=SUITE_CORNERS,
         ),
         loops=[suite_loop_file(name) for name in SUITE_NAMES],
     output:
@@ -64,5 +67,6 @@ rule loop_suite:
         names=SUITE_NAMES,
         descriptions=[SUITE_LOOPS[name].description for name in SUITE_NAMES],
         slack=SUITE["slack"],
+        main_corner=next(iter(SUITE_CORNERS)),
     script:
         "../scripts/loop_suite_table.py"

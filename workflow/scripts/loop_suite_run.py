@@ -1,4 +1,5 @@
-"""Rule loop_suite_run: every seed and variant of the suite on one loop, one STW setting."""
+"""Rule loop_suite_run: every seed and variant of the suite on one loop, one STW setting, one
+prefilter corner."""
 
 import pandas as pd
 
@@ -18,5 +19,6 @@ with log_to(snakemake.log[0]) as log:
         p["variants"],
         int(p["startup_seeks"]),
         log=log.info,
+        corner=p["corner"],
     )
     save_csv(snakemake.output[0], pd.DataFrame(rows))

@@ -20,7 +20,12 @@ with log_to(snakemake.log[0]) as log:
     save_csv(snakemake.output.table, table)
     save_csv(snakemake.output.check, check)
     if len(check):
-        log.info(
-            "adaptive_safe holds on %d of %d loop settings", int(check.holds.sum()), len(check)
-        )
-    save_figure(fig_loop_suite(table), [snakemake.output.pdf, snakemake.output.png])
+        for corner, g in check.groupby("corner", sort=False):
+            log.info(
+                "corner %s: adaptive_safe holds on %d of %d loop settings",
+                corner,
+                int(g.holds.sum()),
+                len(g),
+            )
+    main = table[table.corner == p.main_corner]  # Fig. S10: the suite's main corner
+    save_figure(fig_loop_suite(main), [snakemake.output.pdf, snakemake.output.png])

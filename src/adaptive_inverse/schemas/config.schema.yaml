@@ -427,7 +427,28 @@ properties:
     default: {}
     properties:
       order: {type: integer, minimum: 1, maximum: 8, default: 2, description: Filter order.}
-      corner_hz: {type: number, exclusiveMinimum: 0, default: 100.0, description: "Corner frequency (Hz), below the loop's Nyquist frequency."}
+      corner_hz:
+        anyOf:
+          - {type: number, exclusiveMinimum: 0}
+          - {const: auto}
+        default: 100.0
+        description: >
+          Corner frequency (Hz), below the loop's Nyquist frequency; the paper's 100 Hz is
+          eq. (10)'s.  auto (not in the paper): a design taken from the loop,
+          prefilter.auto_fraction times the -3 dB bandwidth of the closed loop of
+          plant.model_file (what the identification's FRF measures), resolved once for the
+          study before any job (the report's scope notes give the value); a sweep or a
+          sensitivity scenario gives numbers.
+      auto_fraction:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.05
+        description: >
+          corner_hz auto: the corner as a fraction of the closed loop's -3 dB bandwidth.
+          0.05 puts eq. (10)'s corner at 86 Hz (the paper's 100 Hz is 0.058 of its 1.72 kHz);
+          the loop suite measures auto against the fixed corner on every loop
+          (results/tables/loop_suite.csv, column corner).
       initial_state:
         description: >
           The filters' memories when adaptation is switched on.  rest: they hold
@@ -808,6 +829,21 @@ properties:
         items: {enum: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset, adaptive_safe]}
         default: [nonadaptive, adaptive_lpf, adaptive_lpf_reset, adaptive_safe]
         description: The variants run on every loop (nonadaptive is the reference of the check).
+      corners:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items:
+          anyOf:
+            - {const: study}
+            - {const: auto}
+            - {type: number, exclusiveMinimum: 0}
+        default: [study, auto]
+        description: >
+          The prefilter corners every loop runs with: study (the study's prefilter.corner_hz,
+          the paper's 100 Hz), auto (prefilter.auto_fraction of each loop's own -3 dB
+          bandwidth), or a corner in Hz.  The first is the suite's main setting (Tables
+          L1-L3, Fig. S10, the check); the others are compared with it (Table L4).
       slack:
         type: number
         minimum: 0
