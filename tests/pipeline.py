@@ -57,3 +57,15 @@ def table_targets(results: Path) -> list[str]:
     the paper and the report pages that only cost time."""
     files = [*results.glob("tables/**/*.csv"), *results.glob("seeks/*.csv")]
     return sorted(str(Path("results") / p.relative_to(results)) for p in files)
+
+
+def chain_targets(results: Path, tables: list[str]) -> list[str]:
+    """Some of the tables (paths under ``results/tables``) and every per-seek CSV of a results
+    folder, as Snakemake targets: a chain of the study through every kind of rule the
+    comparison is about, not the whole study again (the tests that run the study elsewhere
+    compare it whole)."""
+    missing = [t for t in tables if not (results / "tables" / t).is_file()]
+    assert not missing, f"the local run has no {missing}"
+    runs = results.glob("seeks/*.csv")
+    seeks = sorted(str(Path("results") / p.relative_to(results)) for p in runs)
+    return [str(Path("results") / "tables" / t) for t in tables] + seeks

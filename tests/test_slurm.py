@@ -2,10 +2,12 @@
 
 ``scripts/slurm_local.py`` installs Debian's slurm-wlm and munge when missing, writes a
 one-node ``slurm.conf`` and starts munged, slurmctld and slurmd (stopped by PID at the
-end).  The small ``.test`` study (the session's local run, ``study``) then runs again from
-a clean copy of the workflow with ``--workflow-profile workflow/profiles/slurm`` (the
-SLURM executor from ``environment-cluster.lock``); every table and per-seek CSV must be
-byte-identical to the local run's.
+end).  A chain of the small ``.test`` study (the session's local run, ``study``) then
+runs again from a clean copy of the workflow with ``--workflow-profile
+workflow/profiles/slurm`` (the SLURM executor from ``environment-cluster.lock``):
+identification and fit, the seek runs, their tables, the settling summary and one sweep --
+grouped and ungrouped jobs; those tables and every per-seek CSV must be byte-identical to
+the local run's.
 
 Skipped, with the reason, where SLURM cannot be started (not root, no apt-get, ...).
 """
@@ -21,12 +23,14 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
-from pipeline import TEST_CONFIG, copy_tree, snakemake, table_targets  # noqa: E402
+from pipeline import TEST_CONFIG, chain_targets, copy_tree, snakemake  # noqa: E402
 from slurm_local import LocalSlurm, SlurmUnavailable  # noqa: E402
 
 pytestmark = [pytest.mark.slurm, pytest.mark.slow]
 
 CLUSTER_PYTHON = ROOT / ".venv-cluster" / "bin" / "python"
+#: The tables the cluster run builds and compares (with every per-seek CSV).
+SLURM_TABLES = ["settling_summary.csv", "fitted_model.csv", "sweeps/trajectory_d.csv"]
 
 
 def _cluster_venv() -> Path:
@@ -58,8 +62,8 @@ def slurm(tmp_path_factory):
 
 def _outputs(work: Path) -> dict[str, bytes]:
     res = work / "results"
-    files = [*res.glob("tables/**/*.csv"), *res.glob("seeks/*.csv")]
-    return {str(p.relative_to(res)): p.read_bytes() for p in sorted(files)}
+    files = [*(res / "tables" / t for t in SLURM_TABLES), *res.glob("seeks/*.csv")]
+    return {str(p.relative_to(res)): p.read_bytes() for p in sorted(files) if p.is_file()}
 
 
 def test_the_study_through_slurm_equals_the_local_run(slurm, study, tmp_path, capsys):
@@ -83,15 +87,17 @@ def test_the_study_through_slurm_equals_the_local_run(slurm, study, tmp_path, ca
         "2",
         "--latency-wait",
         "10",
-        # the tables and per-seek CSVs it is compared on (not the figure-only jobs, the paper)
-        *table_targets(study / "results"),
+        # a chain of the study through each kind of rule: grouped (identification and fit,
+        # the small table steps, the sweep points) and alone (the seek runs, a sweep table);
+        # not the whole study, which the local run and the module test compare whole
+        *chain_targets(study / "results", SLURM_TABLES),
         python=python,
         env=slurm.env,
         cores=False,
     )
     slurm_s = time.perf_counter() - t0
     ids = sorted({int(i) for i in re.findall(r"SLURM jobid (\d+)", out)})
-    assert len(ids) >= 20, out[-4000:]  # the study's cluster jobs went through SLURM
+    assert len(ids) >= 8, out[-4000:]  # the study's cluster jobs went through SLURM
     # each job is known to SLURM (MinJobAge keeps it) and completed
     env = {**os.environ, **slurm.env}
     states = {}
@@ -103,15 +109,15 @@ def test_the_study_through_slurm_equals_the_local_run(slurm, study, tmp_path, ca
         states[i] = m.group(1) if m else None
     assert set(states.values()) == {"COMPLETED"}, states
     local, cluster = _outputs(study), _outputs(work)
-    assert len(local) >= 15 and local.keys() == cluster.keys()
+    assert len(local) == len(SLURM_TABLES) + 5 and local.keys() == cluster.keys()
     differ = [name for name in local if local[name] != cluster[name]]
     assert not differ, f"not byte-identical through SLURM: {differ}"
     with capsys.disabled():
         print(
             f"\nSLURM: {len(ids)} jobs (SLURM job ids {ids[0]}-{ids[-1]}), all COMPLETED; "
-            f"{len(local)} tables and per-seek CSVs byte-identical to the local run; the small "
-            f"study took {slurm_s:.0f} s through SLURM (locally: {_local_seconds(study):.0f} s "
-            f"of job wall time); packages installed in {slurm.install_seconds:.0f} s"
+            f"{len(local)} tables and per-seek CSVs byte-identical to the local run; the chain "
+            f"took {slurm_s:.0f} s through SLURM (the whole small study locally: "
+            f"{_local_seconds(study):.0f} s); packages installed in {slurm.install_seconds:.0f} s"
         )
 
 

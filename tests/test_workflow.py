@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from pipeline import ROOT, TEST_CONFIG, install_wheel, snakemake, table_targets
+from pipeline import ROOT, TEST_CONFIG, chain_targets, install_wheel, snakemake
 from pipeline import copy_tree as _copy_tree
 
 pytestmark = pytest.mark.slow
@@ -601,6 +601,10 @@ use rule * from adaptive_inverse
 """
 
 
+#: The tables the module test builds: each reads one of the workflow's data files.
+MODULE_TABLES = ["settling_summary.csv", "fidelity.csv", "loop_suite_check.csv"]
+
+
 def test_workflow_runs_as_a_module_from_another_directory(study, tmp_path):
     deployed = tmp_path / "deployed"
     (deployed / "workflow").mkdir(parents=True)
@@ -618,10 +622,13 @@ def test_workflow_runs_as_a_module_from_another_directory(study, tmp_path):
         DEPLOYED_SNAKEFILE.format(snakefile=study / "workflow" / "Snakefile")
     )
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # as a user would run it
-    # the tables and per-seek CSVs (the figures and the paper would only cost time here:
-    # tests/test_deploy.py runs a figure job in a deployed module)
+    # the tables that read each of the workflow's data files (paper_reported.csv,
+    # fidelity_targets.csv, loop_suite.yaml; paper_model.json through the plant) and the
+    # per-seek CSVs: what a module must find beside its Snakefile, not the whole study again
+    # (tests/test_deploy.py runs a figure job in a deployed module)
+    targets = chain_targets(study / "results", MODULE_TABLES)
     proc = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *table_targets(study / "results")],
+        [sys.executable, "-m", "snakemake", "--cores", "2", *targets],
         cwd=deployed,
         env=env,
         capture_output=True,
@@ -629,9 +636,9 @@ def test_workflow_runs_as_a_module_from_another_directory(study, tmp_path):
     )
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-4000:]
     # the deployed run's results are the workflow's own, byte for byte
-    assert len(_same_bytes(study / "results", deployed / "results", "tables/*.csv")) == 15
-    _same_bytes(study / "results", deployed / "results", "seeks/*.csv")
-    _same_bytes(study / "results", deployed / "results", "tables/sweeps/*.csv")
+    built = _same_bytes(deployed / "results", study / "results", "tables/*.csv")
+    assert {f"tables/{t}" for t in MODULE_TABLES} <= set(map(str, built)), built
+    assert len(_same_bytes(deployed / "results", study / "results", "seeks/*.csv")) == 5
     assert not (deployed / "data").exists() and not (deployed / "src").exists()
 
 

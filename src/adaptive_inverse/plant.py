@@ -40,7 +40,7 @@ from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy import linalg, signal
+from scipy import linalg
 
 from .defaults import DEFAULTS
 from .loop import ClosedLoop, load_closed_loop
@@ -263,6 +263,8 @@ def tustin_prewarped(num_c, den_c, w: float, dt: float) -> tuple[np.ndarray, np.
     """``(num, den)`` (``den`` monic) of ``num_c(s)/den_c(s)`` by Tustin prewarped at ``w``
     (rad/s): ``scipy.signal.cont2discrete`` at the warped sample time ``2 tan(w T/2)/w``."""
     t_warp = 2 * np.tan(w * dt / 2) / w
+    from scipy import signal
+
     numd, dend, _ = signal.cont2discrete((num_c, den_c), t_warp, method="bilinear")
     num, den = trim_leading_zeros(numd[0, :]), trim_leading_zeros(dend)
     return num / den[0], den / den[0]
@@ -420,6 +422,8 @@ class Plant:
     def loop_ss(self):
         """``(F, g, h)`` of a realisation of ``L'`` (strictly proper)."""
         Ln, Ld = self.loop_polys
+        from scipy import signal
+
         F, g, h, D = signal.tf2ss(Ln, Ld)
         if np.any(np.abs(D) > 0):
             raise ValueError("loop must be strictly proper")
@@ -493,6 +497,8 @@ class Plant:
         """
         (hn, hd), (sn, sd) = self.closed_loop_polys(float(self.gain(track)))
         r = np.asarray(r, float)
+        from scipy import signal
+
         y = signal.lfilter(hn, hd, r)
         if rng is not None:
             y = y + signal.lfilter(sn, sd, self.noise(rng, r.size))
@@ -526,6 +532,8 @@ def narrowband_disturbance(rng, n_samples, rms, freq_hz, damping, dt) -> np.ndar
     a = np.real(np.poly([poles, np.conj(poles)]))
     b = [np.sum(a)]
     # stationary variance of the AR(2) driven by unit white noise, via its impulse response
+    from scipy import signal
+
     imp = signal.lfilter(b, a, np.r_[1.0, np.zeros(int(20 / (damping * w * dt)) + 100)])
     scale = rms / np.sqrt(np.sum(imp**2))
     burn = min(int(5 / (damping * w * dt)) + 10, 100000)

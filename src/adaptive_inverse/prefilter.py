@@ -10,7 +10,6 @@ is one matrix product.  :class:`NoPrefilter` is the baseline's "LPFs set to
 from __future__ import annotations
 
 import numpy as np
-from scipy import signal
 
 
 def filter_maps(b, a, n_samples: int):
@@ -20,6 +19,8 @@ def filter_maps(b, a, n_samples: int):
     ``n_samples`` inputs): ``lfilter(b, a, x, zi=zi) == (out @ u, state @ u)``.
     A block of a fixed linear filter is one matrix-vector product.
     """
+    from scipy import signal
+
     nz = max(len(a), len(b)) - 1
     dim = nz + n_samples
     out = np.empty((n_samples, dim))
@@ -58,6 +59,8 @@ class ButterworthPrefilter:
         rest: float,
         n_drives: int | None = None,
     ):
+        from scipy import signal
+
         b, a = signal.butter(order, corner_hz, fs=1.0 / dt)
         out, state = filter_maps(b, a, n_samples)
         self._out_T, self._state_T = out.T.copy(), state.T.copy()

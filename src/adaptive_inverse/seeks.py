@@ -45,7 +45,6 @@ import json
 from dataclasses import dataclass, field, fields
 
 import numpy as np
-from scipy import signal
 
 from .acceptance import HISTORY_SEEKS, AcceptanceRule, SeekPredictor, Supervisor
 from .defaults import DEFAULTS
@@ -763,6 +762,8 @@ def ideal_response(B, A, settings: SeekSettings = SeekSettings()) -> np.ndarray:
     """Noise-free response of the model ``B/A`` to its own inverse (eq. 9), N samples."""
     N = settings.kf + 1
     inv = nmp_inverse(B, A, settings.inverse_method, settings.taylor_order)
+    from scipy import signal
+
     r = signal.lfilter(inv.num, inv.den, desired_trajectory(settings.d, N))
     Bp = np.concatenate((np.zeros(len(A) - len(B)), B))
     return signal.lfilter(Bp, A, r)
