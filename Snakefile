@@ -27,6 +27,7 @@ from adaptive_inverse.workflow_env import use_workflow_src  # noqa: E402
 
 use_workflow_src(SRC)
 from adaptive_inverse.validation import (  # noqa: E402
+    check_configfiles,
     check_consistency,
     check_results,
     check_schema,
@@ -44,6 +45,7 @@ report: "workflow/report/workflow.rst"
 
 
 # every problem at once, each named by its key with the allowed range; then defaults
+check_configfiles(workflow.configfiles)  # a key given twice, which YAML resolves silently
 check_schema(config, SCHEMA)
 validate(config, str(SCHEMA), set_default=True)
 # the closed loop (plant.model_file), checked; its sample time bounds every frequency

@@ -78,6 +78,12 @@ def test_a_bad_suite_file_names_the_entry_and_the_key(tmp_path):
     assert "loop 'b': a model_file entry has no build keys" in text
     assert "loop 'b': 'expect' needs exactly" in text
     assert "the name is used twice" in text
+    (tmp_path / "path.yaml").write_text(
+        "loops:\n  - name: ../../x\n    model_file: y.json\n"
+        "    expect: {poles: 1, zeros: 0, relative_degree: 1, nmp_zeros: 0}\n"
+    )
+    with pytest.raises(SuiteError, match="path segment"):
+        load_suite(tmp_path / "path.yaml")
     (tmp_path / "empty.yaml").write_text("loops: []\n")
     with pytest.raises(SuiteError, match="non-empty list"):
         load_suite(tmp_path / "empty.yaml")

@@ -61,10 +61,18 @@ def _write_loop(path, name, poles, zeros, dt):
     return num, den
 
 
+#: A loop name that would be markup: a script, a local file as an image (pandoc's
+#: --embed-resources would inline it), emphasis, math, a heading mark.
+HOSTILE_NAME = (
+    '4th-order <script>alert(document.domain)</script><img src="secret.txt"> '
+    "![s](secret.txt) *x* $y$ # z"
+)
+SECRET = "TOPSECRET-4711"
+
 LOOPS = {
     "hdd": None,  # the README's own recipe makes it
-    "fourth": (
-        "4th-order loop",
+    "fourth": (  # and a hostile name (test_a_hostile_loop_name_stays_text)
+        HOSTILE_NAME,
         lambda dt: _pair(800, 0.7, dt) + _pair(2500, 0.4, dt),
         [-1.6, 0.3],
         50e-6,
@@ -90,6 +98,7 @@ def own_loop(request, tmp_path_factory):
         return work, np.array(loop["num"]), np.array(loop["den"]), loop["dt"]
     name, poles, zeros, dt = LOOPS[key]
     num, den = _write_loop(work / "mine.json", name, poles(dt), zeros, dt)
+    (work / "secret.txt").write_text(SECRET)
     (work / "mine.yaml").write_text(
         f"plant:\n  model_file: mine.json\nfit:\n  n_poles: {den.size - 1}\n"
         f"  n_zeros: {num.size - 1}\n"
@@ -187,3 +196,24 @@ def test_the_hdd_example_of_the_whole_study_is_accepted(tmp_path):
     block = readme_block("own-loop-full")
     assert "--configfile" in block and ".test" not in block
     run_as_written(block.replace("--cores all", "-n --cores all"), work)
+
+
+def test_a_hostile_loop_name_stays_text(own_loop):
+    """A loop name that is markup reaches the paper's HTML and the report as text: no tag,
+    no embedded local file; the PDF builds with it (the first test)."""
+    import base64
+    import html
+
+    work = own_loop[0]
+    loop_file = work / "mine.json"
+    if not loop_file.exists() or json.loads(loop_file.read_text())["name"] != HOSTILE_NAME:
+        pytest.skip("this loop has a plain name")
+    res = work / "results"
+    page = (res / "paper" / "paper.html").read_text()
+    assert "<script>alert" not in page and '<img src="secret.txt"' not in page
+    assert SECRET not in page and base64.b64encode(SECRET.encode()).decode() not in page
+    assert html.escape("<script>alert(document.domain)</script>", quote=False) in page
+    assert "*x* $y$ # z" in html.unescape(page)  # the characters themselves, not markup
+    report = (res / "report.html").read_text()
+    assert "<script>alert(document.domain)" not in report
+    assert base64.b64encode(SECRET.encode()).decode() not in report

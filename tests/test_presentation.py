@@ -247,3 +247,71 @@ def test_format_number_is_the_value_to_its_digits(x):
         assert abs(shown - x) <= 0.5 + 1e-9 * abs(x)
     else:
         assert abs(shown - x) <= 5e-4 * abs(x) * (1 + 1e-9)
+
+
+HOSTILE = [
+    '4th-order <script>alert(document.domain)</script><img src="secret.txt">',
+    "![s](secret.txt) [l](javascript:alert(1)) *x* $y$ `c` <!-- c --> &amp; ~~s~~ H~2~O",
+    "# heading",
+    "1. item",
+    "- item",
+    "x\\y [@cite] ::: --- a|b 'q' \"d\" ^sup^",
+]
+
+
+def _pandoc_html(markdown: str) -> str:
+    import subprocess
+
+    import pypandoc
+
+    proc = subprocess.run(
+        [pypandoc.get_pandoc_path(), "-f", paper.READER, "-t", "html", "--wrap=none"],
+        input=markdown,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return proc.stdout.strip()
+
+
+@pytest.mark.parametrize("name", HOSTILE)
+def test_a_user_string_reaches_the_paper_as_its_own_text(name):
+    """report.markdown_text's defining property: pandoc (the paper's reader) renders it as
+    one paragraph of exactly the string's characters, HTML-escaped: no tag, link, image,
+    emphasis, math, list or heading."""
+    import html
+
+    from adaptive_inverse.report import markdown_text
+
+    out = _pandoc_html(markdown_text(name))
+    assert out == f"<p>{html.escape(name, quote=False)}</p>"
+
+
+@given(st.text(st.characters(codec="utf-8", exclude_categories=["Cs", "Zl", "Zp"]), max_size=40))
+def test_markdown_text_is_text_for_any_string(name):
+    import html
+
+    from adaptive_inverse.report import markdown_text
+
+    text = markdown_text(name)
+    words = " ".join(text.split())
+    if not words:
+        return
+    out = _pandoc_html(text)
+    assert out.startswith("<p>") and out.endswith("</p>"), out
+    shown = " ".join(html.unescape(out[3:-4]).split())
+    assert shown == " ".join("".join(c if c.isprintable() else " " for c in name).split())
+
+
+def test_the_report_s_scope_notes_are_text():
+    from adaptive_inverse.report import scope_as_text
+
+    scope = {
+        "loop_name": "a `b <javascript:x>`_",
+        "paper_loop": False,
+        "calibration": "generic",
+        "notes": [{"study": "fidelity", "status": "stepped aside", "why": "loop *a*"}],
+    }
+    out = scope_as_text(scope)
+    assert out["loop_name"] == "a \\`b \\<javascript\\:x\\>\\`\\_"
+    assert out["notes"][0]["why"] == "loop \\*a\\*" and out["paper_loop"] is False

@@ -139,3 +139,22 @@ def test_package_data_are_the_repositorys_data(root):
     for name in ("paper_model.json", "paper_reported.csv", "fidelity_targets.csv"):
         assert (PACKAGE_DATA / name).read_bytes() == (root / "data" / name).read_bytes()
     assert os.path.samefile(PACKAGE_DATA / "paper_model.json", root / "data" / "paper_model.json")
+
+
+def test_the_variants_asked_for_are_checked_before_any_work():
+    """The covariance reset is checked against the variants a run is asked for, not only
+    against seeks.variants; no variant, or a config that is not one, is refused."""
+    from adaptive_inverse.study import run_study
+    from adaptive_inverse.validation import ConfigError
+
+    cfg = {
+        "seeks": {"variants": ["nonadaptive"]},
+        "covariance_reset": {"seek": 5000},
+        "sweeps": {"studies": []},
+    }
+    with pytest.raises(ConfigError, match=r"covariance_reset.seek = 5000: must be < seeks"):
+        run_study(cfg, variants=["adaptive_lpf_reset"])
+    with pytest.raises(ConfigError, match="none asked for"):
+        run_study({}, variants=[])
+    with pytest.raises(ConfigError, match="0 is a int"):
+        run_study(0)  # would read the process's standard input

@@ -88,6 +88,9 @@ def test_sweep_names_are_unique_and_the_startup_leaves_a_steady_state():
     cfg = defaults()
     cfg["sweeps"]["startup_seeks"] = cfg["seeks"]["n_seeks"]
     assert any("sweeps.startup_seeks" in p for p in sweep_problems(cfg))
+    cfg = defaults()  # the schema's pattern lets a final line break by; the check does not
+    cfg["sweeps"]["studies"] = [{"name": "corner\n", "key": "trajectory.d", "values": [3]}]
+    assert any("'corner\\n'" in p and "no line break" in p for p in sweep_problems(cfg))
 
 
 def test_sweep_summary_splits_start_up_and_steady_state_and_averages_the_seeds():

@@ -33,6 +33,34 @@ def test_the_default_config_has_no_problems():
 
 
 @pytest.mark.parametrize(
+    "overrides,expected",
+    [
+        ({"settling": {"window": 0.01}}, "settling.window = 0.01 track: must be > 2 x"),
+        (
+            {"settling": {"window": 0.01}, "plant": {"sensor_noise": 0.0, "quantisation": 0.02}},
+            "must be > plant.quantisation = 0.02",
+        ),
+        ({"rls": {"leak": 0.1, "leak_start": 1000}}, "or rls.leak = 0.1 never acts"),
+        (
+            {"longrun": {"n_seeks": 400, "block_seeks": 100}},
+            "rls.leak_start = 500: must be < longrun.n_seeks = 400",
+        ),
+    ],
+    ids=["band_vs_noise", "band_vs_quantisation", "leak_never_acts", "remedy_never_acts"],
+)
+def test_keys_that_are_valid_alone_but_meaningless_together_are_refused(overrides, expected):
+    lines = problems(overrides)
+    assert any(expected in line for line in lines), lines
+
+
+def test_the_long_run_check_reads_only_the_remedy_s_run():
+    assert (
+        problems({"longrun": {"n_seeks": 400, "block_seeks": 100, "variants": ["adaptive_lpf"]}})
+        == []
+    )
+
+
+@pytest.mark.parametrize(
     "key,section",
     [
         ("counts_per_track", "rls"),
@@ -200,6 +228,26 @@ def test_missing_or_malformed_configfiles_get_one_line_each(tmp_path, capsys):
     assert main(["--cores", "2", "--configfile", str(bad), str(good), "-n"]) == 2
     assert "invalid configuration: " + str(bad) in capsys.readouterr().err
     assert main(["--configfile", str(good)]) == 0
+
+
+def test_a_key_given_twice_is_refused_with_both_lines(tmp_path):
+    """YAML keeps the last of two equal keys silently (n_seeks 500 became 1000); the
+    config files are refused instead, a section given twice too."""
+    from adaptive_inverse.validation import ConfigError, check_configfiles, configfile_problems
+
+    twice = tmp_path / "twice.yaml"
+    twice.write_text("seeks:\n  n_seeks: 500\n  n_seeks: 1000\n")
+    sections = tmp_path / "sections.yaml"
+    sections.write_text("seeks:\n  n_seeks: 500\nplant: {}\nseeks:\n  kf: 60\n")
+    lines = configfile_problems([twice, sections])
+    assert lines == [
+        f"{twice}: not valid YAML at line 3, column 3: the key 'n_seeks' is given twice "
+        "(first at line 2)",
+        f"{sections}: not valid YAML at line 4, column 1: the key 'seeks' is given twice "
+        "(first at line 1)",
+    ]
+    with pytest.raises(ConfigError, match="given twice"):
+        check_configfiles([twice])
 
 
 @pytest.mark.parametrize("path,node", NUMERIC, ids=[".".join(p) for p, _ in NUMERIC])

@@ -10,6 +10,8 @@ figures:
 longrun:
   n_seeks: 400
   block_seeks: 100
+rls:
+  leak_start: 200               # < longrun.n_seeks, or the long run's remedy never acts
 fidelity:
   seeds: [101, 102]
 sweeps:

@@ -15,6 +15,7 @@ over the seeds: ``results/tables/loop_suite.csv``.
 from __future__ import annotations
 
 import copy
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -24,6 +25,8 @@ from .errors import StudyError
 
 #: ``loop_suite.stw_effects`` values and how the files and tables name them.
 STW_NAMES = {False: "stw_off", True: "stw_on"}
+#: A suite loop's name, whole (it names the loop's results folder).
+LOOP_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 #: The keys of a built loop's entry (the others: name, description, why, expect).
 BUILD_KEYS = (
     "dt",
@@ -82,6 +85,12 @@ def load_suite(path) -> list[SuiteLoop]:
             problems.append(f"{where}: needs a 'name'")
             continue
         where = f"{path}: loop {e['name']!r}"
+        if not LOOP_NAME.fullmatch(e["name"]):
+            problems.append(
+                f"{where}: a suite loop's name is a path segment of its results: letters, "
+                "digits and '_', starting with a letter"
+            )
+            continue
         expect = e.get("expect", {})
         want = {"poles", "zeros", "relative_degree", "nmp_zeros"}
         if not isinstance(expect, dict) or set(expect) != want:

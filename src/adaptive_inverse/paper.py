@@ -30,6 +30,10 @@ from pathlib import Path
 
 #: Lua filter, typst header, page metadata and HTML style sheet of the build.
 ASSETS = Path(__file__).resolve().parents[2] / "paper" / "build"
+#: pandoc's reader of the exported notebook: no raw HTML, TeX or typst -- what the notebook
+#: writes is Markdown, and a user's string in it (:func:`.report.markdown_text`) stays
+#: text in the HTML and the PDF.
+READER = "markdown-implicit_figures-raw_html-raw_tex-raw_attribute"
 
 
 #: The record of the config a results folder was made with (rule ``config_used``).
@@ -145,7 +149,7 @@ def render(
     assets = Path(assets).resolve()
     common = [
         "-f",
-        "markdown-implicit_figures",
+        READER,
         "--shift-heading-level-by=-1",
         "--lua-filter",
         str(assets / "tables.lua"),

@@ -23,6 +23,43 @@ from pathlib import Path
 
 from .io import atomic_write
 
+#: ASCII punctuation: what Markdown (pandoc) and reStructuredText may read as markup.
+_PUNCTUATION = frozenset("!\"#$%&'()*+,-./:;<=>?@[\\]^_`{|}~")
+
+
+def markdown_text(value) -> str:
+    """``value`` as literal text in pandoc Markdown: every ASCII punctuation character
+    backslash-escaped (pandoc reads ``\\x`` as the character ``x`` for any of them), line
+    breaks and other control characters as spaces, runs of white space as one space (four
+    leading spaces would make a code block).  The one path by which a user's string
+    (a loop's name, a suite loop's description, a scenario's name) reaches the paper: no
+    tag, link, image, emphasis or math of it is read as markup."""
+    out = []
+    for ch in str(value):
+        if ch in _PUNCTUATION:
+            out.append("\\" + ch)
+        elif ch.isprintable():
+            out.append(ch)
+        else:
+            out.append(" ")
+    return " ".join("".join(out).split())
+
+
+def rst_text(value) -> str:
+    """``value`` as literal text in reStructuredText (the Snakemake report's description):
+    punctuation backslash-escaped, control characters as spaces."""
+    return markdown_text(value)
+
+
+def scope_as_text(scope: dict) -> dict:
+    """A study scope's record (:meth:`.scope.StudyScope.to_json`) for the report's
+    description: the loop's name and each note's words as reStructuredText text."""
+    out = dict(scope)
+    out["loop_name"] = rst_text(scope["loop_name"])
+    out["notes"] = [{k: rst_text(v) for k, v in note.items()} for note in scope.get("notes", [])]
+    return out
+
+
 #: Every table of ``results/tables`` the report shows: stem -> (label, caption).
 #: The label is the table's name in the paper (``paper/paper.md``); a companion table
 #: is named after the table it belongs to (the report lists the labels sorted as text).

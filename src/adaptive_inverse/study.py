@@ -55,6 +55,12 @@ def load_config(config=None) -> dict:
     from .validation import configfile_problems
 
     items = config if isinstance(config, list | tuple) else [] if config is None else [config]
+    odd = [c for c in items if not isinstance(c, dict | str | Path)]
+    if odd:  # open(0) would read the process's standard input
+        raise ConfigError(
+            f"config: {odd[0]!r} is a {type(odd[0]).__name__}; give a dict, a YAML file's "
+            "path, a list of them, or None for the defaults"
+        )
     files = [c for c in items if not isinstance(c, dict)]
     problems = configfile_problems(files)
     if problems:
@@ -145,8 +151,13 @@ def run_study(
     -------
     Study
     """
+    from .validation import variant_problems
+
     cfg = load_config(config)
     variants = list(cfg["seeks"]["variants"] if variants is None else variants)
+    problems = variant_problems(cfg, variants)
+    if problems:  # before any work: the CLI's --variant and variants= come in here
+        raise ConfigError("invalid variants:\n  " + "\n  ".join(problems))
     loop_file = find_loop_file(cfg["plant"]["model_file"], PACKAGE_DATA.parent)
     return run_resolved(cfg, loop_file, variants, progress)
 

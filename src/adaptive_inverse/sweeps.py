@@ -14,6 +14,7 @@ workflow reads it while building the DAG.
 from __future__ import annotations
 
 import copy
+import re
 
 from .variants import VARIANT_SECTIONS, VARIANTS
 
@@ -69,6 +70,10 @@ def key_problems(config: dict, where: str, key) -> list[str]:
     return []
 
 
+#: A sweep's name, whole (the schema's ``^[a-z][a-z0-9_]*$`` also lets a final newline by).
+NAME = re.compile(r"[a-z][a-z0-9_]*")
+
+
 def sweep_problems(config: dict, loop=None) -> list[str]:
     """Every sweep checked: its key, and each value as the config itself is checked."""
     from .validation import config_problems
@@ -83,6 +88,11 @@ def sweep_problems(config: dict, loop=None) -> list[str]:
         )
     for k, study in enumerate(sweeps.get("studies", [])):
         where = f"sweeps.studies[{k}] ({study.get('name', '?')})"
+        if not NAME.fullmatch(str(study["name"])):  # the schema's pattern, matched whole
+            lines.append(
+                f"sweeps.studies[{k}].name = {study['name']!r}: a sweep's name is a path segment, lowercase letters, digits "
+                "and '_' starting with a letter (no line break)"
+            )
         if study["name"] in names:
             lines.append(f"{where}: the name {study['name']} is used twice")
         names.add(study["name"])

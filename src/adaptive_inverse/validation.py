@@ -105,6 +105,39 @@ def load_loop(config: dict, *roots):
         raise ConfigError(f"invalid configuration:\n  {exc}") from None
 
 
+#: The variants that reset the covariance at ``covariance_reset.seek``.
+RESETTING = ("adaptive_lpf_reset", "adaptive_safe")
+
+
+def variant_problems(config: dict, variants) -> list[str]:
+    """The variants a run is asked for (``seeks.variants``, the CLI's ``--variant``, the
+    API's ``variants=``) against the config: at least one, each known, and a covariance
+    reset inside the run for those that reset."""
+    from .variants import VARIANTS
+
+    variants = list(variants)
+    if not variants:
+        return [f"variants: none asked for; give at least one of {', '.join(VARIANTS)}"]
+    unknown = [v for v in variants if v not in VARIANTS]
+    if unknown:
+        return [
+            f"unknown variant(s) {', '.join(map(str, unknown))}; allowed: {', '.join(VARIANTS)}"
+        ]
+    seek, n_seeks = config["covariance_reset"]["seek"], config["seeks"]["n_seeks"]
+    resetting = [v for v in variants if v in RESETTING]
+    if resetting and not seek < n_seeks:
+        return [
+            f"covariance_reset.seek = {seek}: must be < seeks.n_seeks = {n_seeks}, or "
+            f"{' and '.join(resetting)} never reset (adaptive_lpf_reset would equal adaptive_lpf)"
+        ]
+    return []
+
+
+#: The settling band's half-width must exceed this many sensor-noise standard deviations
+#: (at 2, white noise alone leaves the band on 4.6 % of samples).
+BAND_NOISE_SIGMAS = 2.0
+
+
 def cross_problems(config: dict, loop=None) -> list[str]:
     """Checks that involve several keys (run after the schema passed).
 
@@ -141,22 +174,39 @@ def cross_problems(config: dict, loop=None) -> list[str]:
             f"plant.encoder_gain_offset = {plant['encoder_gain_offset']} (the encoder gain "
             "must stay positive)"
         )
-    if (
-        "adaptive_lpf_reset" in seeks["variants"]
-        and not config["covariance_reset"]["seek"] < seek_count
-    ):
-        lines.append(
-            f"covariance_reset.seek = {config['covariance_reset']['seek']}: must be < "
-            f"seeks.n_seeks = {seek_count}, or adaptive_lpf_reset never resets and equals "
-            "adaptive_lpf"
-        )
+    lines += variant_problems(config, seeks["variants"])
     late = [s for s in config["figures"]["example_seeks"] if s > seek_count]
     if late:
         lines.append(
             f"figures.example_seeks = {config['figures']['example_seeks']}: seek(s) {late} "
             f"beyond seeks.n_seeks = {seek_count}"
         )
+    window, noise = config["settling"]["window"], plant["sensor_noise"]
+    if not window > BAND_NOISE_SIGMAS * noise:
+        lines.append(
+            f"settling.window = {window:g} track: must be > {BAND_NOISE_SIGMAS:g} x "
+            f"plant.sensor_noise = {BAND_NOISE_SIGMAS * noise:g} track, or the sensor noise "
+            "alone carries the measured position out of the band on more than 1 sample in "
+            "20 at rest, and t_s measures the noise, not the seek"
+        )
+    if not window > plant["quantisation"]:
+        lines.append(
+            f"settling.window = {window:g} track: must be > plant.quantisation = "
+            f"{plant['quantisation']:g} track (one encoder step would span the band)"
+        )
+    rls = config["rls"]
+    if rls["leak"] > 0 and not rls["leak_start"] < seek_count:
+        lines.append(
+            f"rls.leak_start = {rls['leak_start']}: must be < seeks.n_seeks = {seek_count}, "
+            f"or rls.leak = {rls['leak']:g} never acts"
+        )
     lr = config["longrun"]
+    if "adaptive_lpf_reset" in lr["variants"] and not rls["leak_start"] < lr["n_seeks"]:
+        lines.append(
+            f"rls.leak_start = {rls['leak_start']}: must be < longrun.n_seeks = "
+            f"{lr['n_seeks']}, or the long run's remedy (longrun.leak from that seek on) "
+            "never acts and equals adaptive_lpf_reset"
+        )
     if not lr["block_seeks"] <= lr["n_seeks"]:
         lines.append(
             f"longrun.block_seeks = {lr['block_seeks']}: must be <= longrun.n_seeks = "
@@ -355,6 +405,14 @@ def _raise(problems):
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(problems))
 
 
+def check_configfiles(paths) -> None:
+    """Raise :class:`ConfigError` naming every config file that is missing, not a mapping or
+    gives a key twice (Snakemake itself keeps the last of two equal keys silently)."""
+    problems = configfile_problems(paths)
+    if problems:
+        raise ConfigError("invalid config file:\n  " + "\n  ".join(problems))
+
+
 def check_schema(config: dict, schema_path) -> None:
     """Raise :class:`ConfigError` listing every schema violation of ``config``."""
     with open(schema_path) as fh:
@@ -386,13 +444,33 @@ def check_consistency(config: dict, loop=None) -> None:
     _raise(problems)
 
 
+class UniqueKeyLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` that refuses a mapping with a key twice (plain YAML keeps the
+    last one silently: ``n_seeks: 500`` then ``n_seeks: 1000`` would run 1000 seeks)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    f"in the mapping that starts at line {node.start_mark.line + 1}",
+                    node.start_mark,
+                    f"the key {key!r} is given twice (first at line {seen[key] + 1})",
+                    key_node.start_mark,
+                )
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
+
+
 def configfile_problems(paths) -> list[str]:
-    """One line per config file that does not exist or is not a YAML mapping (with its line)."""
+    """One line per config file that does not exist, is not a YAML mapping or gives a key
+    twice (with its line)."""
     lines = []
     for path in paths:
         try:
             with open(path) as fh:
-                data = yaml.safe_load(fh)
+                data = yaml.load(fh, Loader=UniqueKeyLoader)  # noqa: S506 (a SafeLoader)
         except FileNotFoundError:
             lines.append(f"{path}: no such config file")
             continue

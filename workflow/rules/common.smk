@@ -9,6 +9,7 @@ from adaptive_inverse.loop import find_loop_file
 from adaptive_inverse.loop_suite import RUN_SECTIONS as SUITE_RUN_SECTIONS
 from adaptive_inverse.loop_suite import STW_NAMES, corner_label, selected_loops
 from adaptive_inverse.population import chunk_bounds
+from adaptive_inverse.report import scope_as_text
 from adaptive_inverse.sweeps import override, swept_variants, value_label
 from adaptive_inverse.variants import VARIANT_SECTIONS
 from adaptive_inverse.version import version_info
@@ -30,7 +31,7 @@ if workflow.is_main_process:  # a job's own Snakemake writes no report: no git c
     config[BUILD_KEY] = version_info(ROOT)
 # and what the study is on this loop (the Snakefile's SCOPE), for the same description
 SCOPE_KEY = "_scope"
-config[SCOPE_KEY] = SCOPE.to_json()
+config[SCOPE_KEY] = scope_as_text(SCOPE.to_json())  # a user's loop name: text
 
 
 def study_config():
