@@ -34,6 +34,7 @@ from adaptive_inverse.validation import (  # noqa: E402
     load_loop,
 )
 from adaptive_inverse.scope import resolve  # noqa: E402
+from adaptive_inverse.defaults import canonical_order  # noqa: E402
 
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 
@@ -53,6 +54,10 @@ LOOP = load_loop(config, ROOT)
 # the study on this loop: the paper's calibrated add-ons on eq. (10), a generic STW on
 # another loop (plant.calibration); what was adapted and what stepped aside, for the paper
 _resolved, SCOPE = resolve(config, LOOP)
+# in the schema's key order, whatever order the config files gave: restating a default
+# changes no rule's params
+_resolved = canonical_order(_resolved)
+config.clear()
 config.update(_resolved)
 if workflow.is_main_process:
     # the checks that involve several keys (about 3 s: every scenario's truth loop), and

@@ -116,6 +116,14 @@ def test_rerun_does_nothing(study):
     assert "Nothing to be done" in out
 
 
+def test_restating_a_default_reruns_nothing(study, tmp_path):
+    """The params of a rule do not depend on the order the config files give its keys."""
+    extra = tmp_path / "restate.yaml"
+    extra.write_text("plant:\n  sensor_noise: 0.0075\nrls:\n  forgetting: 1.0\n")
+    _, out = snakemake(study, "--dry-run", "--configfile", TEST_CONFIG, str(extra))
+    assert "Nothing to be done" in out, out[-3000:]
+
+
 def _with_config(study, tmp_path, text):
     extra = tmp_path / "extra.yaml"
     extra.write_text(text)

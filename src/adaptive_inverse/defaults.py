@@ -74,6 +74,20 @@ def merge(base, over):
     return copy.deepcopy(over)
 
 
+def canonical_order(config, template=None):
+    """``config`` with every section's keys in the schema's order (``template``: the
+    defaults, :data:`DEFAULTS`), keys the schema does not list after them as given.
+
+    What a rule's params show depends on the order of their keys; Snakemake merges config
+    files key by key, so restating a default (``plant: {sensor_noise: 0.0075}``) moved the
+    key and every job that reads the section looked changed."""
+    template = DEFAULTS if template is None else template
+    if not (isinstance(config, dict) and isinstance(template, dict)):
+        return config
+    keys = [k for k in template if k in config] + [k for k in config if k not in template]
+    return {k: canonical_order(config[k], template.get(k)) for k in keys}
+
+
 def with_defaults(config: dict) -> dict:
     """``config`` (possibly partial) completed with the schema defaults, section by section.
 

@@ -90,8 +90,9 @@ def sweep_problems(config: dict, loop=None) -> list[str]:
         where = f"sweeps.studies[{k}] ({study.get('name', '?')})"
         if not NAME.fullmatch(str(study["name"])):  # the schema's pattern, matched whole
             lines.append(
-                f"sweeps.studies[{k}].name = {study['name']!r}: a sweep's name is a path segment, lowercase letters, digits "
-                "and '_' starting with a letter (no line break)"
+                f"sweeps.studies[{k}].name = {study['name']!r}: a sweep's name is a path "
+                "segment, lowercase letters, digits and '_' starting with a letter (no line "
+                "break)"
             )
         if study["name"] in names:
             lines.append(f"{where}: the name {study['name']} is used twice")
