@@ -119,3 +119,18 @@ def test_the_notebook_lock_has_the_pipelines_pins_plus_jupyterlab(root):
     for lock in ("environment.lock", "environment-notebook.lock", "environment-cluster.lock"):
         text = (root / lock).read_text()
         assert "--index-url" not in text and "--find-links" not in text
+
+
+def test_canonical_order_is_the_schema_s_whatever_order_the_files_give():
+    from adaptive_inverse.defaults import DEFAULTS, canonical_order, merge, with_defaults
+
+    restated = merge(with_defaults({}), {"plant": {"sensor_noise": 0.0075}})
+    moved = {"plant": {"sensor_noise": 0.0075}, **with_defaults({})}
+    moved["plant"] = {"sensor_noise": 0.0075, **moved["plant"]}
+    assert list(moved["plant"])[0] == "sensor_noise"  # the order a merge can give
+    for cfg in (restated, moved):
+        out = canonical_order(cfg)
+        assert out == cfg and list(out) == list(DEFAULTS)
+        assert all(list(out[s]) == list(DEFAULTS[s]) for s in DEFAULTS if isinstance(out[s], dict))
+    extra = canonical_order({"plant": {"zzz": 1, "sensor_noise": 0.01}, "mine": {"b": 1, "a": 2}})
+    assert list(extra["plant"]) == ["sensor_noise", "zzz"] and list(extra["mine"]) == ["b", "a"]
