@@ -67,6 +67,16 @@ def test_a_dc_gain_other_than_one_is_kept_unless_normalising_is_asked(tmp_path):
         ({"num": [1.0], "den": [1.0, -0.5], "dt": 0}, "'dt' must be a sample time in seconds > 0"),
         ({"num": [0.0], "den": [1.0, -0.5], "dt": 1e-4}, "'num' is identically zero"),
         ({"num": [], "den": [1.0, -0.5], "dt": 1e-4}, "'num' must be a non-empty list"),
+        ({"num": [-0.5], "den": [1.0, -0.5], "dt": 1e-4}, "DC gain H(1) = -1 is negative"),
+        (
+            {"num": [0.0005], "den": [1.0, -0.5], "dt": 1e-4, "stated": {"dc_gain": 1}},
+            "a rescale by 1000 is not the round-off",
+        ),
+        (
+            {"num": [0.5], "den": [1.0, -0.5], "dt": 1e-4, "gain": 2.0},
+            "gives keys of both layouts (num/den and factored)",
+        ),
+        ({"num": [0.5], "den": [1.0, -0.5], "dt": 1e-4, "name": "x" * 121}, "at most 120"),
     ],
 )
 def test_bad_files_are_refused_with_the_file_and_the_problem(tmp_path, data, problem):

@@ -160,6 +160,12 @@ def _factored(path, data) -> tuple[np.ndarray, np.ndarray, float]:
     return num, den, data["sample_time_s"]
 
 
+#: How far a file's ``stated.dc_gain`` may be from its coefficients' H(1) (eq. (10)'s
+#: printed coefficients give 0.98379 against the stated 1: 1.6 %).
+STATED_DC_TOL = 0.1
+#: The longest loop name (it titles the paper's tables and figures).
+MAX_NAME = 120
+
 _LAYOUTS = {
     "num/den": ("num", "den", "dt"),
     "factored": ("gain", "numerator_factors", "denominator_factors", "sample_time_s"),
@@ -235,6 +241,13 @@ def load_closed_loop(path, normalise_dc: bool = False, honour_stated: bool = Tru
         _fail(path, f"not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})")
     if not isinstance(data, dict):
         _fail(path, f"must hold a JSON object, found a {type(data).__name__}")
+    given = [name for name, keys in _LAYOUTS.items() if any(k in data for k in keys)]
+    if len(given) > 1:
+        _fail(
+            path,
+            f"gives keys of both layouts ({' and '.join(given)}): one of them would be ignored",
+            "keep one: num/den/dt or gain/numerator_factors/denominator_factors/sample_time_s",
+        )
     layout = next((name for name, keys in _LAYOUTS.items() if all(k in data for k in keys)), None)
     if layout is None:
         found = ", ".join(sorted(data)) or "none"
@@ -279,6 +292,14 @@ def load_closed_loop(path, normalise_dc: bool = False, honour_stated: bool = Tru
     dc_file = float(np.polyval(num, 1.0) / np.polyval(den, 1.0))
     if not math.isfinite(dc_file) or dc_file == 0.0:
         _fail(path, f"DC gain H(1) = {dc_file}: the loop does not follow a constant reference")
+    if dc_file < 0:
+        _fail(
+            path,
+            f"DC gain H(1) = {dc_file:.6g} is negative: the loop would move the head away "
+            "from its reference",
+            "a closed position loop follows its reference with positive gain; check the sign "
+            "of num",
+        )
     stated = data.get("stated") if isinstance(data.get("stated"), dict) else {}
     stated = stated.get("dc_gain") if honour_stated else None
     target = 1.0 if normalise_dc else stated
@@ -289,10 +310,20 @@ def load_closed_loop(path, normalise_dc: bool = False, honour_stated: bool = Tru
         or target == 0
     ):
         _fail(path, f"'stated.dc_gain' must be a finite nonzero number, found {json.dumps(target)}")
+    if stated is not None and not normalise_dc and abs(stated / dc_file - 1) > STATED_DC_TOL:
+        _fail(
+            path,
+            f"'stated.dc_gain' = {stated:g} but the coefficients give H(1) = {dc_file:.6g}: "
+            f"a rescale by {stated / dc_file:.4g} is not the round-off of printed coefficients "
+            f"(allowed: within {STATED_DC_TOL:.0%})",
+            "correct the coefficients or the stated gain, or drop 'stated'",
+        )
     if target is not None:
         # num * (g den(1)) / num(1): for g = 1 the arithmetic of paper_model(normalise_dc=True)
         num = num * (float(target) * np.polyval(den, 1.0)) / np.polyval(num, 1.0)
-    name = str(data.get("name") or path.stem)
+    name = " ".join(str(data.get("name") or path.stem).split())
+    if len(name) > MAX_NAME:
+        _fail(path, f"'name' has {len(name)} characters; at most {MAX_NAME} (it titles tables)")
     return ClosedLoop(
         num=num,
         den=den,
