@@ -113,3 +113,34 @@ def test_covariance_trace_from_sqrt_information():
     from adaptive_inverse.rls import covariance_trace
 
     assert covariance_trace(sqrt_information(P)) == pytest.approx(np.trace(P), rel=1e-10)
+
+
+@pytest.mark.parametrize("order", range(1, 9))  # every prefilter.order the schema allows
+@pytest.mark.parametrize("corner_hz", [25.0, 100.0, 2000.0])
+def test_the_prefilter_is_the_butterworth_design_at_every_order(order, corner_hz):
+    """The block maps of the prefilter (second-order sections) equal the zpk design's
+    response, and every section is stable, at every order the schema allows: as one
+    (b, a) polynomial the order-8 filter at 25 Hz has poles outside the unit circle."""
+    from scipy import signal
+
+    from adaptive_inverse.prefilter import ButterworthPrefilter
+
+    dt, N = 68e-6, 50
+    f = ButterworthPrefilter(order, corner_hz, dt, N, rest=0.0)
+    # each section's poles (an odd order's first-order section is padded with a zero)
+    poles = np.concatenate([np.roots(np.trim_zeros(s[3:], "b")) for s in f.sos])
+    assert np.all(np.abs(poles) < 1)
+    z, p, k = signal.butter(order, corner_hz, fs=1 / dt, output="zpk")
+    assert np.sort_complex(poles) == pytest.approx(np.sort_complex(p), rel=1e-6)
+    # the impulse response over 400 seeks, block by block, against the zpk's frequency response
+    seeks = 400
+    x = np.zeros(seeks * N)
+    x[0] = 1.0
+    h = np.concatenate(
+        [f(x[i * N : (i + 1) * N], x[i * N : (i + 1) * N], 0.0)[0] for i in range(seeks)]
+    )
+    w = np.linspace(0, 4 * corner_hz, 9)[1:]
+    _, want = signal.freqz_zpk(z, p, k, worN=w, fs=1 / dt)
+    got = np.exp(-2j * np.pi * np.outer(w * dt, np.arange(h.size))) @ h
+    assert np.abs(h[-N:]).max() < 1e-9 * np.abs(h).max()  # it has died out: the DTFT is whole
+    assert got == pytest.approx(want, abs=1e-6)

@@ -12,24 +12,30 @@ from __future__ import annotations
 import numpy as np
 
 
-def filter_maps(b, a, n_samples: int):
-    """``scipy.signal.lfilter`` over a block as two matrices.
+def filter_maps(sos, n_samples: int):
+    """``scipy.signal.sosfilt`` over a block as two matrices.
 
-    For ``u = [zi; x]`` (initial state of the transposed direct form II, then
-    ``n_samples`` inputs): ``lfilter(b, a, x, zi=zi) == (out @ u, state @ u)``.
-    A block of a fixed linear filter is one matrix-vector product.
+    ``sos``: second-order sections (``(n_sections, 6)``).  For ``u = [zi; x]`` (the
+    sections' initial states, transposed direct form II, flattened; then ``n_samples``
+    inputs): ``sosfilt(sos, x, zi=zi) == (out @ u, state @ u)``.  A block of a fixed linear
+    filter is one matrix-vector product.  Sections, not one polynomial: a high-order
+    Butterworth at a low corner as ``(b, a)`` has poles outside the unit circle from
+    round-off alone (order 8 at 25 Hz, T = 68 us: |p| = 1.0127), as sections it has the
+    design's.
     """
     from scipy import signal
 
-    nz = max(len(a), len(b)) - 1
+    sos = np.atleast_2d(np.asarray(sos, float))
+    sections = sos.shape[0]
+    nz = 2 * sections
     dim = nz + n_samples
     out = np.empty((n_samples, dim))
     state = np.empty((nz, dim))
     for c in range(dim):
         e = np.zeros(dim)
         e[c] = 1.0
-        yc, zc = signal.lfilter(b, a, e[nz:], zi=e[:nz])
-        out[:, c], state[:, c] = yc, zc
+        yc, zc = signal.sosfilt(sos, e[nz:], zi=e[:nz].reshape(sections, 2))
+        out[:, c], state[:, c] = yc, zc.ravel()
     return out, state
 
 
@@ -61,10 +67,10 @@ class ButterworthPrefilter:
     ):
         from scipy import signal
 
-        b, a = signal.butter(order, corner_hz, fs=1.0 / dt)
-        out, state = filter_maps(b, a, n_samples)
+        self.sos = signal.butter(order, corner_hz, fs=1.0 / dt, output="sos")
+        out, state = filter_maps(self.sos, n_samples)
         self._out_T, self._state_T = out.T.copy(), state.T.copy()
-        zi0 = signal.lfilter_zi(b, a)
+        zi0 = signal.sosfilt_zi(self.sos).ravel()  # at rest at a unit input, per section
         self._nz = zi0.size
         batch = () if n_drives is None else (n_drives,)
         self._z = np.broadcast_to(np.vstack((zi0, zi0)) * rest, (*batch, 2, zi0.size)).copy()
