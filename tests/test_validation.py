@@ -45,8 +45,15 @@ def test_the_default_config_has_no_problems():
             {"longrun": {"n_seeks": 400, "block_seeks": 100}},
             "rls.leak_start = 500: must be < longrun.n_seeks = 400",
         ),
+        ({"prefilter": {"corner_hz": 1e-6}}, "passes 2.24e-16 of a step within one seek"),
     ],
-    ids=["band_vs_noise", "band_vs_quantisation", "leak_never_acts", "remedy_never_acts"],
+    ids=[
+        "band_vs_noise",
+        "band_vs_quantisation",
+        "leak_never_acts",
+        "remedy_never_acts",
+        "corner_passes_nothing",
+    ],
 )
 def test_keys_that_are_valid_alone_but_meaningless_together_are_refused(overrides, expected):
     lines = problems(overrides)

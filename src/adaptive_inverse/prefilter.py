@@ -39,6 +39,21 @@ def filter_maps(sos, n_samples: int):
     return out, state
 
 
+#: The least fraction of a step the prefilter must pass within one seek (from rest): below
+#: it the filtered regressors of a seek vary by less than a millionth of the seek's motion
+#: (a 1-track seek at 2000 counts per track: 2e-3 counts on positions of ~2e6 counts),
+#: and RLS fits round-off.
+MIN_SEEK_STEP = 1e-6
+
+
+def seek_step(order: int, corner_hz: float, dt: float, n_samples: int) -> float:
+    """The prefilter's step response, from rest, at the end of one seek of ``n_samples``."""
+    from scipy import signal
+
+    sos = signal.butter(order, corner_hz, fs=1.0 / dt, output="sos")
+    return float(signal.sosfilt(sos, np.ones(n_samples))[-1])
+
+
 class NoPrefilter:
     """The signals unfiltered, as absolute positions."""
 

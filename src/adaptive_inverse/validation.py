@@ -246,6 +246,16 @@ def cross_problems(config: dict, loop=None) -> list[str]:
         lines.append(f"{key} = {freqs[key]}: must be below {where}")
     if not bad_freq:
         lines += truth_problems(config, loop)
+        from .prefilter import MIN_SEEK_STEP, seek_step
+
+        step = seek_step(prefilter["order"], prefilter["corner_hz"], loop.dt, seeks["kf"] + 1)
+        if not step >= MIN_SEEK_STEP:
+            lines.append(
+                f"prefilter.corner_hz = {prefilter['corner_hz']:g} (prefilter.order = "
+                f"{prefilter['order']}): the filter passes {step:.3g} of a step within one "
+                f"seek of {seeks['kf'] + 1} samples (T = {loop.dt:.6g} s), less than "
+                f"{MIN_SEEK_STEP:g}: the filtered regressors would carry round-off, not the seek"
+            )
     from .identification import band_hz, excited_lines
 
     P = ident["period_samples"]
