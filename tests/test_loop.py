@@ -1,6 +1,7 @@
 """Closed loops from a file: the layouts, every check, and the study's use of them."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -85,6 +86,28 @@ def test_bad_files_are_refused_with_the_file_and_the_problem(tmp_path, data, pro
         load_closed_loop(path)
     msg = str(err.value)
     assert str(path) in msg and problem in msg, msg
+
+
+def test_files_that_are_not_loop_files_are_refused_before_they_are_read(tmp_path):
+    """A FIFO (the read would block), a device (it never ends), a huge file, UTF-16 text and
+    a loop of too high an order: each refused with the file named."""
+    import os
+
+    fifo = tmp_path / "fifo.json"
+    os.mkfifo(fifo)
+    cases = [(fifo, "not a regular file"), (Path("/dev/zero"), "not a regular file")]
+    big = tmp_path / "big.json"
+    big.write_text(" " * 1_000_001)
+    cases.append((big, "at most 1000000"))
+    utf16 = tmp_path / "utf16.json"
+    utf16.write_text('{"num": [0.5], "den": [1.0, -0.5], "dt": 1e-4}', encoding="utf-16")
+    cases.append((utf16, "not UTF-8 text"))
+    high = _write(tmp_path, {"num": [0.5], "den": [1.0] + [0.0] * 41, "dt": 1e-4}, "high.json")
+    cases.append((high, "41 poles; this study handles closed loops of at most 40"))
+    for path, problem in cases:
+        with pytest.raises(LoopFileError) as err:
+            load_closed_loop(path)
+        assert str(path) in str(err.value) and problem in str(err.value), err.value
 
 
 def test_missing_file_is_named(tmp_path):

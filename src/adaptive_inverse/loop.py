@@ -163,6 +163,10 @@ def _factored(path, data) -> tuple[np.ndarray, np.ndarray, float]:
 #: How far a file's ``stated.dc_gain`` may be from its coefficients' H(1) (eq. (10)'s
 #: printed coefficients give 0.98379 against the stated 1: 1.6 %).
 STATED_DC_TOL = 0.1
+#: The highest loop order accepted (poles).
+MAX_ORDER = 40
+#: The largest loop file read (bytes).
+MAX_FILE_BYTES = 1_000_000
 #: The longest loop name (it titles the paper's tables and figures).
 MAX_NAME = 120
 
@@ -227,8 +231,18 @@ def load_closed_loop(path, normalise_dc: bool = False, honour_stated: bool = Tru
         With the file, what is wrong and how to fix it.
     """
     path = Path(path)
+    if path.exists() and not path.is_file():  # a FIFO blocks the read, a device never ends
+        _fail(path, "not a regular file", "give the path of a JSON file")
+    if path.is_file() and path.stat().st_size > MAX_FILE_BYTES:
+        _fail(
+            path,
+            f"{path.stat().st_size} bytes; a loop file has at most {MAX_FILE_BYTES} "
+            "(a closed loop of a few dozen coefficients is a few kB)",
+        )
     try:
-        text = path.read_text()
+        text = path.read_bytes().decode("utf-8-sig")  # a BOM is allowed; UTF-16 is named
+    except UnicodeDecodeError as exc:
+        _fail(path, f"not UTF-8 text ({exc.reason} at byte {exc.start})", "save it as UTF-8")
     except FileNotFoundError:
         _fail(
             path, "no such file", "give the path of a JSON file, relative to the working directory"
@@ -271,6 +285,12 @@ def load_closed_loop(path, normalise_dc: bool = False, honour_stated: bool = Tru
         key = "dt" if layout == "num/den" else "sample_time_s"
         _fail(path, f"'{key}' must be a sample time in seconds > 0, found {json.dumps(dt)}")
     num, den = _trim(path, "num", num), _trim(path, "den", den)
+    if den.size - 1 > MAX_ORDER:
+        _fail(
+            path,
+            f"{den.size - 1} poles; this study handles closed loops of at most {MAX_ORDER} "
+            "(its checks and fits scale with the order; a drive's loop has about 5-15)",
+        )
     if num.size >= den.size:
         _fail(
             path,
