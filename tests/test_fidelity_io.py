@@ -211,3 +211,16 @@ def test_start_up_and_shape_metrics():
     assert m["reset_steady_std"] == pytest.approx(rst[50:].std(ddof=1))
     assert 0 <= m["reset_steady_nmp_true_count"] <= 1 and m["reset_steady_nmp_distance"] >= 0
     assert "lpf_average_error" not in m  # no RLS + LPF run
+
+
+def test_damaged_results_name_a_table_replaced_by_a_directory_and_emptied_json(tmp_path):
+    from adaptive_inverse.io import damaged_results
+
+    (tmp_path / "tables" / "settling_summary.csv").mkdir(parents=True)
+    (tmp_path / "model").mkdir()
+    (tmp_path / "model" / "fitted_model.json").write_text("")
+    (tmp_path / "tables" / "fine.csv").write_text("a\n1\n")
+    lines = damaged_results(tmp_path)
+    assert len(lines) == 2
+    assert any("settling_summary.csv: not a file" in x and "delete it" in x for x in lines)
+    assert any("fitted_model.json: damaged" in x for x in lines)

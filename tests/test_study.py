@@ -158,3 +158,10 @@ def test_the_variants_asked_for_are_checked_before_any_work():
         run_study({}, variants=[])
     with pytest.raises(ConfigError, match="0 is a int"):
         run_study(0)  # would read the process's standard input
+
+
+def test_cli_tables_naming_a_file_is_refused_before_the_study(tmp_path, capsys):
+    target = tmp_path / "out"
+    target.write_text("a file")
+    assert cli_main(["run", "--variant", "nonadaptive", "--tables", str(target), "--quiet"]) == 2
+    assert "exists and is not a directory" in capsys.readouterr().err

@@ -125,3 +125,34 @@ def test_point_rows_are_the_runs_per_seek_records():
     first = rows[rows.seed == 1]
     np.testing.assert_array_equal(first.settling_time, runs[0].settling)
     np.testing.assert_array_equal(first.seek, np.arange(1, 6))
+
+
+def test_a_sweep_point_is_read_whole_or_refused(tmp_path):
+    from adaptive_inverse.io import CorruptFileError
+    from adaptive_inverse.sweeps import read_point
+
+    rows = [
+        {"variant": v, "seed": s, "seek": k, "settling_time": 8, "censored": False}
+        for v in ("nonadaptive", "adaptive_lpf")
+        for s in (1, 2)
+        for k in range(1, 4)
+    ]
+    path = tmp_path / "3.csv"
+    pd.DataFrame(rows).to_csv(path, index=False)
+    assert len(read_point(path, ["nonadaptive", "adaptive_lpf"], [1, 2], 3)) == 12
+    pd.DataFrame(rows[:3]).to_csv(path, index=False)  # cut at a line: one variant, one seed
+    with pytest.raises(CorruptFileError, match=r"3.csv: holds 3 rows of 1 variant\(s\) and 1"):
+        read_point(path, ["nonadaptive", "adaptive_lpf"], [1, 2], 3)
+    pd.DataFrame(rows[:11]).to_csv(path, index=False)  # the last seek of the last run lost
+    with pytest.raises(CorruptFileError, match="= 12 rows"):
+        read_point(path, ["nonadaptive", "adaptive_lpf"], [1, 2], 3)
+
+
+def test_a_huge_sweep_value_keeps_a_short_label_and_long_labels_are_refused():
+    from adaptive_inverse.sweeps import value_label
+
+    assert value_label(1e300) == "1e+300" and value_label(25.0) == "25"
+    cfg = defaults()
+    study = {"name": "long", "key": "inverse.method", "values": ["x" * 65]}
+    cfg["sweeps"]["studies"] = [study]
+    assert any("65 characters" in p for p in sweep_problems(cfg))

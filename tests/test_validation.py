@@ -280,3 +280,24 @@ def test_an_unstable_truth_is_refused_naming_its_keys():
     msg = str(err.value)
     assert "plant.pivot_freq_hz = 1000.0, plant.pivot_breakaway = 0.2" in msg
     assert "unstable during the seeks" in msg
+
+
+def test_two_scenarios_with_one_name_are_refused():
+    cfg = with_defaults(
+        {
+            "sensitivity": {
+                "scenarios": [
+                    {"name": "noisy", "plant": {"sensor_noise": 0.01}},
+                    {"name": "noisy", "plant": {"sensor_noise": 0.02}},
+                    {"name": "as configured", "plant": {"sensor_noise": 0.005}},
+                ]
+            }
+        }
+    )
+    from adaptive_inverse.validation import scenario_problems
+
+    lines = [p for p in scenario_problems(cfg, LOOP) if "used twice" in p]
+    assert [p.split(":")[0] for p in lines] == [
+        "sensitivity.scenarios[1].name = 'noisy'",
+        "sensitivity.scenarios[2].name = 'as configured'",
+    ]

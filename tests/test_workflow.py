@@ -538,6 +538,25 @@ def test_truncated_intermediate_with_its_mtime_restored_is_reported(study, tmp_p
     assert "results/identification/seed1/frf.npz: damaged" in out and "delete it" in out
 
 
+def test_a_truncated_sweep_point_is_refused_by_its_table(study, tmp_path):
+    """A sweep point cut at a line boundary is well-formed CSV; its table refuses it (it
+    was summarised from one variant and one seed, exit 0)."""
+    work = tmp_path / "copy"
+    shutil.copytree(study, work, symlinks=True)
+    target = work / "results" / "sweeps" / "trajectory_d" / "3.csv"
+    stat = target.stat()
+    lines = target.read_text().splitlines(keepends=True)
+    target.write_text("".join(lines[:21]))  # the header and 20 seeks of one run
+    os.utime(target, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    out_table = work / "results" / "tables" / "sweeps" / "trajectory_d.csv"
+    out_table.unlink()
+    code, out = snakemake(
+        work, "--configfile", TEST_CONFIG, str(out_table.relative_to(work)), check=False
+    )
+    assert code != 0 and "results/sweeps/trajectory_d/3.csv: holds 20 rows" in out, out[-3000:]
+    assert "delete it" in out and not out_table.exists()
+
+
 def _same_bytes(a: Path, b: Path, pattern: str):
     """Every file matching ``pattern`` under ``a`` equals its namesake under ``b``."""
     names = sorted(p.relative_to(a) for p in a.glob(pattern))

@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from pathlib import Path
 
 from .variants import VARIANTS
 from .version import DISTRIBUTION, package_version
@@ -77,6 +78,10 @@ def main(argv=None) -> int:
         if not args.quiet:
             print(text, file=sys.stderr)
 
+    if args.tables and Path(args.tables).exists() and not Path(args.tables).is_dir():
+        # before the study is computed, not after
+        print(f"--tables {args.tables}: exists and is not a directory", file=sys.stderr)
+        return 2
     try:
         study = run_study(args.configfile or None, variants=args.variant, progress=progress)
     except (ConfigError, LoopFileError, StudyError) as exc:

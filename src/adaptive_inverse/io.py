@@ -239,7 +239,8 @@ def log_to(path):
 
 def damaged_results(root) -> list[str]:
     """Intermediates under ``root`` that cannot be what they claim: an ``.npz`` whose zip
-    directory is unreadable (a truncated file) or a ``.json`` that does not parse.
+    directory is unreadable (a truncated file), a ``.json`` that does not parse, a ``.csv``
+    that is not a file.
 
     Cheap (no member is read), so the workflow runs it before every DAG: a file
     truncated behind Snakemake's back, with its modification time restored, is
@@ -261,4 +262,7 @@ def damaged_results(root) -> list[str]:
             json.loads(path.read_text())
         except (json.JSONDecodeError, OSError, UnicodeDecodeError) as exc:
             lines.append(str(corrupt_file(path, f"damaged ({exc})")))
+    for path in sorted(root.rglob("*.csv")):
+        if not path.is_file():  # e.g. a directory where a table belongs
+            lines.append(str(corrupt_file(path, "not a file")))
     return lines

@@ -28,7 +28,7 @@ def value_label(value) -> str:
     """A swept value as it appears in paths and tables (``25``, ``0.995``)."""
     if isinstance(value, bool):
         return str(value).lower()
-    if isinstance(value, float) and value.is_integer():
+    if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
         return str(int(value))
     return str(value)
 
@@ -70,6 +70,8 @@ def key_problems(config: dict, where: str, key) -> list[str]:
     return []
 
 
+#: The longest value label of a sweep (it names a file).
+MAX_LABEL = 64
 #: A sweep's name, whole (the schema's ``^[a-z][a-z0-9_]*$`` also lets a final newline by).
 NAME = re.compile(r"[a-z][a-z0-9_]*")
 
@@ -102,6 +104,12 @@ def sweep_problems(config: dict, loop=None) -> list[str]:
             lines += problems
             continue
         labels = [value_label(v) for v in study["values"]]
+        long = [label for label in labels if len(label) > MAX_LABEL]
+        if long:
+            lines.append(
+                f"{where}.values: {long[0][:40]}... has {len(long[0])} characters; a value "
+                f"names its files and columns, at most {MAX_LABEL}"
+            )
         if len(set(labels)) != len(labels):
             lines.append(f"{where}.values: {study['values']} repeats a value")
         quiet = {**config, "sweeps": {**sweeps, "studies": []}}
@@ -134,6 +142,41 @@ def point_rows(runs) -> list[dict]:
                 }
             )
     return rows
+
+
+def read_point(path, variants, seeds, n_seeks: int):
+    """One sweep point's per-seek CSV, checked whole: every variant on every seed, seeks
+    ``1..n_seeks`` each.  A truncated file (its modification time restored, so Snakemake
+    trusts it) is refused with its path and the remedy instead of being summarised as if
+    it held the study."""
+    import pandas as pd
+
+    from .io import corrupt_file
+
+    try:
+        frame = pd.read_csv(path)
+    except (OSError, ValueError) as exc:
+        raise corrupt_file(path, f"not a readable CSV ({exc})") from exc
+    want = {"variant", "seed", "seek", "settling_time", "censored"}
+    if not want <= set(frame.columns):
+        raise corrupt_file(path, f"missing columns {sorted(want - set(frame.columns))}")
+    expected = len(variants) * len(seeds) * n_seeks
+    counts = frame.groupby(["variant", "seed"]).seek.agg(["count", "min", "max"])
+    complete = (
+        len(frame) == expected
+        and set(counts.index) == {(v, int(s)) for v in variants for s in seeds}
+        and (counts["count"] == n_seeks).all()
+        and (counts["min"] == 1).all()
+        and (counts["max"] == n_seeks).all()
+    )
+    if not complete:
+        raise corrupt_file(
+            path,
+            f"holds {len(frame)} rows of {frame.variant.nunique()} variant(s) and "
+            f"{frame.seed.nunique()} seed(s); a sweep point has {len(variants)} variant(s) x "
+            f"{len(seeds)} seed(s) x {n_seeks} seeks = {expected} rows",
+        )
+    return frame
 
 
 def sweep_summary(points: dict, startup_seeks: int, order=VARIANTS):

@@ -396,10 +396,24 @@ def population_problems(config: dict, loop=None) -> list[str]:
 SCENARIO_SECTIONS = ("plant", "identification", "rls", "prefilter")
 
 
+#: The names of the sensitivity table's own first row (rule sensitivity).
+BASE_SCENARIOS = ("calibrated (config)", "as configured")
+
+
 def scenario_problems(config: dict, loop=None) -> list[str]:
     """Every sensitivity scenario's merged config checked like the config itself."""
-    lines = []
+    lines, names = [], set()
     for k, sc in enumerate(config.get("sensitivity", {}).get("scenarios", [])):
+        name = " ".join(str(sc.get("name", "")).split())
+        if name in names or name in BASE_SCENARIOS:
+            lines.append(
+                f"sensitivity.scenarios[{k}].name = {sc.get('name')!r}: used twice (or by the "
+                f"study's own row, {' / '.join(BASE_SCENARIOS)}); each row of Table IV needs "
+                "its own name"
+            )
+        if len(name) > 80:
+            lines.append(f"sensitivity.scenarios[{k}].name: {len(name)} characters, at most 80")
+        names.add(name)
         merged = {
             **config,
             **{sec: {**config[sec], **sc.get(sec, {})} for sec in SCENARIO_SECTIONS},

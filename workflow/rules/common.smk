@@ -10,6 +10,7 @@ from adaptive_inverse.loop_suite import RUN_SECTIONS as SUITE_RUN_SECTIONS
 from adaptive_inverse.loop_suite import STW_NAMES, corner_label, selected_loops
 from adaptive_inverse.population import chunk_bounds
 from adaptive_inverse.report import scope_as_text
+from adaptive_inverse.validation import BASE_SCENARIOS
 from adaptive_inverse.sweeps import override, swept_variants, value_label
 from adaptive_inverse.variants import VARIANT_SECTIONS
 from adaptive_inverse.version import version_info
@@ -365,6 +366,10 @@ def sweep_table_params(wildcards):
         "labels": [value_label(v) for v in study["values"]],
         "values": study["values"],
         "startup_seeks": config["sweeps"]["startup_seeks"],
+        # what each point holds, checked when it is read (a truncated point is refused)
+        "variants": swept_variants(study["key"], VARIANTS),
+        "seeds": SWEEP_SEEDS,
+        "n_seeks": config["seeks"]["n_seeks"],
     }
 
 

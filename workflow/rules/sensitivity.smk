@@ -6,7 +6,7 @@
 
 SENSITIVITY_TABLE = "results/tables/sensitivity.csv"
 # the first row is the config itself: the calibrated STW on the paper's calibration
-BASE_SCENARIO = "calibrated (config)" if SCOPE.calibration == "paper" else "as configured"
+BASE_SCENARIO = BASE_SCENARIOS[0] if SCOPE.calibration == "paper" else BASE_SCENARIOS[1]
 SCENARIOS = [{"name": BASE_SCENARIO}, *config["sensitivity"]["scenarios"]]
 SENSITIVITY_SEEDS = [int(s) for s in config["sensitivity"]["seeds"]]
 

@@ -1,15 +1,13 @@
 """Rule sweep_table: a sweep's table and figure (start-up and steady state per variant)."""
 
-import pandas as pd
-
 from adaptive_inverse.figures import fig_sweep
 from adaptive_inverse.io import log_to, save_csv, save_figure
-from adaptive_inverse.sweeps import sweep_summary
+from adaptive_inverse.sweeps import read_point, sweep_summary
 
 p = snakemake.params.sweep
 with log_to(snakemake.log[0]):
     points = {
-        label: pd.read_csv(path)
+        label: read_point(path, p["variants"], p["seeds"], int(p["n_seeks"]))
         for label, path in zip(p["labels"], snakemake.input.points, strict=True)
     }
     table = sweep_summary(points, int(p["startup_seeks"]))
