@@ -550,9 +550,8 @@ def test_a_truncated_sweep_point_is_refused_by_its_table(study, tmp_path):
     os.utime(target, ns=(stat.st_atime_ns, stat.st_mtime_ns))
     out_table = work / "results" / "tables" / "sweeps" / "trajectory_d.csv"
     out_table.unlink()
-    code, out = snakemake(
-        work, "--configfile", TEST_CONFIG, str(out_table.relative_to(work)), check=False
-    )
+    target_arg = str(out_table.relative_to(work))  # before --configfile, which takes a list
+    code, out = snakemake(work, target_arg, "--configfile", TEST_CONFIG, check=False)
     assert code != 0 and "results/sweeps/trajectory_d/3.csv: holds 20 rows" in out, out[-3000:]
     assert "delete it" in out and not out_table.exists()
 
