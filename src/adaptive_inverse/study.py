@@ -35,7 +35,6 @@ from .scope import resolve
 from .seeks import SeekRun, run_seeks, run_setup_from_config, seek_table, settings_from_params
 from .tables import settling_summary
 from .validation import ConfigError, check_consistency, check_schema, load_loop
-from .variants import VARIANTS
 
 #: The paper's reported numbers (the summary's ``paper_*`` columns).
 PAPER_REPORTED = PACKAGE_DATA / "paper_reported.csv"
@@ -151,13 +150,8 @@ def run_study(
     -------
     Study
     """
-    from .validation import variant_problems
-
     cfg = load_config(config)
     variants = list(cfg["seeks"]["variants"] if variants is None else variants)
-    problems = variant_problems(cfg, variants)
-    if problems:  # before any work: the CLI's --variant and variants= come in here
-        raise ConfigError("invalid variants:\n  " + "\n  ".join(problems))
     loop_file = find_loop_file(cfg["plant"]["model_file"], PACKAGE_DATA.parent)
     return run_resolved(cfg, loop_file, variants, progress)
 
@@ -166,11 +160,11 @@ def run_resolved(cfg: dict, loop_file, variants, progress=None, where: str | Non
     """:func:`run_study`'s steps on a config already completed, resolved for its loop
     (:func:`.scope.resolve`) and checked, with ``plant.model_file`` found at ``loop_file``
     (the loop suite's runs come in here); ``where`` names the run in a fit's failure."""
-    unknown = [v for v in variants if v not in VARIANTS]
-    if unknown:
-        raise ConfigError(
-            f"unknown variant(s) {', '.join(unknown)}; allowed: {', '.join(VARIANTS)}"
-        )
+    from .validation import variant_problems
+
+    problems = variant_problems(cfg, variants)
+    if problems:  # the CLI's --variant and the API's variants= come in here
+        raise ConfigError("invalid variants:\n  " + "\n  ".join(problems))
     say = progress or (lambda text: None)
 
     plant = plant_from_config(cfg["plant"], loop_file)
