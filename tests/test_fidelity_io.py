@@ -1,8 +1,11 @@
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
 
 from adaptive_inverse.fidelity import (
+    PAPER_EXAMPLE_SEEKS,
     fidelity_table,
     ideal_metrics,
     nmp_zero_distance,
@@ -135,6 +138,27 @@ def test_loaders_name_the_file_and_the_remedy(tmp_path):
     (tmp_path / "m.json").write_text('{"B": [NaN], "A": [1.0, 0.5]}')
     with pytest.raises(CorruptFileError, match="not finite"):
         load_model(tmp_path / "m.json")
+    (tmp_path / "m.json").write_text("{}")  # an emptied model
+    with pytest.raises(CorruptFileError, match=r"m\.json: not a fitted model.*delete it"):
+        load_model(tmp_path / "m.json")
+    # the sensitivity scenarios' fits: emptied, short, or a record without its model
+    from adaptive_inverse.io import load_scenario_fits
+
+    fits = tmp_path / "fits.json"
+    good = {"B": [0.1, 0.2], "A": [1.0, -0.5], "nmp_zero_distance": 0.01}
+    for text, match in (
+        ("{}", "holds dict, not the 2 scenarios' fits"),
+        ("[]", "holds 0 records, not the 2"),
+        (json.dumps([good]), "holds 1 records, not the 2"),
+        (json.dumps([good, {"B": [0.1]}]), "scenario 1: not a fitted model"),
+        (json.dumps([good, {**good, "nmp_zero_distance": None}]), "scenario 1: no nmp_zero"),
+    ):
+        fits.write_text(text)
+        with pytest.raises(CorruptFileError, match=match):
+            load_scenario_fits(fits, 2)
+    fits.write_text(json.dumps([good, good]))
+    read = load_scenario_fits(fits, 2)
+    assert read[1]["A"].tolist() == [1.0, -0.5] and read[0]["nmp_zero_distance"] == 0.01
     # a run copied under another variant's path
     run = run_seeks(Plant(), paper_variant("adaptive_lpf"), SeekSettings(n_seeks=3), seed=0)
     wrong = tmp_path / "adaptive_baseline" / "seed0.npz"
@@ -200,13 +224,18 @@ def test_start_up_and_shape_metrics():
         for v in ("nonadaptive", "adaptive_lpf_reset")
     }
     ctx = MetricContext(
-        ideal=ideal_response(B, A, s), example_seeks=(5, 6, 500), startup_seeks=50, B_true=B
+        ideal=ideal_response(B, A, s), example_seeks=(5, 6), startup_seeks=50, B_true=B
     )
     m = run_metrics(runs, 0.05, 56.0, ctx)
     ts = runs["nonadaptive"].settling
     assert m["nonadaptive_startup_mean"] == pytest.approx(ts[:50].mean())
     assert m["nonadaptive_steady_mean"] == pytest.approx(ts[50:].mean())
-    assert m["nonadaptive_examples_leave_band"] == float(np.sum(ts[[4, 5]] > 8))  # 500 > n_seeks
+    assert m["nonadaptive_examples_leave_band"] == float(np.sum(ts[[4, 5]] > 8))
+    # an example seek beyond the run: not measured, rather than a count of the others
+    short = MetricContext(ideal=ctx.ideal, example_seeks=(5, 500), startup_seeks=50, B_true=B)
+    assert np.isnan(run_metrics(runs, 0.05, 56.0, short)["nonadaptive_examples_leave_band"])
+    # the metric's seeks are the paper's, whatever Fig. 5 is asked to draw
+    assert MetricContext(ideal=ctx.ideal).example_seeks == PAPER_EXAMPLE_SEEKS == (552, 572)
     rst = runs["adaptive_lpf_reset"].settling
     assert m["reset_steady_std"] == pytest.approx(rst[50:].std(ddof=1))
     assert 0 <= m["reset_steady_nmp_true_count"] <= 1 and m["reset_steady_nmp_distance"] >= 0

@@ -110,6 +110,31 @@ def test_files_that_are_not_loop_files_are_refused_before_they_are_read(tmp_path
         assert str(path) in str(err.value) and problem in str(err.value), err.value
 
 
+def test_repeated_poles_are_judged_from_the_factors_and_refused_only_as_clustered(tmp_path):
+    """Stability from each factor's poles (a repeated pole is not lost); a loop whose
+    expanded polynomial no longer holds its poles is refused as clustered, not as unstable."""
+
+    def factored(poles):
+        den = [[1.0, -p] for p in poles]
+        dc = np.prod([1 - p for p in poles])
+        return {
+            "gain": dc,
+            "numerator_factors": [[1.0]],
+            "denominator_factors": den,
+            "sample_time_s": 1e-4,
+        }
+
+    ok = load_closed_loop(_write(tmp_path, factored([0.9] * 3), "three.json"))
+    assert ok.order == 3 and ok.dc_gain == pytest.approx(1.0)
+    with pytest.raises(LoopFileError) as err:
+        load_closed_loop(_write(tmp_path, factored([0.9] * 40), "forty.json"))
+    msg = str(err.value)
+    assert "factors' poles are stable (largest |p| = 0.9)" in msg and "clustered" in msg, msg
+    assert "not stable" not in msg
+    with pytest.raises(LoopFileError, match="not stable: 1 pole"):
+        load_closed_loop(_write(tmp_path, factored([0.5, 1.01]), "out.json"))
+
+
 def test_missing_file_is_named(tmp_path):
     with pytest.raises(LoopFileError, match="no such file"):
         load_closed_loop(tmp_path / "absent.json")

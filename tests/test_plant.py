@@ -162,6 +162,14 @@ def test_dahl_describing_function_matches_the_ode_and_its_limits():
     big = 500.0
     gb, etab = dahl_describing_function(big)
     assert gb[0] * etab[0] == pytest.approx(4 / (np.pi * big), rel=0.01)  # Coulomb friction
+    # the small-motion series joins the quadrature, and holds where the quadrature cancels
+    from adaptive_inverse.plant import SMALL_AMPLITUDE
+
+    g2, eta2 = dahl_describing_function([SMALL_AMPLITUDE * 0.999, SMALL_AMPLITUDE])
+    assert g2[0] == pytest.approx(g2[1], abs=1e-9) and eta2[0] == pytest.approx(eta2[1], rel=2e-3)
+    tiny_g, tiny_eta = dahl_describing_function([1e-300, 1e-12])
+    assert np.all(tiny_g == 1.0) and np.all(np.isfinite(tiny_eta))
+    assert tiny_eta[1] == pytest.approx(4e-12 / (3 * np.pi))
 
 
 def test_pivot_friction_leaves_the_reference_loop_and_softens_the_seeks():

@@ -46,6 +46,21 @@ def test_the_default_config_has_no_problems():
             "rls.leak_start = 500: must be < longrun.n_seeks = 400",
         ),
         ({"prefilter": {"corner_hz": 1e-6}}, "passes 2.24e-16 of a step within one seek"),
+        (
+            {"rls": {"forgetting": 0.9}},
+            "rls.forgetting = 0.9: its memory 1/(1 - lambda) = 10 samples must be >= the 13",
+        ),
+        ({"rls": {"forgetting": 1e-300}}, "so lambda >= 0.9231"),
+        (
+            {"identification": {"rms": 1e-300}},
+            "identification.rms = 1e-300 track: must exceed plant.quantisation",
+        ),
+        (
+            {"identification": {"rms": 0.002}, "plant": {"quantisation": 0.0}},
+            "(0.0075/sqrt(8) = 0.00265 track)",
+        ),
+        ({"plant": {"mode_freq_hz": 1e-300}}, "plant.mode_freq_hz = 1e-300: a structural mode"),
+        ({"plant": {"mode_zero_freq_hz": 0.5}}, "must be at least 1 Hz"),
     ],
     ids=[
         "band_vs_noise",
@@ -53,11 +68,30 @@ def test_the_default_config_has_no_problems():
         "leak_never_acts",
         "remedy_never_acts",
         "corner_passes_nothing",
+        "forgetting_shorter_than_the_parameters",
+        "forgetting_tiny",
+        "identification_below_one_step",
+        "identification_below_the_averaged_noise",
+        "mode_at_dc",
+        "mode_zero_at_dc",
     ],
 )
 def test_keys_that_are_valid_alone_but_meaningless_together_are_refused(overrides, expected):
     lines = problems(overrides)
     assert any(expected in line for line in lines), lines
+
+
+def test_the_forgetting_sweep_and_an_unmodelled_mode_off_are_fine():
+    assert problems({"rls": {"forgetting": 0.98}}) == []
+    assert problems({"plant": {"mode_freq_hz": 0.0, "mode_zero_freq_hz": 1e-300}}) == []
+
+
+def test_an_auto_corner_that_passes_nothing_is_refused_by_its_fraction():
+    from adaptive_inverse.scope import resolve
+
+    cfg = with_defaults({"prefilter": {"corner_hz": "auto", "auto_fraction": 1e-300}})
+    with pytest.raises(ConfigError, match=r"prefilter.auto_fraction = 1e-300: the corner it"):
+        resolve(cfg, LOOP)
 
 
 def test_the_long_run_check_reads_only_the_remedy_s_run():

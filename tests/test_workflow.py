@@ -152,6 +152,15 @@ def test_lpf_corner_change_reruns_only_the_lpf_runs(study, tmp_path):
     assert {"settling_summary", "fidelity", "paper"} <= rules
 
 
+def test_a_figure_choice_reruns_only_its_figure(study, tmp_path):
+    """``figures.example_seeks`` picks what Fig. 5 draws; the fidelity verdict of the
+    example seeks is the paper's (552, 572) and does not read it."""
+    jobs = _with_config(study, tmp_path, "figures:\n  example_seeks: [10, 30]\n")
+    rules = {rule for rule, _ in jobs}
+    assert not rules & {"fidelity", "sensitivity", "settling_summary", "seek_run"}, rules
+    assert any("fig05" in out for _, out in jobs), jobs
+
+
 def test_sweep_outputs(study):
     tables = study / "results" / "tables" / "sweeps"
     corner = pd.read_csv(tables / "prefilter_corner.csv")

@@ -15,19 +15,26 @@ from .seeks import SeekRun
 from .settling import periodicity_peak_ratio, settling_time
 from .structure import changed_percent
 
+#: The seeks Fig. 5 shows (1-based; Section III-B: "Both individual seeks show overshoot
+#: and undershoot that exceed the settling boundary").  A fact of the paper, not the
+#: figure's choice: ``figures.example_seeks`` picks what Fig. 5 draws and never changes
+#: the fidelity verdict.
+PAPER_EXAMPLE_SEEKS = (552, 572)
+
 
 @dataclass(frozen=True)
 class MetricContext:
     """What the start-up, steady-state and shape metrics need beyond the runs.
 
     ideal : the ideal response of the fitted model (Fig. 5's simulation), (N,)
-    example_seeks : Fig. 5's example seeks (1-based; ``figures.example_seeks``)
+    example_seeks : the seeks of the example metric (1-based; the paper's,
+        :data:`PAPER_EXAMPLE_SEEKS`; a test may pass others)
     startup_seeks : seeks ``1..startup_seeks`` are the start-up (``sweeps.startup_seeks``)
     B_true : numerator of the true loop (its NMP zeros)
     """
 
     ideal: np.ndarray
-    example_seeks: tuple[int, ...] = (552, 572)
+    example_seeks: tuple[int, ...] = PAPER_EXAMPLE_SEEKS
     startup_seeks: int = 100
     B_true: np.ndarray | None = None
 
@@ -165,9 +172,14 @@ def context_metrics(runs: dict[str, SeekRun], window: float, c: MetricContext) -
         ts = na.settling
         m["nonadaptive_startup_mean"] = float(ts[:k].mean())
         m["nonadaptive_steady_mean"] = float(ts[k:].mean())
-        # an example seek leaves the band after the ideal t_s: it settles later than it
+        # an example seek leaves the band after the ideal t_s: it settles later than it;
+        # not measured (NaN) on a run too short to hold every example seek
         examples = [i for i in c.example_seeks if 1 <= i <= ts.size]
-        m["nonadaptive_examples_leave_band"] = float(sum(ts[i - 1] > ideal for i in examples))
+        m["nonadaptive_examples_leave_band"] = (
+            float(sum(ts[i - 1] > ideal for i in examples))
+            if len(examples) == len(c.example_seeks)
+            else float("nan")
+        )
     bl = runs.get("adaptive_baseline")
     if bl is not None:
         m["baseline_startup_median"] = float(np.median(bl.settling[:k]))

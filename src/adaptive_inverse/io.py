@@ -140,13 +140,14 @@ def load_json(path):
         raise corrupt_file(path, f"cannot be read ({exc})") from None
 
 
-def load_model(path) -> tuple[np.ndarray, np.ndarray]:
-    """``(B, A)`` of a fitted model written by the ``fit_model`` rule, checked finite."""
-    fit = load_json(path)
+def _model_polys(path, fit, what: str = "") -> tuple[np.ndarray, np.ndarray]:
+    """``(B, A)`` of one fitted model's JSON record, checked finite and non-empty."""
     try:
         B, A = np.array(fit["B"], float), np.array(fit["A"], float)
     except (KeyError, TypeError, ValueError) as exc:
-        raise corrupt_file(path, f"not a fitted model ({type(exc).__name__}: {exc})") from None
+        raise corrupt_file(
+            path, f"{what}not a fitted model ({type(exc).__name__}: {exc})"
+        ) from None
     if not (
         B.ndim == A.ndim == 1
         and B.size
@@ -154,8 +155,31 @@ def load_model(path) -> tuple[np.ndarray, np.ndarray]:
         and np.all(np.isfinite(B))
         and np.all(np.isfinite(A))
     ):
-        raise corrupt_file(path, "the fitted model's coefficients are empty or not finite")
+        raise corrupt_file(path, f"{what}the fitted model's coefficients are empty or not finite")
     return B, A
+
+
+def load_model(path) -> tuple[np.ndarray, np.ndarray]:
+    """``(B, A)`` of a fitted model written by the ``fit_model`` rule, checked finite."""
+    return _model_polys(path, load_json(path))
+
+
+def load_scenario_fits(path, n_scenarios: int) -> list[dict]:
+    """The sensitivity scenarios' fits (``sensitivity_fits``): one record per scenario,
+    each with finite ``B``, ``A`` (as arrays) and ``nmp_zero_distance``; an emptied or
+    short file is refused with its path, not read as fewer scenarios."""
+    fits = load_json(path)
+    if not isinstance(fits, list) or len(fits) != n_scenarios:
+        got = f"{len(fits)} records" if isinstance(fits, list) else type(fits).__name__
+        raise corrupt_file(path, f"holds {got}, not the {n_scenarios} scenarios' fits")
+    out = []
+    for k, fit in enumerate(fits):
+        B, A = _model_polys(path, fit, f"scenario {k}: ")
+        distance = fit.get("nmp_zero_distance") if isinstance(fit, dict) else None
+        if not isinstance(distance, (int, float)):
+            raise corrupt_file(path, f"scenario {k}: no nmp_zero_distance")
+        out.append({"B": B, "A": A, "nmp_zero_distance": float(distance)})
+    return out
 
 
 def save_csv(path, frame) -> None:

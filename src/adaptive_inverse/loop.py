@@ -145,7 +145,9 @@ def _coefficients(path, key, value) -> np.ndarray:
     return arr
 
 
-def _factored(path, data) -> tuple[np.ndarray, np.ndarray, float]:
+def _factored(path, data) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
+    """``(num, den, dt, poles)``: the poles from each denominator factor (accurate where
+    the expanded polynomial's roots are not: repeated poles)."""
     gain = data["gain"]
     if isinstance(gain, bool) or not isinstance(gain, (int, float)) or not math.isfinite(gain):
         _fail(path, f"'gain' must be a finite number, found {json.dumps(gain)}")
@@ -157,7 +159,8 @@ def _factored(path, data) -> tuple[np.ndarray, np.ndarray, float]:
         factors[key] = [_coefficients(path, f"{key}[{i}]", f) for i, f in enumerate(value)]
     num = gain * reduce(np.convolve, factors["numerator_factors"])
     den = reduce(np.convolve, factors["denominator_factors"])
-    return num, den, data["sample_time_s"]
+    poles = np.concatenate([np.roots(f) for f in factors["denominator_factors"]])
+    return num, den, data["sample_time_s"], poles
 
 
 #: How far a file's ``stated.dc_gain`` may be from its coefficients' H(1) (eq. (10)'s
@@ -275,8 +278,9 @@ def load_closed_loop(path, normalise_dc: bool = False, honour_stated: bool = Tru
         num = _coefficients(path, "num", data["num"])
         den = _coefficients(path, "den", data["den"])
         dt = data["dt"]
+        poles = None  # from the polynomial below
     else:
-        num, den, dt = _factored(path, data)
+        num, den, dt, poles = _factored(path, data)
     if (
         isinstance(dt, bool)
         or not isinstance(dt, (int, float))
@@ -299,8 +303,20 @@ def load_closed_loop(path, normalise_dc: bool = False, honour_stated: bool = Tru
             "check that the coefficients are in descending powers of z",
         )
     num, den = num / den[0], den / den[0]
-    poles = np.roots(den)
+    expanded = np.roots(den)
+    poles = expanded if poles is None else poles
     unstable = poles[np.abs(poles) >= 1.0]
+    if not unstable.size and np.abs(expanded).max() >= 1.0:
+        # stable as factored, but the study simulates the expanded polynomial, whose
+        # float64 coefficients do not hold poles this clustered
+        _fail(
+            path,
+            f"its factors' poles are stable (largest |p| = {np.abs(poles).max():.4g}), but "
+            f"the expanded denominator's are not (largest |p| = "
+            f"{np.abs(expanded).max():.4g}): poles this clustered are lost in its float64 "
+            "coefficients, and the study simulates the polynomial",
+            "give fewer repeated poles (spread them, or model the loop at a lower order)",
+        )
     if unstable.size:
         shown = ", ".join(f"{p.real:.4g}{p.imag:+.4g}j (|p| = {abs(p):.4g})" for p in unstable[:4])
         _fail(

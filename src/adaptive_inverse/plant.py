@@ -175,6 +175,12 @@ def identification_amplitude(rms: float) -> float:
     return float(np.sqrt(2.0) * rms)
 
 
+#: Below this ``A/x_b`` the describing function is its series ``g = 1 - 3a^2/8``,
+#: ``eta = 4a/(3 pi)`` (matches the quadrature to 1e-12 at 1e-3; the quadrature's sums
+#: cancel below ~1e-6 and give 0/0 at 1e-300).
+SMALL_AMPLITUDE = 1e-3
+
+
 def dahl_describing_function(a, n: int = 4096) -> tuple[np.ndarray, np.ndarray]:
     """Describing function of Dahl friction under ``x = A sin(theta)``, ``a = A/x_b``.
 
@@ -183,9 +189,18 @@ def dahl_describing_function(a, n: int = 4096) -> tuple[np.ndarray, np.ndarray]:
     ``F = F_c - (F_c + F_0) exp(-(x + A)/x_b)``, and ``F_0 = F_c tanh(a)`` closes the
     loop.  Returns ``(g, eta)``: the in-phase stiffness over ``sigma0`` and the loss
     factor (quadrature over in-phase part) of the fundamental.  ``g -> 1``, ``eta -> 0``
-    as ``a -> 0`` (a spring); ``g eta -> 4/(pi a)`` as ``a -> inf`` (Coulomb friction).
+    as ``a -> 0`` (a spring; below :data:`SMALL_AMPLITUDE` the series); ``g eta -> 4/(pi a)``
+    as ``a -> inf`` (Coulomb friction).
     """
-    a = np.atleast_1d(np.asarray(a, float))[:, None]
+    a = np.atleast_1d(np.asarray(a, float))
+    small = a < SMALL_AMPLITUDE  # the quadrature cancels there: the series is exact to O(a^4)
+    if small.any():
+        g, eta = np.empty_like(a), np.empty_like(a)
+        g[small], eta[small] = 1 - 3 * a[small] ** 2 / 8, 4 * a[small] / (3 * np.pi)
+        if (~small).any():
+            g[~small], eta[~small] = dahl_describing_function(a[~small], n)
+        return g, eta
+    a = a[:, None]
     th = (np.arange(n) + 0.5) * (2 * np.pi / n)
     x = a * np.sin(th)  # in units of x_b
     f0 = np.tanh(a)  # F/F_c at the turning points

@@ -181,17 +181,29 @@ def auto_corner_hz(fraction: float, loop: ClosedLoop) -> float:
     bandwidth = bandwidth_hz(loop.num, loop.den, loop.dt)
     if not np.isfinite(bandwidth):
         raise ConfigError(
-            "prefilter.corner_hz = auto: the closed loop of plant.model_file has no -3 dB "
-            "bandwidth below its Nyquist frequency; give the corner in Hz"
+            "invalid configuration:\n  prefilter.corner_hz = auto: the closed loop of "
+            "plant.model_file has no -3 dB bandwidth below its Nyquist frequency; "
+            "give the corner in Hz"
         )
     return round(float(fraction) * bandwidth, 1)
 
 
-def _auto_corner(prefilter: dict, loop: ClosedLoop, notes: list) -> None:
+def _auto_corner(prefilter: dict, kf: int, loop: ClosedLoop, notes: list) -> None:
     """Resolve ``prefilter.corner_hz: auto`` (in place) and say so in the notes."""
     if prefilter["corner_hz"] != "auto":
         return
     corner = auto_corner_hz(prefilter["auto_fraction"], loop)
+    from .prefilter import MIN_SEEK_STEP, seek_step
+    from .validation import ConfigError
+
+    if not (corner > 0 and seek_step(prefilter["order"], corner, loop.dt, kf + 1) >= MIN_SEEK_STEP):
+        raise ConfigError(
+            "invalid configuration:\n  "
+            f"prefilter.auto_fraction = {prefilter['auto_fraction']:g}: the corner it gives on "
+            f"this loop, {corner:g} Hz, passes less than {MIN_SEEK_STEP:g} of a step within "
+            f"one seek of {kf + 1} samples: the filtered regressors would carry round-off, "
+            "not the seek; give a larger fraction"
+        )
     notes.append(
         _note(
             "prefilter corner",
@@ -291,7 +303,7 @@ def resolve(config: dict, loop: ClosedLoop) -> tuple[dict, StudyScope]:
             )
         )
     _population(cfg, loop, notes)
-    _auto_corner(cfg["prefilter"], loop, notes)
+    _auto_corner(cfg["prefilter"], cfg["seeks"]["kf"], loop, notes)
     plant["calibration"] = calibration  # resolved: auto -> paper on eq. (10) reruns nothing
     scope = StudyScope(
         loop_name=loop.name, paper_loop=paper_loop, calibration=calibration, notes=tuple(notes)

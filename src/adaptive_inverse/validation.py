@@ -138,6 +138,10 @@ def variant_problems(config: dict, variants) -> list[str]:
 BAND_NOISE_SIGMAS = 2.0
 
 
+#: The lowest structural mode (Hz): below, the "mode" is a second rigid body of the loop.
+MIN_MODE_HZ = 1.0
+
+
 def cross_problems(config: dict, loop=None) -> list[str]:
     """Checks that involve several keys (run after the schema passed).
 
@@ -181,7 +185,17 @@ def cross_problems(config: dict, loop=None) -> list[str]:
             f"figures.example_seeks = {config['figures']['example_seeks']}: seek(s) {late} "
             f"beyond seeks.n_seeks = {seek_count}"
         )
-    window, noise = config["settling"]["window"], plant["sensor_noise"]
+    rms, noise = ident["rms"], plant["sensor_noise"]
+    floor = max(plant["quantisation"], noise / ident["n_periods"] ** 0.5)
+    if not rms > floor:
+        lines.append(
+            f"identification.rms = {rms:g} track: must exceed plant.quantisation = "
+            f"{plant['quantisation']:g} track (one encoder step) and the sensor noise left "
+            f"after averaging identification.n_periods = {ident['n_periods']} periods "
+            f"({noise:g}/sqrt({ident['n_periods']}) = {noise / ident['n_periods'] ** 0.5:.3g} "
+            "track), or the identification measures the noise, not the loop"
+        )
+    window = config["settling"]["window"]
     if not window > BAND_NOISE_SIGMAS * noise:
         lines.append(
             f"settling.window = {window:g} track: must be > {BAND_NOISE_SIGMAS:g} x "
@@ -195,6 +209,14 @@ def cross_problems(config: dict, loop=None) -> list[str]:
             f"{plant['quantisation']:g} track (one encoder step would span the band)"
         )
     rls = config["rls"]
+    q, lam = n + m + 1, rls["forgetting"]
+    if lam < 1 and not 1 / (1 - lam) >= q:
+        lines.append(
+            f"rls.forgetting = {lam:g}: its memory 1/(1 - lambda) = {1 / (1 - lam):.3g} "
+            f"samples must be >= the {q} parameters RLS estimates (fit.n_poles + "
+            f"fit.n_zeros + 1), so lambda >= {1 - 1 / q:.4g}: with a shorter memory the "
+            "estimate is underdetermined on every window"
+        )
     if rls["leak"] > 0 and not rls["leak_start"] < seek_count:
         lines.append(
             f"rls.leak_start = {rls['leak_start']}: must be < seeks.n_seeks = {seek_count}, "
@@ -244,6 +266,15 @@ def cross_problems(config: dict, loop=None) -> list[str]:
     bad_freq = [key for key, f in freqs.items() if f is not None and not f < nyq]
     for key in bad_freq:
         lines.append(f"{key} = {freqs[key]}: must be below {where}")
+    if plant["mode_freq_hz"] > 0:  # a mode, not a second rigid body (its DC gain is 1)
+        for key in ("mode_freq_hz", "mode_zero_freq_hz"):
+            if not plant[key] >= MIN_MODE_HZ:
+                bad_freq.append(f"plant.{key}")
+                lines.append(
+                    f"plant.{key} = {plant[key]:g}: a structural mode (with "
+                    f"plant.mode_freq_hz > 0) must be at least {MIN_MODE_HZ:g} Hz (a drive's "
+                    "are at kHz); plant.mode_freq_hz = 0 turns it off"
+                )
     if not bad_freq:
         lines += truth_problems(config, loop)
         from .prefilter import MIN_SEEK_STEP, seek_step

@@ -26,7 +26,6 @@ rule fidelity:
         settings=settings_params(),
         normalise_dc=config["plant"]["normalise_dc"],
         encoder_period=config["plant"]["encoder_period"],
-        example_seeks=config["figures"]["example_seeks"],
         startup_seeks=config["sweeps"]["startup_seeks"],
         not_applicable=SCOPE.stepped_aside("fidelity"),
     script:

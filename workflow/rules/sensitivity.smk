@@ -65,7 +65,6 @@ rule sensitivity:
         periods=[{**config["plant"], **sc.get("plant", {})}["encoder_period"] for sc in SCENARIOS],
         settings=settings_params(),
         normalise_dc=config["plant"]["normalise_dc"],
-        example_seeks=config["figures"]["example_seeks"],
         startup_seeks=config["sweeps"]["startup_seeks"],
     script:
         "../scripts/sensitivity.py"

@@ -35,7 +35,6 @@ with log_to(snakemake.log[0]) as log:
         row["nmp_zero_distance"] = nmp_zero_distance(B, truth.num)
         context = MetricContext(
             ideal=ideal,
-            example_seeks=tuple(p.example_seeks),
             startup_seeks=int(p.startup_seeks),
             B_true=truth.num,
         )

@@ -1,17 +1,16 @@
 """Rule sensitivity: the paper's behaviours under each scenario, means over the seeds."""
 
-import numpy as np
 import pandas as pd
 
 from adaptive_inverse.fidelity import MetricContext, scenario_metrics
-from adaptive_inverse.io import load_json, log_to, save_csv
+from adaptive_inverse.io import load_scenario_fits, log_to, save_csv
 from adaptive_inverse.loop import load_closed_loop
 from adaptive_inverse.seeks import ideal_response, load_run, settings_from_params
 from adaptive_inverse.validation import SCENARIO_SECTIONS
 
 p = snakemake.params
 with log_to(snakemake.log[0]) as log:
-    fits = load_json(snakemake.input.fits)
+    fits = load_scenario_fits(snakemake.input.fits, len(p.scenarios))
     settings = settings_from_params(p.settings)
     truth = load_closed_loop(snakemake.input.loop, normalise_dc=p.normalise_dc)
     # each run says its variant, scenario and seed: no reliance on the order of the inputs
@@ -22,8 +21,7 @@ with log_to(snakemake.log[0]) as log:
     rows = []
     for k, sc in enumerate(p.scenarios):
         context = MetricContext(
-            ideal=ideal_response(np.array(fits[k]["B"]), np.array(fits[k]["A"]), settings),
-            example_seeks=tuple(p.example_seeks),
+            ideal=ideal_response(fits[k]["B"], fits[k]["A"], settings),
             startup_seeks=int(p.startup_seeks),
             B_true=truth.num,
         )

@@ -85,9 +85,12 @@ properties:
         maximum: 0.5
         default: 0.05
       encoder_period:
-        description: Period of the encoder-gain fluctuation in tracks (56, Section III-A).
+        description: >
+          Period of the encoder-gain fluctuation in tracks (56, Section III-A).
+          At least 2: the seeks visit one track each, and a shorter period
+          aliases onto a longer one (Nyquist in tracks).
         type: number
-        exclusiveMinimum: 0
+        minimum: 2
         default: 56
       encoder_phase_deg:
         description: >
@@ -186,9 +189,13 @@ properties:
           sigma0 g(A/x_b), g = 1 for A << x_b; a 1-track seek counts as
           A = 0.5 track, the identification as sqrt(2) x its rms.  About one
           track: ball-bearing pre-sliding displacements are of the order of
-          a micrometre at the balls, a few urad of arm rotation.
+          a micrometre at the balls, a few urad of arm rotation.  At least
+          1e-4 track: below, the bearing slides over every motion of the
+          study (A/x_b > 5000 at a seek: Coulomb friction, which smaller
+          values do not change) and the describing function's quadrature
+          leaves its accuracy (g < 0 beyond A/x_b ~ 1e7).
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-4
         default: 1.5
       pivot_damping:
         description: >
@@ -206,8 +213,10 @@ properties:
           identification.rms.  The paper does not state the amplitude of its
           "pseudo-random sinusoidal injection" (Section III-A); a low-level
           identification well below a track is what such an experiment uses.
+          At most 10 track, as identification.rms.
         type: number
         exclusiveMinimum: 0
+        maximum: 10
         default: 0.2
       loop_gain_drift:
         description: >
@@ -371,7 +380,7 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 1.0
-      forgetting: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0, description: "Forgetting factor lambda in (0, 1] (the paper: 1)."}
+      forgetting: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0, description: "Forgetting factor lambda in (0, 1] (the paper: 1). Its memory 1/(1 - lambda) samples must hold at least the n + m + 1 parameters RLS estimates (checked with the fit's orders: lambda >= 0.923 for the 7/5 fit)."}
       regressor:
         description: >
           absolute: encoder counts from an origin encoder_offset_tracks away, as
@@ -388,7 +397,7 @@ properties:
         minimum: 0
         maximum: 1.0e+5
         default: 1000.0
-      counts_per_track: {type: number, exclusiveMinimum: 0, default: 2000.0, description: "Encoder counts per track (1 urad / 0.5 nrad = 2000)."}
+      counts_per_track: {type: number, minimum: 1, maximum: 1.0e+6, default: 2000.0, description: "Encoder counts per track (1 urad / 0.5 nrad = 2000). From 1 to 1e6: an encoder resolves a track into at least one count, and 1e6 counts (a micro-track) is finer than a servo encoder resolves (at 1e-300 the squared regressors underflow to 0, at 1e300 they overflow)."}
       guard:
         description: >
           Check each new estimate before inverting it (not in the paper: none).
