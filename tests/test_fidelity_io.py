@@ -159,6 +159,17 @@ def test_loaders_name_the_file_and_the_remedy(tmp_path):
     fits.write_text(json.dumps([good, good]))
     read = load_scenario_fits(fits, 2)
     assert read[1]["A"].tolist() == [1.0, -0.5] and read[0]["nmp_zero_distance"] == 0.01
+    # a per-seek table, whole or refused
+    from adaptive_inverse.io import read_seek_table
+
+    table = tmp_path / "seeks.csv"
+    pd.DataFrame({"seek": [1, 2, 3], "settling_time": [9, 8, 8]}).to_csv(table, index=False)
+    assert len(read_seek_table(table, 3)) == 3
+    with pytest.raises(CorruptFileError, match=r"seeks\.csv: holds 3 rows; the run has seeks 1"):
+        read_seek_table(table, 4)
+    table.write_text("a,b\n1,2\n")
+    with pytest.raises(CorruptFileError, match="not a per-seek table"):
+        read_seek_table(table, 1)
     # a run copied under another variant's path
     run = run_seeks(Plant(), paper_variant("adaptive_lpf"), SeekSettings(n_seeks=3), seed=0)
     wrong = tmp_path / "adaptive_baseline" / "seed0.npz"

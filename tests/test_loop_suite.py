@@ -232,3 +232,24 @@ def test_seek_maps_on_a_fast_loop_equal_the_state_recursion(loops):
             y_rec.append(h @ xs)
             xs = Ac @ xs + g * (s + r[j])
         np.testing.assert_allclose(y_maps, y_rec, atol=1e-8)
+
+
+def test_a_suite_run_file_is_read_whole_or_refused_with_its_path(tmp_path):
+    from adaptive_inverse.io import CorruptFileError
+    from adaptive_inverse.loop_suite import read_suite_run
+
+    rows = pd.DataFrame([{**r, "corner": "study"} for r in _rows() if r["loop"] == "a"])
+    path = tmp_path / "study.csv"
+    rows.to_csv(path, index=False)
+    args = ("a", STW_NAMES[False], "study", [1, 2], ["nonadaptive", "adaptive_safe"])
+    assert len(read_suite_run(path, *args)) == 4
+    for frame, why in (
+        (rows.iloc[:3], "truncated"),
+        (rows.assign(loop="b"), "another loop's runs"),
+        (rows.assign(corner="auto"), "another corner's"),
+        (rows.drop(columns="steady_mean"), "a column lost"),
+    ):
+        frame.to_csv(path, index=False)
+        with pytest.raises(CorruptFileError, match=r"study\.csv: .*delete it") as err:
+            read_suite_run(path, *args)
+        assert why and str(path) in str(err.value)

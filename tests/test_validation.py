@@ -335,3 +335,28 @@ def test_two_scenarios_with_one_name_are_refused():
         "sensitivity.scenarios[1].name = 'noisy'",
         "sensitivity.scenarios[2].name = 'as configured'",
     ]
+
+
+def test_each_distinct_plant_is_checked_once(monkeypatch):
+    """The scenarios and sweep values that keep the study's plant reuse its stability verdict
+    (a high-order loop once cost 15 s per check, repeated for every scenario and value)."""
+    import json
+    from pathlib import Path
+
+    import yaml
+
+    from adaptive_inverse import validation
+
+    text = (Path(__file__).parents[1] / "config" / "config.yaml").read_text()
+    cfg = with_defaults(yaml.safe_load(text))
+    calls = []
+    real = validation._truth_problems
+    monkeypatch.setattr(validation, "_TRUTH_VERDICTS", {})
+    monkeypatch.setattr(
+        validation, "_truth_problems", lambda c, loop: calls.append(c) or real(c, loop)
+    )
+    check_consistency(cfg, LOOP)
+    keys = [(json.dumps(c["plant"], sort_keys=True), c["identification"]["rms"]) for c in calls]
+    assert len(keys) == len(set(keys)) and 1 < len(keys) < 30, len(keys)
+    check_consistency(cfg, LOOP)  # the same study again: nothing new to check
+    assert len(calls) == len(keys)

@@ -261,6 +261,25 @@ def log_to(path):
             root.removeHandler(handler)
 
 
+def read_seek_table(path, n_seeks: int):
+    """A per-seek table (``results/seeks/{variant}.csv``), checked whole: seeks
+    ``1..n_seeks`` in order, each with its settling time.  A truncated table is refused
+    with its path and the remedy instead of being read as a shorter run."""
+    import pandas as pd
+
+    try:
+        frame = pd.read_csv(path)
+    except (OSError, ValueError) as exc:
+        raise corrupt_file(path, f"not a readable CSV ({exc})") from exc
+    if not {"seek", "settling_time"} <= set(frame.columns):
+        raise corrupt_file(path, "not a per-seek table (no seek and settling_time columns)")
+    if not np.array_equal(frame.seek.to_numpy(), np.arange(1, n_seeks + 1)):
+        raise corrupt_file(
+            path, f"holds {len(frame)} rows; the run has seeks 1..{n_seeks}, one row each"
+        )
+    return frame
+
+
 def damaged_results(root) -> list[str]:
     """Intermediates under ``root`` that cannot be what they claim: an ``.npz`` whose zip
     directory is unreadable (a truncated file), a ``.json`` that does not parse, a ``.csv``

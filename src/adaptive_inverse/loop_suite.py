@@ -342,6 +342,39 @@ def run_loop(
     return rows
 
 
+def read_suite_run(path, loop: str, stw: str, corner: str, seeds, variants):
+    """One ``loop_suite_run`` CSV, checked whole: a row per seed and variant, all of the
+    loop, STW setting and corner its path names.  A truncated or swapped file is refused
+    with its path and the remedy instead of being tabulated as the suite."""
+    import pandas as pd
+
+    from .io import corrupt_file
+
+    try:
+        frame = pd.read_csv(path)
+    except (OSError, ValueError) as exc:
+        raise corrupt_file(path, f"not a readable CSV ({exc})") from exc
+    want = {"loop", "stw_effects", "corner", "seed", "variant", "steady_mean"}
+    if not want <= set(frame.columns):
+        raise corrupt_file(path, f"missing columns {sorted(want - set(frame.columns))}")
+    expected = sorted((int(s), str(v)) for s in seeds for v in variants)
+    got = sorted(zip(frame.seed.astype(int), frame.variant.astype(str), strict=True))
+    labels = {
+        "loop": set(frame["loop"].astype(str)),
+        "stw_effects": set(frame.stw_effects.astype(str)),
+        "corner": set(frame.corner.astype(str)),
+    }
+    if got != expected or labels != {"loop": {loop}, "stw_effects": {stw}, "corner": {corner}}:
+        raise corrupt_file(
+            path,
+            f"holds {len(frame)} rows of loop(s) {sorted(labels['loop'])}, "
+            f"{sorted(labels['stw_effects'])}, corner(s) {sorted(labels['corner'])}; its path "
+            f"names {loop}, {stw}, corner {corner} with {len(seeds)} seed(s) x "
+            f"{len(variants)} variant(s) = {len(expected)} rows",
+        )
+    return frame
+
+
 def suite_table(rows, loops: list[SuiteLoop], structures: dict):
     """``results/tables/loop_suite.csv``: per loop, STW setting and variant, the seeds'
     means (start-up, steady state, p99, changed structure, fixed inverse's share), the

@@ -326,7 +326,29 @@ TRUTH_KEYS = (
 def truth_problems(config: dict, loop) -> list[str]:
     """The synthetic STW must be a stable loop at every encoder gain, during the
     identification (at its amplitude) and during the seeks: an unstable truth would
-    diverge mid-run, or give an identification of nothing physical."""
+    diverge mid-run, or give an identification of nothing physical.
+
+    Each distinct plant is checked once per process: the scenarios and sweep values
+    that leave the plant as the study's have it (most of them) reuse its verdict."""
+    import json
+
+    key = (
+        json.dumps(config["plant"], sort_keys=True, default=str),
+        float(config["identification"]["rms"]),
+        loop.dt,
+        loop.num.tobytes(),
+        loop.den.tobytes(),
+    )
+    if key not in _TRUTH_VERDICTS:
+        _TRUTH_VERDICTS[key] = _truth_problems(config, loop)
+    return list(_TRUTH_VERDICTS[key])
+
+
+#: truth_problems' verdicts by plant, identification amplitude and loop.
+_TRUTH_VERDICTS: dict = {}
+
+
+def _truth_problems(config: dict, loop) -> list[str]:
     import numpy as np
 
     from .defaults import DEFAULTS

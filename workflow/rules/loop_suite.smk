@@ -65,6 +65,10 @@ rule loop_suite:
         "results/benchmarks/loop_suite/table.tsv"
     params:
         names=SUITE_NAMES,
+        stw=SUITE_STW,
+        corners=list(SUITE_CORNERS),
+        seeds=SUITE["seeds"],
+        variants=SUITE["variants"],
         descriptions=[SUITE_LOOPS[name].description for name in SUITE_NAMES],
         slack=SUITE["slack"],
         main_corner=next(iter(SUITE_CORNERS)),

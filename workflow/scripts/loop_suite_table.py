@@ -5,7 +5,13 @@ import pandas as pd
 from adaptive_inverse.figures import fig_loop_suite
 from adaptive_inverse.io import log_to, save_csv, save_figure
 from adaptive_inverse.loop import load_closed_loop
-from adaptive_inverse.loop_suite import SuiteLoop, loop_structure, safe_against_fixed, suite_table
+from adaptive_inverse.loop_suite import (
+    SuiteLoop,
+    loop_structure,
+    read_suite_run,
+    safe_against_fixed,
+    suite_table,
+)
 
 p = snakemake.params
 with log_to(snakemake.log[0]) as log:
@@ -14,7 +20,13 @@ with log_to(snakemake.log[0]) as log:
         loops.append(SuiteLoop(name=name, description=description, why="", expect={}))
         closed = load_closed_loop(path)
         structures[name] = {**loop_structure(closed.num, closed.den), "dt_us": closed.dt * 1e6}
-    rows = pd.concat([pd.read_csv(f) for f in snakemake.input.runs], ignore_index=True)
+    # the runs in the rule's expand order: loop-major, then STW setting, then corner
+    keys = [(n, stw, c) for n in p.names for stw in p.stw for c in p.corners]
+    frames = [
+        read_suite_run(f, *key, p.seeds, p.variants)
+        for f, key in zip(snakemake.input.runs, keys, strict=True)
+    ]
+    rows = pd.concat(frames, ignore_index=True)
     table = suite_table(rows.to_dict("records"), loops, structures)
     check = safe_against_fixed(table, float(p.slack))
     save_csv(snakemake.output.table, table)

@@ -640,9 +640,13 @@ properties:
     default: {}
     properties:
       n_drives:
-        description: Number of drives (drive 0 the nominal one).
+        description: >
+          Number of drives (drive 0 the nominal one).  At least 3: the paper's
+          section ranks the drives' parameters against their settling times
+          (Spearman), which over one drive is undefined and over two is +-1
+          whatever the drives.
         type: integer
-        minimum: 1
+        minimum: 3
         maximum: 100000
         default: 300
       seed:
