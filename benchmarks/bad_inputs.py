@@ -164,18 +164,126 @@ def cases():
     out.append(
         ("missing loop file", {"plant": {"model_file": "nowhere.json"}}, "plant.model_file", {})
     )
+    out += hostile_cases()
     return out
+
+
+def hostile_cases():
+    """Values valid key by key but meaningless (tiny, huge, jointly impossible), loop files
+    that are not loop files, and YAML that says one thing twice."""
+    one = {"plant": {"model_file": "loop.json"}, "fit": {"n_poles": 1, "n_zeros": 0}}
+    ok_loop = {"num": [0.5], "den": [1.0, -0.5], "dt": 1e-4}
+    clustered = {
+        "gain": 0.1**40,
+        "numerator_factors": [[1.0]],
+        "denominator_factors": [[1.0, -0.9]] * 40,
+        "sample_time_s": 1e-4,
+    }
+    loops = {
+        "UTF-16 loop file": json.dumps(ok_loop).encode("utf-16"),
+        "loop file in both layouts": json.dumps({**ok_loop, "gain": 2.0}),
+        "negative DC gain loop": json.dumps({**ok_loop, "num": [-0.5]}),
+        "stated DC gain 1000x the coefficients'": json.dumps(
+            {**ok_loop, "num": [0.0005], "stated": {"dc_gain": 1}}
+        ),
+        "41-pole loop": json.dumps({**ok_loop, "den": [1.0] + [0.0] * 41}),
+        "40 poles at 0.9 (clustered)": json.dumps(clustered),
+        "loop name of 121 characters": json.dumps({**ok_loop, "name": "x" * 121}),
+        "loop file that is a FIFO": FIFO,
+    }
+    out = [
+        (label, one, "plant.model_file loop.json", {"loop.json": text})
+        for label, text in loops.items()
+    ]
+    configs = [
+        ("forgetting 1e-300", {"rls": {"forgetting": 1e-300}}, "rls.forgetting"),
+        ("forgetting 0.5 (memory 2 samples)", {"rls": {"forgetting": 0.5}}, "rls.forgetting"),
+        (
+            "pivot break-away 1e-300",
+            {"plant": {"pivot_breakaway": 1e-300}},
+            "plant.pivot_breakaway",
+        ),
+        ("structural mode at 1e-300 Hz", {"plant": {"mode_freq_hz": 1e-300}}, "plant.mode_freq_hz"),
+        (
+            "mode antiresonance at 1e-300 Hz",
+            {"plant": {"mode_zero_freq_hz": 1e-300}},
+            "plant.mode_zero_freq_hz",
+        ),
+        (
+            "identification below one encoder step",
+            {"identification": {"rms": 1e-300}},
+            "identification.rms",
+        ),
+        (
+            "auto corner of 1e-300 of the bandwidth",
+            {"prefilter": {"corner_hz": "auto", "auto_fraction": 1e-300}},
+            "prefilter.auto_fraction",
+        ),
+        ("corner 1e-6 Hz", {"prefilter": {"corner_hz": 1e-6}}, "prefilter.corner_hz"),
+        ("band narrower than the noise", {"settling": {"window": 0.001}}, "settling.window"),
+        ("leak that never starts", {"rls": {"leak": 0.1, "leak_start": 1000}}, "rls.leak_start"),
+        (
+            "long-run remedy that never starts",
+            {"longrun": {"n_seeks": 400, "block_seeks": 100}},
+            "rls.leak_start",
+        ),
+        (
+            "sweep name with a newline",
+            {
+                "sweeps": {
+                    "studies": [
+                        {"name": "corner\n", "key": "prefilter.corner_hz", "values": [50.0]}
+                    ]
+                }
+            },
+            "sweeps.studies",
+        ),
+        (
+            "sweep value 1e300 (its label names a file)",
+            {"sweeps": {"studies": [{"name": "w", "key": "settling.window", "values": [1e300]}]}},
+            "sweeps.studies",
+        ),
+        (
+            "two scenarios with one name",
+            {
+                "sensitivity": {
+                    "scenarios": [
+                        {"name": "x", "plant": {"sensor_noise": 0.005}},
+                        {"name": "x", "plant": {"sensor_noise": 0.01}},
+                    ]
+                }
+            },
+            "sensitivity.scenarios",
+        ),
+        ("population of one drive", {"population": {"n_drives": 1}}, "population.n_drives"),
+    ]
+    out += [(label, cfg, key, {}) for label, cfg, key in configs]
+    # YAML that gives a key twice: plain YAML keeps the last silently
+    out.append(("a key given twice", "seeks:\n  n_seeks: 500\n  n_seeks: 1000\n", "n_seeks", {}))
+    return out
+
+
+#: A loop "file" that is a named pipe (a read would block forever).
+FIFO = object()
 
 
 def run_case(work: Path, case) -> str:
     label, cfg, key, files = case
     with tempfile.TemporaryDirectory(dir=work) as tmp:
         for name, text in files.items():
-            (work / name).write_text(text)
+            target = work / name
+            target.unlink(missing_ok=True)
+            if text is FIFO:
+                os.mkfifo(target)
+            elif isinstance(text, bytes):
+                target.write_bytes(text)
+            else:
+                target.write_text(text)
         cfg_file = Path(tmp) / "bad.yaml"
-        cfg_file.write_text(yaml.safe_dump(cfg))  # .nan and .inf for non-finite floats
+        # .nan and .inf for non-finite floats; a string is the YAML itself
+        cfg_file.write_text(cfg if isinstance(cfg, str) else yaml.safe_dump(cfg))
         env = dict(os.environ, PYTHONPATH=str(work / "src"))
-        proc = subprocess.run(
+        proc = subprocess.run(  # a hang (a FIFO read) counts as a traceback after 60 s
             [
                 sys.executable,
                 "-m",
@@ -190,6 +298,7 @@ def run_case(work: Path, case) -> str:
             env=env,
             capture_output=True,
             text=True,
+            timeout=60,
         )
     out = proc.stdout + proc.stderr
     if proc.returncode == 0:
