@@ -232,7 +232,7 @@ def test_start_up_and_shape_metrics():
     B, A = tf_polys(paper_model(normalise_dc=True))
     runs = {
         v: run_seeks(plant, paper_variant(v), s, seed=0, model=(B, A))
-        for v in ("nonadaptive", "adaptive_lpf_reset")
+        for v in ("nonadaptive", "adaptive_baseline", "adaptive_lpf_reset")
     }
     ctx = MetricContext(
         ideal=ideal_response(B, A, s), example_seeks=(5, 6), startup_seeks=50, B_true=B
@@ -249,6 +249,10 @@ def test_start_up_and_shape_metrics():
     assert MetricContext(ideal=ctx.ideal).example_seeks == PAPER_EXAMPLE_SEEKS == (552, 572)
     rst = runs["adaptive_lpf_reset"].settling
     assert m["reset_steady_std"] == pytest.approx(rst[50:].std(ddof=1))
+    assert m["reset_std_without_seek1"] == pytest.approx(rst[1:].std(ddof=1))
+    th = runs["adaptive_baseline"].theta
+    drift = np.linalg.norm(th[-1] - th[60]) / np.linalg.norm(th[60] - th[0])
+    assert m["baseline_theta_drift_after_half"] == pytest.approx(drift)
     assert 0 <= m["reset_steady_nmp_true_count"] <= 1 and m["reset_steady_nmp_distance"] >= 0
     assert "lpf_average_error" not in m  # no RLS + LPF run
 

@@ -73,8 +73,15 @@ def test_end_to_end_outputs(study):
     assert {"metric", "paper", "band_low", "band_high", "reproduced_mean", "spread", "pass"} <= set(
         fidelity.columns
     )
-    assert fidelity["reproduced_mean"].notna().all()
-    assert (fidelity["n_seeds"] == 2).all()
+    # the paper's example seeks (552, 572) lie beyond the 60 seeks of .test: not measured
+    measured = fidelity.set_index("metric")["reproduced_mean"].notna()
+    assert not measured["nonadaptive_examples_leave_band"]
+    assert measured.drop("nonadaptive_examples_leave_band").all()
+    assert (fidelity.n_seeds[fidelity.metric != "nonadaptive_examples_leave_band"] == 2).all()
+    # each row says what kind of evidence it is, and the paper counts the passes per kind
+    assert set(fidelity.evidence) == {"independent", "calibrated", "by_construction"}
+    assert fidelity.evidence_why.str.len().gt(10).all()
+    assert "Not every row is the same evidence: " in html
     assert "Table III" in html
     longrun = pd.read_csv(study / "results" / "tables" / "longrun.csv")
     assert set(longrun.variant) == {

@@ -134,6 +134,12 @@ def run_metrics(
         motion = np.abs(np.diff(bl.theta, axis=0)).mean(axis=1)
         first_tenth = motion[: max(ts.size // 10, 1)]
         m["baseline_theta_late_motion"] = float(motion[ts.size // 2 :].mean() / first_tenth.mean())
+        # Fig. 9's net drift: the second half's net motion over the first half's
+        th = bl.theta
+        half = th.shape[0] // 2
+        m["baseline_theta_drift_after_half"] = float(
+            np.linalg.norm(th[-1] - th[half]) / np.linalg.norm(th[half] - th[0])
+        )
     lpf, rst = runs.get("adaptive_lpf"), runs.get("adaptive_lpf_reset")
     if lpf is not None:
         m["lpf_first5_median"] = float(np.median(lpf.settling[:5]))
@@ -142,6 +148,8 @@ def run_metrics(
         ts = rst.settling
         m["reset_mean"] = float(ts.mean())
         m["reset_std"] = float(ts.std(ddof=1))
+        # seek 1 is the truth's own response to y_d (the unity-gain start), not the method's
+        m["reset_std_without_seek1"] = float(ts[1:].std(ddof=1)) if ts.size > 2 else np.nan
         _, second, late = _blocks(ts.size)
         # after the initial convergence (the first fifth holds it)
         m["reset_theta_56_persistence"] = theta_periodic_amplitude(
@@ -249,7 +257,9 @@ def fidelity_table(per_seed, targets, not_applicable: str | None = None):
         seeds), n_seeds, pass, structure_changed_percent (of the run the metric
         measures: its seeks whose held model's structure differs from the identified
         model's, mean over the seeds; empty for the fit's and the ideal's metrics),
-        unit, description, source (where the band comes from).  ``pass`` is False
+        unit, description, source (where the band comes from), evidence (``independent``,
+        ``calibrated``: the plant was set against it, ``by_construction``: a choice of this
+        study makes it hold) and evidence_why.  ``pass`` is False
         where the mean is outside the band or the metric could not be computed.
     """
     import pandas as pd
@@ -278,6 +288,8 @@ def fidelity_table(per_seed, targets, not_applicable: str | None = None):
                 "unit": t.unit,
                 "description": t.description,
                 "source": getattr(t, "source", ""),
+                "evidence": getattr(t, "evidence", ""),
+                "evidence_why": getattr(t, "evidence_why", ""),
             }
         )
         if not_applicable is not None:
