@@ -6,11 +6,14 @@ Run on demand (not a test), from the repository root::
 
 Every case is a config that must not give a result (a non-finite or
 out-of-range value of each numeric key, a wrong type, cross-key conflicts,
-bad loop files, a bad sensitivity scenario).  Each is classified from the
+bad loop files, a bad sensitivity scenario; values valid key by key but
+meaningless, loop files that are not loop files, a key given twice).  A
+population damping spread that would reach critical damping is not among them:
+the study caps it on every loop and says so in its scope notes.  Each is classified from the
 dry run's exit code and output:
 
-* ``refused``: non-zero exit, "invalid configuration" and the key (or file)
-  named, no Python traceback of ours;
+* ``refused``: non-zero exit, "invalid configuration" (or "invalid config file")
+  and the key (or file) named, no Python traceback of ours;
 * ``traceback``: non-zero exit without that;
 * ``accepted``: exit 0 (a silent acceptance of a bad value).
 
@@ -104,11 +107,6 @@ def cases():
             "population mode beyond Nyquist",
             {"population": {"spread": {"mode_freq": 0.1}}},
             "population.spread.mode_freq",
-        ),
-        (
-            "population damping reaching 1",
-            {"population": {"spread": {"dominant_damping": 0.2}}},
-            "population.spread.dominant_damping",
         ),
         (
             "population without the fixed inverse",
@@ -303,7 +301,7 @@ def run_case(work: Path, case) -> str:
     out = proc.stdout + proc.stderr
     if proc.returncode == 0:
         return "accepted"
-    if "invalid configuration" in out and key in out:
+    if ("invalid configuration" in out or "invalid config file" in out) and key in out:
         return "refused"
     return "traceback"
 

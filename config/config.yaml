@@ -68,6 +68,7 @@ seeks:
 rls:                            # Section IV, eq. (11)-(16)
   p0: 1.0
   forgetting: 1.0
+  form: square_root             # the QR (square-root) update; "covariance": eq. (14)-(16)
   regressor: absolute
   encoder_offset_tracks: 1000.0
   counts_per_track: 2000.0
@@ -121,6 +122,7 @@ sweeps:                         # one key over a list of values, beyond the pape
     - {name: covariance_reset_seek, key: covariance_reset.seek, values: [1, 2, 5, 20]}
     - {name: forgetting, key: rls.forgetting, values: [0.98, 0.99, 0.995, 1.0]}
     - {name: settling_window, key: settling.window, values: [0.02, 0.05, 0.1]}
+    - {name: seek_length, key: seeks.kf, values: [49, 120]}
 
 population:                     # drives beyond the paper's one machine
   n_drives: 300
@@ -176,6 +178,10 @@ sensitivity:                    # what else was tried: each scenario changes a f
       rls: {regressor: relative, p0: 1.0}
     - name: seek-relative regressors (P0 = 4e6 I in tracks)
       rls: {regressor: relative, p0: 4.0e+6}
+    - name: "the paper's covariance form of RLS, eq. (14)-(16)"
+      rls: {form: covariance}
+    - name: "covariance form, seek-relative regressors (P0 = 4e6 I in tracks)"
+      rls: {form: covariance, regressor: relative, p0: 4.0e+6}
     - name: "start-up: stronger prior P0 = 0.1 I (counts)"
       rls: {p0: 0.1}
     - name: "start-up: stronger prior P0 = 0.03 I (counts)"

@@ -151,3 +151,30 @@ def test_the_job_count_is_the_default_studys():
     planned = re.search(r"^total\s+(\d+)$", proc.stdout, re.M)
     assert planned, proc.stdout[-2000:] + proc.stderr[-2000:]
     assert int(shown.group(1)) == int(planned.group(1))
+
+
+def test_every_assumption_is_listed_and_measured_by_the_default_study():
+    """``data/assumptions.csv`` (the paper's Table A): each row in the README, its keys in the
+    schema, and its measurement a scenario or sweep value the default config runs."""
+    import pandas as pd
+
+    from adaptive_inverse.defaults import schema
+
+    props = schema()["properties"]
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    scenarios = {s["name"] for s in cfg["sensitivity"]["scenarios"]}
+    sweeps = {s["name"]: [str(v) for v in s["values"]] for s in cfg["sweeps"]["studies"]}
+    table = pd.read_csv(ROOT / "data" / "assumptions.csv")
+    assert len(table) >= 10 and table.assumption.is_unique
+    for row in table.itertuples():
+        assert f"* {row.assumption} (`{row.keys}`)" in README, row.assumption
+        for key in (k.strip() for k in row.keys.split(",")):
+            section, name = key.split(".")
+            assert name in props[section]["properties"], key
+        kind, what = (x.strip() for x in row.measured_by.split(":", 1))
+        if kind == "scenario":
+            assert what in scenarios, what
+        else:
+            assert kind == "sweep", row.measured_by
+            name, value = (x.strip() for x in what.split("="))
+            assert value in sweeps[name], row.measured_by

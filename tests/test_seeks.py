@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 from paper_loop import M, N, Q
 
+from adaptive_inverse.defaults import DEFAULTS
 from adaptive_inverse.model import paper_model, tf_polys
 from adaptive_inverse.plant import Plant, PlantParams
 from adaptive_inverse.rls import (
@@ -98,6 +99,25 @@ def test_adaptive_runs_fast_and_reference_agree_at_first_seeks():
     b = run_seeks(Plant(), variant, s, seed=1, rls="reference")
     rel = np.max(np.abs(a.theta - b.theta)) / np.max(np.abs(b.theta))
     assert rel < 1e-8
+
+
+def test_rls_form_selects_the_estimator_from_the_config():
+    """``rls.form: covariance`` runs eq. (14)-(16) (the ``reference`` estimator), exactly as
+    ``rls="reference"`` does; ``square_root`` is the default ``fast`` form."""
+    from adaptive_inverse.seeks import variant_from_config
+
+    rls = {**DEFAULTS["rls"], "form": "covariance"}
+    variant = variant_from_config("adaptive_lpf", rls=rls, prefilter=DEFAULTS["prefilter"])
+    assert variant.rls_form == "covariance"
+    s = SeekSettings(n_seeks=4)
+    by_config = run_seeks(Plant(), variant, s, seed=3)
+    explicit = run_seeks(Plant(), variant, s, seed=3, rls="reference")
+    np.testing.assert_array_equal(by_config.theta, explicit.theta)
+    assert by_config.meta["rls"] == "reference"
+    default = run_seeks(Plant(), paper_variant("adaptive_lpf"), s, seed=3)
+    assert default.meta["rls"] == "fast"
+    with pytest.raises(ValueError, match="rls_form must be one of"):
+        paper_variant("adaptive_lpf", rls_form="qr")
 
 
 @pytest.mark.parametrize("regressor,p0", [("relative", 4e6), ("absolute", 1.0)])

@@ -67,6 +67,8 @@ def test_the_default_sweeps_are_valid():
         ({"key": "prefilter.corner_hz", "values": [8000.0]}, ["value 8000", "Nyquist"]),
         ({"key": "covariance_reset.seek", "values": [2, 2.0]}, ["repeats a value"]),
         ({"key": "covariance_reset.seek", "values": [5000]}, ["value 5000", "seeks.n_seeks"]),
+        ({"key": "seeks.n_seeks", "values": [500]}, ["of seeks only kf can be swept"]),
+        ({"key": "seeks.kf", "values": [10]}, ["value 10", "seeks.kf = 10: must be >="]),
     ],
 )
 def test_a_bad_sweep_is_refused_naming_the_study_key_and_value(study, words):

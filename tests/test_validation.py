@@ -360,3 +360,12 @@ def test_each_distinct_plant_is_checked_once(monkeypatch):
     assert len(keys) == len(set(keys)) and 1 < len(keys) < 30, len(keys)
     check_consistency(cfg, LOOP)  # the same study again: nothing new to check
     assert len(calls) == len(keys)
+
+
+def test_the_population_refuses_the_covariance_form_it_does_not_batch():
+    cfg = with_defaults({"rls": {"form": "covariance"}})
+    with pytest.raises(ConfigError, match="rls.form = 'covariance': the population's batched"):
+        check_consistency(cfg, LOOP)
+    # the sensitivity scenarios measure the covariance form instead (the default config does)
+    scenario = {"name": "c", "rls": {"form": "covariance"}}
+    assert problems({"sensitivity": {"scenarios": [scenario]}}) == []

@@ -409,6 +409,11 @@ def run_batched(
             f"{variant.name}: rls.guard {variant.guard!r} is not implemented for batched "
             f"drives; allowed: {', '.join(BATCHED_GUARDS)}"
         )
+    if variant.adaptive and variant.rls_form != "square_root":
+        raise BatchError(
+            f"{variant.name}: rls.form {variant.rls_form!r} is not implemented for batched "
+            "drives; allowed: square_root"
+        )
     if s.inverse_method not in BATCHED_METHODS:
         raise BatchError(f"inverse.method {s.inverse_method!r}: allowed {BATCHED_METHODS}")
     D, S, N = batch.n_drives, s.n_seeks, s.kf + 1

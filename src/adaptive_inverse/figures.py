@@ -390,6 +390,7 @@ SWEEP_AXES = {
     "covariance_reset.seek": ("covariance reset seek", True),
     "rls.forgetting": ("forgetting factor $\\lambda$", False),
     "settling.window": ("settling band half-width $w$ (track)", True),
+    "seeks.kf": ("seek length $k_f$ (samples)", False),
 }
 
 

@@ -110,6 +110,10 @@ class Variant:
         ``leak_start`` on, ``theta`` moves a fraction ``leak`` towards its
         exponential average over ``leak_seeks`` seeks.  A remedy for the slow
         degradation of covariance resetting over long runs (the long-run study).
+    rls_form : {"square_root", "covariance"}
+        The RLS arithmetic (``rls.form``): the per-seek square-root least-squares
+        form (this study's default), or the paper's per-sample covariance form,
+        eq. (14)-(16).  Both minimise the same cost.
     acceptance : AcceptanceRule or None
         ``adaptive_safe`` (not in the paper): which estimates the seeks hold
         (:mod:`.acceptance`); None re-inverts every estimate, as the paper does.
@@ -133,6 +137,7 @@ class Variant:
     leak: float = _D["rls"]["leak"]
     leak_seeks: float = _D["rls"]["leak_seeks"]
     leak_start: int = _D["rls"]["leak_start"]
+    rls_form: str = _D["rls"]["form"]
     acceptance: AcceptanceRule | None = None
 
     def __post_init__(self):
@@ -143,6 +148,10 @@ class Variant:
             )
         if self.guard not in GUARDS:
             raise ValueError(f"guard must be one of {GUARDS}, got {self.guard!r}")
+        if self.rls_form not in RLS_FORM_NAMES:
+            raise ValueError(
+                f"rls_form must be one of {tuple(RLS_FORM_NAMES)}, got {self.rls_form!r}"
+            )
         if not 0 < self.forgetting <= 1:
             raise ValueError(f"forgetting must be in (0, 1], got {self.forgetting}")
         if self.regressor not in ("relative", "absolute"):
@@ -359,6 +368,10 @@ class PlantLoop:
         return y
 
 
+#: ``rls.form`` -> the estimator of :data:`.estimators.RLS_FORMS`.
+RLS_FORM_NAMES = {"square_root": "fast", "covariance": "reference"}
+
+
 def _estimator(variant: Variant, settings: SeekSettings, model, theta0, rls, rls_dtype):
     if not variant.adaptive:
         if model is None:
@@ -400,7 +413,7 @@ def run_seeks(
     seed: int = 0,
     model=None,
     theta0=None,
-    rls: str = "fast",
+    rls: str | None = None,
     rls_dtype=np.float64,
 ) -> SeekRun:
     """Run consecutive single-track seeks on the synthetic STW.
@@ -420,8 +433,9 @@ def run_seeks(
         fixed inverse ``adaptive_safe`` starts from and falls back to (required there).
     theta0 : array_like, optional
         Initial estimate (adaptive); default unity gain.
-    rls : {"fast", "reference"}
-        Per-seek square-root least-squares form, or per-sample eq. (14)-(16).
+    rls : {"fast", "reference"}, optional
+        Per-seek square-root least-squares form, or per-sample eq. (14)-(16);
+        default the variant's ``rls_form`` (``square_root`` is ``fast``).
     rls_dtype : numpy dtype
         Arithmetic of the reference form (``np.longdouble`` for 80-bit).
 
@@ -430,6 +444,7 @@ def run_seeks(
     SeekRun
     """
     s = settings
+    rls = RLS_FORM_NAMES[variant.rls_form] if rls is None else rls
     plant = plant.seeking()  # linearised at a single-track seek's motion (pivot friction)
     fixed = None if model is None else tf_polys(model) if hasattr(model, "num") else model
     estimator = _estimator(variant, s, fixed, theta0, rls, rls_dtype)
@@ -647,6 +662,7 @@ def variant_from_config(
             leak=float(rls["leak"]),
             leak_seeks=float(rls["leak_seeks"]),
             leak_start=int(rls["leak_start"]),
+            rls_form=rls.get("form", _D["rls"]["form"]),
         )
     if prefilter is not None:
         overrides.update(

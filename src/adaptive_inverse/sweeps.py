@@ -21,7 +21,10 @@ from .variants import VARIANT_SECTIONS, VARIANTS
 #: Sections every variant's runs read; a key there concerns every variant.
 COMMON_SECTIONS = ("trajectory", "inverse", "settling")
 #: Sections a sweep may change (the seeks' own; not the plant, identification or fit).
-SWEEPABLE_SECTIONS = (*COMMON_SECTIONS, "rls", "prefilter", "covariance_reset")
+SWEEPABLE_SECTIONS = (*COMMON_SECTIONS, "seeks", "rls", "prefilter", "covariance_reset")
+#: The one key of ``seeks`` a sweep may change: the seek's length (the run's length, seeds
+#: and variants set the study itself).
+SWEEPABLE_SEEKS_KEYS = ("kf",)
 
 
 def value_label(value) -> str:
@@ -44,7 +47,7 @@ def override(config: dict, key: str, value) -> dict:
 def swept_variants(key: str, variants) -> list[str]:
     """The variants whose runs read ``key`` (all of them for a common section)."""
     section = key.split(".", 1)[0]
-    if section in COMMON_SECTIONS:
+    if section in COMMON_SECTIONS or section == "seeks":
         return list(variants)
     return [v for v in variants if section in VARIANT_SECTIONS[v]]
 
@@ -63,6 +66,11 @@ def key_problems(config: dict, where: str, key) -> list[str]:
             "sensitivity.scenarios)"
         ]
     names = schema()["properties"][section]["properties"]
+    if section == "seeks" and name in names and name not in SWEEPABLE_SEEKS_KEYS:
+        return [
+            f"{where}.key = {key}: of seeks only {', '.join(SWEEPABLE_SEEKS_KEYS)} can be swept "
+            "(the run's length, seeds and variants set the study itself)"
+        ]
     if name not in names:
         return [f"{where}.key = {key}: no such key (allowed in {section}: {', '.join(names)})"]
     if not swept_variants(key, config["seeks"]["variants"]):

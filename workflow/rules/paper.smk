@@ -92,6 +92,7 @@ rule paper:
         paper_model=workflow_file("data/paper_model.json"),
         loop=LOOP_FILE,
         paper_data=workflow_file("data/paper_reported.csv"),
+        assumptions=workflow_file("data/assumptions.csv"),
         config=CONFIG_USED,
         scope=STUDY_SCOPE,
     output:

@@ -381,6 +381,18 @@ properties:
         exclusiveMinimum: 0
         default: 1.0
       forgetting: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0, description: "Forgetting factor lambda in (0, 1] (the paper: 1). Its memory 1/(1 - lambda) samples must hold at least the n + m + 1 parameters RLS estimates (checked with the fit's orders: lambda >= 0.923 for the 7/5 fit)."}
+      form:
+        description: >
+          The RLS arithmetic (not stated by the paper beyond its equations):
+          square_root, the per-seek square-root least-squares update (a QR of
+          the seek's regressors stacked under R, R^T R = P^-1; this study's
+          choice); covariance, the paper's per-sample eq. (14)-(16).  Both
+          minimise the same cost; they differ in round-off, which absolute
+          encoder counts (regressors of ~2e6) make large for the covariance
+          form.  The sensitivity scenarios measure both forms with both
+          regressors.  The population (batched drives) runs square_root only.
+        enum: [square_root, covariance]
+        default: square_root
       regressor:
         description: >
           absolute: encoder counts from an origin encoder_offset_tracks away, as
@@ -603,7 +615,8 @@ properties:
         type: array
         description: >
           The sweeps, each a name (used in paths), a key (section.name) and its
-          values.  Each value is checked as the key itself is.
+          values.  Each value is checked as the key itself is.  Of seeks only kf
+          may be swept.
         default:
           - {name: prefilter_corner, key: prefilter.corner_hz, values: [25.0, 50.0, 100.0, 200.0, 400.0]}
           - {name: trajectory_d, key: trajectory.d, values: [2, 3, 4, 5, 6]}
@@ -612,6 +625,7 @@ properties:
           - {name: covariance_reset_seek, key: covariance_reset.seek, values: [1, 2, 5, 20]}
           - {name: forgetting, key: rls.forgetting, values: [0.98, 0.99, 0.995, 1.0]}
           - {name: settling_window, key: settling.window, values: [0.02, 0.05, 0.1]}
+          - {name: seek_length, key: seeks.kf, values: [49, 120]}
         items:
           type: object
           additionalProperties: false
@@ -783,9 +797,9 @@ properties:
             rls:
               type: object
               propertyNames:
-                enum: [p0, forgetting, regressor, encoder_offset_tracks, counts_per_track, guard,
-                       guard_pole_radius, guard_zero_margin, guard_cancellation, leak, leak_seeks,
-                       leak_start]
+                enum: [p0, forgetting, form, regressor, encoder_offset_tracks, counts_per_track,
+                       guard, guard_pole_radius, guard_zero_margin, guard_cancellation, leak,
+                       leak_seeks, leak_start]
             identification:
               type: object
               propertyNames:
