@@ -31,6 +31,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -328,11 +329,15 @@ def main(argv=None) -> None:
         for w in works:
             free.put(w)
 
+        seconds = {}
+
         def one(case):
             w = free.get()  # a work tree of its own for each running case
+            t0 = time.perf_counter()
             try:
                 return run_case(w, case)
             finally:
+                seconds[case[0]] = time.perf_counter() - t0
                 free.put(w)
 
         with ThreadPoolExecutor(args.jobs) as pool:
@@ -341,6 +346,8 @@ def main(argv=None) -> None:
     for (label, *_), verdict in zip(all_cases, verdicts, strict=True):
         if verdict != "refused":
             print(f"{verdict:9s} {label}")
+    slowest = max(seconds, key=seconds.get)
+    print(f"slowest case {seconds[slowest]:.1f} s ({slowest}), {args.jobs} at a time")
     print(
         f"{len(all_cases)} bad inputs: {counts['refused']} refused with the key named, "
         f"{counts['traceback']} tracebacks, {counts['accepted']} accepted"

@@ -252,6 +252,7 @@ def test_format_number_is_the_value_to_its_digits(x):
 HOSTILE = [
     '4th-order <script>alert(document.domain)</script><img src="secret.txt">',
     "![s](secret.txt) [l](javascript:alert(1)) *x* $y$ `c` <!-- c --> &amp; ~~s~~ H~2~O",
+    '#read("secret.txt") #image("secret.png") @label <label>',
     "# heading",
     "1. item",
     "- item",
@@ -315,3 +316,36 @@ def test_the_report_s_scope_notes_are_text():
     out = scope_as_text(scope)
     assert out["loop_name"] == "a \\`b \\<javascript\\:x\\>\\`\\_"
     assert out["notes"][0]["why"] == "loop \\*a\\*" and out["paper_loop"] is False
+
+
+def _pandoc_typst(markdown: str) -> str:
+    import subprocess
+
+    import pypandoc
+
+    proc = subprocess.run(
+        [pypandoc.get_pandoc_path(), "-f", paper.READER, "-t", "typst", "--wrap=none"],
+        input=markdown,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return proc.stdout.strip()
+
+
+@pytest.mark.parametrize("name", HOSTILE)
+def test_a_user_string_reaches_the_pdf_source_as_text(name):
+    """The PDF's typst source: every character typst reads as code or markup (``#`` starts
+    code, ``$`` maths, ``<``/``@`` labels and references, ``*``/``_`` emphasis, brackets
+    content) is escaped, so ``#read("secret.txt")`` is printed, never run."""
+    from adaptive_inverse.report import markdown_text
+
+    out = _pandoc_typst(markdown_text(name))
+    i = 0
+    while i < len(out):
+        c = out[i]
+        if c == "\\":
+            i += 2  # an escape and the character it escapes
+            continue
+        assert c not in "#$<>@*_`[]", (c, out)
+        i += 1
