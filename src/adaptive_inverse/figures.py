@@ -216,7 +216,7 @@ def fig3_magnitude_vs_track(tracks, mags, at_hz=(100, 1000, 3000)):
     for j, f in enumerate(at_hz):
         ax.plot(tracks, mags[:, j], marker=".", ms=3, lw=0.8, label=f"{f:g} Hz")
     ax.set_xlabel("track")
-    ax.set_ylabel(r"$|H_{CL}|$ minus its mean over tracks (track/track)")
+    ax.set_ylabel(r"$|H_{CL}|$ minus its mean over tracks (dimensionless)")
     ax.legend()
     ax.set_title("Fig. 3. Closed-loop magnitude versus track (56-track encoder period)")
     fig.tight_layout()

@@ -417,7 +417,7 @@ def population_summary(table, variants, tracks_per_surface: int):
             continue
         row("time saved per 1000 seeks (s)", v, f"saved_s_per_1000_seeks_{v}", np.min)
         row(
-            f"time saved per surface of {tracks_per_surface} tracks (s)",
+            f"time saved per surface of {tracks_per_surface:,} seeks (s)",
             v,
             f"saved_s_per_surface_{v}",
             np.min,
