@@ -32,6 +32,7 @@ from adaptive_inverse.validation import (  # noqa: E402
     check_results,
     check_schema,
     load_loop,
+    remember_truth_verdicts,
 )
 from adaptive_inverse.scope import resolve  # noqa: E402
 from adaptive_inverse.defaults import canonical_order  # noqa: E402
@@ -60,9 +61,11 @@ _resolved = canonical_order(_resolved)
 config.clear()
 config.update(_resolved)
 if workflow.is_main_process:
-    # the checks that involve several keys (about 3 s: every scenario's truth loop), and
+    # the checks that involve several keys (every scenario's truth loop: about 3 s cold,
+    # each distinct plant's verdict kept in .snakemake/ for the next DAG build), and
     # intermediates damaged behind Snakemake's back (e.g. truncated, mtime restored); a
     # job's own Snakemake (a cluster job, a run: step) has the config the main process checked
+    remember_truth_verdicts(Path(".snakemake") / "adaptive_inverse" / "truth_verdicts.json")
     check_consistency(config, LOOP)
     check_results(Path("results"))
 

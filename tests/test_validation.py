@@ -3,6 +3,7 @@
 Non-finite values, cross-key conflicts, scenarios.
 """
 
+import json
 import math
 
 import pytest
@@ -369,3 +370,37 @@ def test_the_population_refuses_the_covariance_form_it_does_not_batch():
     # the sensitivity scenarios measure the covariance form instead (the default config does)
     scenario = {"name": "c", "rls": {"form": "covariance"}}
     assert problems({"sensitivity": {"scenarios": [scenario]}}) == []
+
+
+def test_the_checks_verdicts_persist_between_processes(monkeypatch, tmp_path):
+    """What the DAG build remembers in .snakemake/: a second check of the same study neither
+    simulates a truth loop nor designs a prefilter; a damaged file is a cold start; another
+    source of the package is another key."""
+    from adaptive_inverse import validation
+
+    cfg = with_defaults({"sensitivity": {"scenarios": []}, "sweeps": {"studies": []}})
+    store = tmp_path / "verdicts.json"
+    monkeypatch.setattr(validation, "_TRUTH_VERDICTS", {})
+    monkeypatch.setattr(validation, "_TRUTH_NEW", set())
+    monkeypatch.setattr(validation, "_TRUTH_FILE", None)
+    validation.remember_truth_verdicts(store)  # no file yet: a cold start
+    check_consistency(cfg, LOOP)
+    assert store.is_file() and len(json.loads(store.read_text())) >= 2  # truth and seek_step
+    # a new process: only the file
+    monkeypatch.setattr(validation, "_TRUTH_VERDICTS", {})
+
+    def boom(*a, **k):
+        raise AssertionError("recomputed")
+
+    monkeypatch.setattr(validation, "_truth_problems", boom)
+    monkeypatch.setattr("adaptive_inverse.prefilter.seek_step", boom)
+    validation.remember_truth_verdicts(store)
+    check_consistency(cfg, LOOP)
+    # another package source: nothing is reused
+    monkeypatch.setattr(validation, "_SOURCE_DIGEST", b"other code")
+    with pytest.raises(AssertionError, match="recomputed"):
+        check_consistency(cfg, LOOP)
+    store.write_text("{not json")
+    monkeypatch.setattr(validation, "_TRUTH_VERDICTS", {})
+    validation.remember_truth_verdicts(store)  # damaged: ignored
+    assert validation._TRUTH_VERDICTS == {}

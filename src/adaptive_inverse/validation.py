@@ -279,7 +279,14 @@ def cross_problems(config: dict, loop=None) -> list[str]:
         lines += truth_problems(config, loop)
         from .prefilter import MIN_SEEK_STEP, seek_step
 
-        step = seek_step(prefilter["order"], prefilter["corner_hz"], loop.dt, seeks["kf"] + 1)
+        step = remembered(
+            "seek_step",
+            [prefilter["order"], prefilter["corner_hz"], seeks["kf"] + 1],
+            loop,
+            lambda: float(
+                seek_step(prefilter["order"], prefilter["corner_hz"], loop.dt, seeks["kf"] + 1)
+            ),
+        )
         if not step >= MIN_SEEK_STEP:
             lines.append(
                 f"prefilter.corner_hz = {prefilter['corner_hz']:g} (prefilter.order = "
@@ -329,23 +336,90 @@ def truth_problems(config: dict, loop) -> list[str]:
     diverge mid-run, or give an identification of nothing physical.
 
     Each distinct plant is checked once per process: the scenarios and sweep values
-    that leave the plant as the study's have it (most of them) reuse its verdict."""
+    that leave the plant as the study's have it (most of them) reuse its verdict.  With
+    :func:`remember_truth_verdicts` the verdicts also persist between processes (the
+    workflow's DAG builds), keyed by the plant, the loop and the package's source."""
+    payload = [config["plant"], float(config["identification"]["rms"])]
+    return list(remembered("truth", payload, loop, lambda: _truth_problems(config, loop)))
+
+
+def remembered(kind: str, payload, loop, compute):
+    """``compute()``'s value for this ``kind``, ``payload`` (JSON-able), closed loop and
+    package source: computed once per process, or read from the file of
+    :func:`remember_truth_verdicts`."""
+    import hashlib
     import json
 
-    key = (
-        json.dumps(config["plant"], sort_keys=True, default=str),
-        float(config["identification"]["rms"]),
-        loop.dt,
-        loop.num.tobytes(),
-        loop.den.tobytes(),
-    )
+    key = hashlib.sha256(
+        json.dumps([kind, payload, loop.dt], sort_keys=True, default=str).encode()
+        + loop.num.tobytes()
+        + loop.den.tobytes()
+        + _source_digest()
+    ).hexdigest()
     if key not in _TRUTH_VERDICTS:
-        _TRUTH_VERDICTS[key] = _truth_problems(config, loop)
-    return list(_TRUTH_VERDICTS[key])
+        _TRUTH_VERDICTS[key] = compute()
+        _TRUTH_NEW.add(key)
+    return _TRUTH_VERDICTS[key]
 
 
-#: truth_problems' verdicts by plant, identification amplitude and loop.
+#: truth_problems' verdicts by a digest of plant, identification amplitude, loop and code.
 _TRUTH_VERDICTS: dict = {}
+#: The file they persist in (None: this process only); :func:`remember_truth_verdicts`.
+_TRUTH_FILE = None
+#: Verdicts computed since the file was last written.
+_TRUTH_NEW: set = set()
+
+
+def remember_truth_verdicts(path) -> None:
+    """Keep the checks' verdicts (:func:`truth_problems`, the prefilter's passed step) in
+    ``path`` (JSON) between processes: a no-op rerun of the workflow then neither simulates
+    nor imports ``scipy.signal`` for them (about 3 s of each DAG build).  A missing or
+    unreadable file is a cold start."""
+    import json
+    from pathlib import Path
+
+    global _TRUTH_FILE
+    _TRUTH_FILE = Path(path)
+    try:
+        stored = json.loads(_TRUTH_FILE.read_text())
+    except (OSError, ValueError):
+        return
+    if isinstance(stored, dict):
+        _TRUTH_VERDICTS.update(
+            {k: v for k, v in stored.items() if isinstance(v, (list, float)) and len(k) == 64}
+        )
+
+
+def _store_truth_verdicts() -> None:
+    if _TRUTH_FILE is None or not _TRUTH_NEW:
+        return
+    import json
+
+    from .io import atomic_write
+
+    try:
+        with atomic_write(_TRUTH_FILE) as tmp:
+            tmp.write_text(json.dumps(_TRUTH_VERDICTS, sort_keys=True))
+        _TRUTH_NEW.clear()
+    except OSError:
+        pass  # a cache: the verdicts are recomputed next time
+
+
+def _source_digest() -> bytes:
+    """Digest of the package's Python source (a verdict is as current as the code)."""
+    global _SOURCE_DIGEST
+    if _SOURCE_DIGEST is None:
+        import hashlib
+        from pathlib import Path
+
+        h = hashlib.sha256()
+        for f in sorted(Path(__file__).resolve().parent.glob("*.py")):
+            h.update(f.name.encode() + f.read_bytes())
+        _SOURCE_DIGEST = h.digest()
+    return _SOURCE_DIGEST
+
+
+_SOURCE_DIGEST = None
 
 
 def _truth_problems(config: dict, loop) -> list[str]:
@@ -524,6 +598,7 @@ def check_consistency(config: dict, loop=None) -> None:
             + sweep_problems(config, loop)
             + population_problems(config, loop)
         )
+    _store_truth_verdicts()
     _raise(problems)
 
 
