@@ -129,3 +129,30 @@ def test_the_installed_console_script_reports_the_wheels_version(tmp_path):
         [str(script), "run", "--help"], cwd=elsewhere, env=env, capture_output=True, text=True
     )
     assert usage.returncode == 0 and usage.stdout.startswith("usage: adaptive-inverse run")
+
+
+def test_the_rules_code_inputs_scan_finds_every_import_ast_finds():
+    """``workflow_env.module_imports`` (the DAG's text scan for ``src()``) against ``ast``
+    on every module of the package: nothing dropped (a rule would not rerun on a change
+    of code it uses)."""
+    import ast
+    from pathlib import Path
+
+    import adaptive_inverse
+    from adaptive_inverse.workflow_env import module_imports
+
+    package = Path(adaptive_inverse.__file__).parent
+    for path in sorted(package.glob("*.py")):
+        found = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                if node.module:
+                    found.add(node.module.split(".")[0])
+                else:
+                    found.update(alias.name for alias in node.names)
+            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith(
+                "adaptive_inverse."
+            ):
+                found.add(node.module.split(".")[1])
+        found = {m for m in found if (package / f"{m}.py").is_file()}
+        assert found <= module_imports(package, path.stem), path.name

@@ -404,3 +404,31 @@ def test_the_checks_verdicts_persist_between_processes(monkeypatch, tmp_path):
     monkeypatch.setattr(validation, "_TRUTH_VERDICTS", {})
     validation.remember_truth_verdicts(store)  # damaged: ignored
     assert validation._TRUTH_VERDICTS == {}
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {"plant": {"sensor_noise": 5.0, "sensor_nosie": 1}},
+        {"plant": 5},
+        {"nonsense": {}, "rls": {"form": "qr"}},
+        {"sweeps": {"studies": [{"name": "x", "key": "rls.p0"}]}},
+        {"seeks": {"kf": "twelve", "n_seeks": -1}},
+    ],
+)
+def test_section_by_section_validation_gives_the_whole_validation_s_errors(overrides):
+    """schema_problems validates each section once per distinct content (the scenarios share
+    most of the study's); its errors are those of one validation of the whole config."""
+    import jsonschema
+
+    from adaptive_inverse.validation import _schema_errors
+
+    cfg = with_defaults({})
+    for k, v in overrides.items():
+        cfg[k] = {**cfg[k], **v} if isinstance(v, dict) and isinstance(cfg.get(k), dict) else v
+    whole = jsonschema.Draft202012Validator(schema()).iter_errors(cfg)
+    want = sorted((tuple(map(str, e.path)), e.validator, e.message) for e in whole)
+    got = sorted(
+        (tuple(map(str, e.path)), e.validator, e.message) for e in _schema_errors(cfg, schema())
+    )
+    assert got == want and want

@@ -8,6 +8,7 @@ that involve several keys.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import jsonschema
 import yaml
@@ -60,8 +61,7 @@ def schema_problems(config: dict, schema: dict) -> list[str]:
     lines = nonfinite_problems(config)
     if lines:
         return lines
-    validator = jsonschema.Draft202012Validator(schema)
-    for err in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.path))):
+    for err in sorted(_schema_errors(config, schema), key=lambda e: list(map(str, e.path))):
         if err.validator == "additionalProperties":
             allowed = ", ".join(sorted(err.schema.get("properties", {})))
             extra = sorted(set(err.instance) - set(err.schema.get("properties", {})))
@@ -85,6 +85,67 @@ def schema_problems(config: dict, schema: dict) -> list[str]:
         else:
             lines.append(f"{_where(err.path)}: {err.message}")
     return lines
+
+
+@dataclass(frozen=True)
+class _SchemaError:
+    """The parts of a ``jsonschema`` error :func:`schema_problems` reads, path from the top."""
+
+    path: tuple
+    validator: str
+    validator_value: object
+    instance: object
+    schema: dict
+    message: str
+
+
+def _schema_errors(config: dict, schema: dict) -> list[_SchemaError]:
+    """``jsonschema`` errors of ``config``, validated section by section: a section equal to
+    one validated before in this process (the scenarios and sweep values share most of the
+    study's) is not validated again.  The same errors as one validation of the whole."""
+    import json
+
+    props = schema.get("properties", {})
+    # the top level: the sections' names and types only, then each section on its own
+    errors = [_error(e, ()) for e in _validator(schema).iter_errors(config)]
+    for name, section in config.items():
+        if name not in props:
+            continue
+        key = (id(schema), name, json.dumps(section, sort_keys=True, default=repr))
+        if key not in _SECTION_ERRORS:
+            _SECTION_ERRORS[key] = [
+                _error(e, (name,)) for e in _validator(schema, name).iter_errors(section)
+            ]
+        errors += _SECTION_ERRORS[key]
+    return errors
+
+
+_SECTION_ERRORS: dict = {}
+
+
+def _error(err, prefix: tuple) -> _SchemaError:
+    return _SchemaError(
+        path=(*prefix, *err.path),
+        validator=err.validator,
+        validator_value=err.validator_value,
+        instance=err.instance,
+        schema=err.schema,
+        message=err.message,
+    )
+
+
+def _validator(schema: dict, name=None):
+    """A validator of ``schema`` (or of its section ``name``), one per schema object."""
+    key = (id(schema), name)
+    if key not in _VALIDATORS:
+        sub = schema if name is None else schema["properties"][name]
+        if name is None:
+            sub = {**schema, "properties": {n: {} for n in schema.get("properties", {})}}
+        _VALIDATORS[key] = (schema, jsonschema.Draft202012Validator(sub))  # keeps id valid
+    return _VALIDATORS[key][1]
+
+
+_VALIDATORS: dict = {}
 
 
 #: Unity DC gain to this tolerance counts as unity.

@@ -1,6 +1,5 @@
 # Shared helpers: config sections for params, source dependencies for inputs,
 # and the one place that names every per-seed file.
-import ast
 from functools import lru_cache
 from pathlib import Path
 
@@ -11,6 +10,7 @@ from adaptive_inverse.loop_suite import STW_NAMES, corner_label, selected_loops
 from adaptive_inverse.population import chunk_bounds
 from adaptive_inverse.report import scope_as_text
 from adaptive_inverse.validation import BASE_SCENARIOS
+from adaptive_inverse.workflow_env import module_imports
 from adaptive_inverse.sweeps import override, swept_variants, value_label
 from adaptive_inverse.variants import VARIANT_SECTIONS
 from adaptive_inverse.version import version_info
@@ -82,20 +82,8 @@ def settings_params():
 
 @lru_cache(maxsize=None)
 def _module_imports(mod):
-    """adaptive_inverse modules imported by one module (relative imports)."""
-    tree = ast.parse((PACKAGE / f"{mod}.py").read_text())
-    found = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom) and node.level == 1:
-            if node.module:
-                found.add(node.module.split(".")[0])
-            else:
-                found.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith(
-            "adaptive_inverse."
-        ):
-            found.add(node.module.split(".")[1])
-    return found
+    """adaptive_inverse modules imported by one module."""
+    return module_imports(PACKAGE, mod)
 
 
 def src(*mods):
