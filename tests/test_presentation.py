@@ -260,19 +260,24 @@ HOSTILE = [
 ]
 
 
-def _pandoc_html(markdown: str) -> str:
+def _pandoc(markdown: str, to: str = "html") -> str:
+    """``markdown`` through the paper's pandoc reader, written as ``to``."""
     import subprocess
 
     import pypandoc
 
     proc = subprocess.run(
-        [pypandoc.get_pandoc_path(), "-f", paper.READER, "-t", "html", "--wrap=none"],
+        [pypandoc.get_pandoc_path(), "-f", paper.READER, "-t", to, "--wrap=none"],
         input=markdown,
         capture_output=True,
         text=True,
         check=True,
     )
     return proc.stdout.strip()
+
+
+def _pandoc_html(markdown: str) -> str:
+    return _pandoc(markdown, "html")
 
 
 @pytest.mark.parametrize("name", HOSTILE)
@@ -318,21 +323,6 @@ def test_the_report_s_scope_notes_are_text():
     assert out["notes"][0]["why"] == "loop \\*a\\*" and out["paper_loop"] is False
 
 
-def _pandoc_typst(markdown: str) -> str:
-    import subprocess
-
-    import pypandoc
-
-    proc = subprocess.run(
-        [pypandoc.get_pandoc_path(), "-f", paper.READER, "-t", "typst", "--wrap=none"],
-        input=markdown,
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    return proc.stdout.strip()
-
-
 @pytest.mark.parametrize("name", HOSTILE)
 def test_a_user_string_reaches_the_pdf_source_as_text(name):
     """The PDF's typst source: every character typst reads as code or markup (``#`` starts
@@ -340,7 +330,7 @@ def test_a_user_string_reaches_the_pdf_source_as_text(name):
     content) is escaped, so ``#read("secret.txt")`` is printed, never run."""
     from adaptive_inverse.report import markdown_text
 
-    out = _pandoc_typst(markdown_text(name))
+    out = _pandoc(markdown_text(name), "typst")
     i = 0
     while i < len(out):
         c = out[i]
