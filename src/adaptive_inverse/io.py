@@ -261,18 +261,31 @@ def log_to(path):
             root.removeHandler(handler)
 
 
-def read_seek_table(path, n_seeks: int):
-    """A per-seek table (``results/seeks/{variant}.csv``), checked whole: seeks
-    ``1..n_seeks`` in order, each with its settling time.  A truncated table is refused
-    with its path and the remedy instead of being read as a shorter run."""
+def read_csv_with(path, columns, missing: str | None = None):
+    """An intermediate CSV with at least ``columns``: :class:`CorruptFileError` naming the
+    file (and the remedy) if it cannot be read or lacks one (``missing``: the message then;
+    default, the missing columns)."""
     import pandas as pd
 
     try:
         frame = pd.read_csv(path)
     except (OSError, ValueError) as exc:
         raise corrupt_file(path, f"not a readable CSV ({exc})") from exc
-    if not {"seek", "settling_time"} <= set(frame.columns):
-        raise corrupt_file(path, "not a per-seek table (no seek and settling_time columns)")
+    if not set(columns) <= set(frame.columns):
+        lost = sorted(set(columns) - set(frame.columns))
+        raise corrupt_file(path, missing or f"missing columns {lost}")
+    return frame
+
+
+def read_seek_table(path, n_seeks: int):
+    """A per-seek table (``results/seeks/{variant}.csv``), checked whole: seeks
+    ``1..n_seeks`` in order, each with its settling time.  A truncated table is refused
+    with its path and the remedy instead of being read as a shorter run."""
+    frame = read_csv_with(
+        path,
+        {"seek", "settling_time"},
+        "not a per-seek table (no seek and settling_time columns)",
+    )
     if not np.array_equal(frame.seek.to_numpy(), np.arange(1, n_seeks + 1)):
         raise corrupt_file(
             path, f"holds {len(frame)} rows; the run has seeks 1..{n_seeks}, one row each"

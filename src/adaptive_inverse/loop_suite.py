@@ -346,17 +346,9 @@ def read_suite_run(path, loop: str, stw: str, corner: str, seeds, variants):
     """One ``loop_suite_run`` CSV, checked whole: a row per seed and variant, all of the
     loop, STW setting and corner its path names.  A truncated or swapped file is refused
     with its path and the remedy instead of being tabulated as the suite."""
-    import pandas as pd
+    from .io import corrupt_file, read_csv_with
 
-    from .io import corrupt_file
-
-    try:
-        frame = pd.read_csv(path)
-    except (OSError, ValueError) as exc:
-        raise corrupt_file(path, f"not a readable CSV ({exc})") from exc
-    want = {"loop", "stw_effects", "corner", "seed", "variant", "steady_mean"}
-    if not want <= set(frame.columns):
-        raise corrupt_file(path, f"missing columns {sorted(want - set(frame.columns))}")
+    frame = read_csv_with(path, {"loop", "stw_effects", "corner", "seed", "variant", "steady_mean"})
     expected = sorted((int(s), str(v)) for s in seeds for v in variants)
     got = sorted(zip(frame.seed.astype(int), frame.variant.astype(str), strict=True))
     labels = {

@@ -157,17 +157,9 @@ def read_point(path, variants, seeds, n_seeks: int):
     ``1..n_seeks`` each.  A truncated file (its modification time restored, so Snakemake
     trusts it) is refused with its path and the remedy instead of being summarised as if
     it held the study."""
-    import pandas as pd
+    from .io import corrupt_file, read_csv_with
 
-    from .io import corrupt_file
-
-    try:
-        frame = pd.read_csv(path)
-    except (OSError, ValueError) as exc:
-        raise corrupt_file(path, f"not a readable CSV ({exc})") from exc
-    want = {"variant", "seed", "seek", "settling_time", "censored"}
-    if not want <= set(frame.columns):
-        raise corrupt_file(path, f"missing columns {sorted(want - set(frame.columns))}")
+    frame = read_csv_with(path, {"variant", "seed", "seek", "settling_time", "censored"})
     expected = len(variants) * len(seeds) * n_seeks
     counts = frame.groupby(["variant", "seed"]).seek.agg(["count", "min", "max"])
     complete = (

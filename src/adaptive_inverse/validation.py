@@ -138,9 +138,10 @@ def _validator(schema: dict, name=None):
     """A validator of ``schema`` (or of its section ``name``), one per schema object."""
     key = (id(schema), name)
     if key not in _VALIDATORS:
-        sub = schema if name is None else schema["properties"][name]
-        if name is None:
+        if name is None:  # the top level: the sections' names, each section accepted as is
             sub = {**schema, "properties": {n: {} for n in schema.get("properties", {})}}
+        else:
+            sub = schema["properties"][name]
         _VALIDATORS[key] = (schema, jsonschema.Draft202012Validator(sub))  # keeps id valid
     return _VALIDATORS[key][1]
 
