@@ -94,6 +94,7 @@ rule all:
     input:
         rules.paper.output.html,
         rules.paper.output.pdf,
+        rules.paper.output.claims,
         ALL_FIGURES,
         ALL_TABLES,
         FIDELITY_TABLE,

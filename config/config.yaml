@@ -150,6 +150,10 @@ sensitivity:                    # what else was tried: each scenario changes a f
       identification: {rms: 0.35355339}
     - name: identified at half the amplitude (0.1 track rms)
       identification: {rms: 0.1}
+    - name: "nominal loop at the seeks' amplitude (pivot reference 0.354 track rms)"
+      plant: {pivot_reference_rms: 0.35355339}
+    - name: "nominal loop at the seeks' amplitude, x_b 1.2 tracks"
+      plant: {pivot_reference_rms: 0.35355339, pivot_breakaway: 1.2}
     - name: pivot breaks loose later (x_b 2 tracks)
       plant: {pivot_breakaway: 2.0}
     - name: pivot breaks loose sooner (x_b 1.2 tracks)

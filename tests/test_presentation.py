@@ -1,6 +1,8 @@
 """What the paper and the report show besides the results: numbers to meaningful digits,
 the version and git commit they were built from, wide tables that fit the page."""
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -339,3 +341,21 @@ def test_a_user_string_reaches_the_pdf_source_as_text(name):
             continue
         assert c not in "#$<>@*_`[]", (c, out)
         i += 1
+
+
+def test_the_papers_figures_and_tables_are_numbered_in_order_of_first_mention():
+    """Figs. S1-S10 and Tables I-VIII are first named (and placed) in the order of their numbers,
+    and each figure the source places is placed once."""
+    import re
+
+    source = (Path(__file__).resolve().parents[1] / "paper" / "paper.md").read_text()
+    roman = ["I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X"]
+    figs = [int(n) for n in re.findall(r"Fig\. S(\d+)", source)]
+    first = list(dict.fromkeys(figs))
+    assert first == sorted(first) == list(range(1, len(first) + 1)), first
+    tables = [roman.index(t) + 1 for t in re.findall(r"Table ([IVX]+)\b", source)]
+    first = list(dict.fromkeys(tables))
+    assert first == sorted(first) == list(range(1, len(first) + 1)), first
+    placed = re.findall(r'figure\(\s*"(figS\d+)_', source)
+    assert [int(p[4:]) for p in placed] == sorted(int(p[4:]) for p in placed), placed
+    assert len(placed) == len(set(placed))

@@ -178,3 +178,15 @@ def test_every_assumption_is_listed_and_measured_by_the_default_study():
             assert kind == "sweep", row.measured_by
             name, value = (x.strip() for x in what.split("="))
             assert value in sweeps[name], row.measured_by
+
+
+def test_the_loop_suite_is_the_size_the_readme_says():
+    """The README's "eq. (10) and seven loops built from physical parameters": the suite file."""
+    from adaptive_inverse.loop_suite import load_suite
+
+    words = ["one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten"]
+    shown = re.search(r"on eq\. \(10\) and\s+(\w+) loops built from physical parameters", README)
+    assert shown, "the README says how many loops the suite has"
+    loops = load_suite(ROOT / "data" / "loop_suite.yaml")
+    built = [lp for lp in loops if lp.model_file is None]
+    assert words.index(shown.group(1)) + 1 == len(built) == len(loops) - 1

@@ -92,7 +92,7 @@ def test_end_to_end_outputs(study):
     }
     assert longrun["structure_changed_percent"].notna().all()
     assert (longrun.groupby("variant").size() == 4).all()  # 400 seeks in blocks of 100
-    assert "Long runs" in html and (study / "results" / "figures" / "figS5_longrun.png").exists()
+    assert "Long runs" in html and (study / "results" / "figures" / "figS6_longrun.png").exists()
 
 
 def test_report_holds_the_description_the_paper_every_table_and_figure(study):
@@ -112,7 +112,7 @@ def test_report_holds_the_description_the_paper_every_table_and_figure(study):
     for png in figures:  # every figure, labelled with its number
         assert png.name in report, png.name
     assert '"figure": "Fig. \\u20074", "shows": "settling time, fixed inverse"' in report
-    assert '"figure": "Fig. S5"' in report and '"figure": "Fig. S8"' in report
+    assert '"figure": "Fig. S\\u20076"' in report and '"figure": "Fig. S\\u20079"' in report
     assert '"table": "Table VIII"' in report
     # Chromium refuses data URLs over 2 MB: the paper must stay below to show in the report
     assert (study / "results" / "paper" / "paper.html").stat().st_size < 1_400_000
@@ -205,7 +205,7 @@ def test_population_outputs(study):
     summary = pd.read_csv(tables / "population_summary.csv")
     assert set(summary.variant) == {"nonadaptive", "adaptive_lpf_reset"}
     assert (summary.drives == 6).all()
-    assert (study / "results" / "figures" / "figS8_population.png").exists()
+    assert (study / "results" / "figures" / "figS9_population.png").exists()
     html = (study / "results" / "paper" / "paper.html").read_text()
     assert "A population of drives" in html and "Table VIII" in html
 
@@ -246,7 +246,7 @@ def test_inverse_comparison_outputs(study):
     runs = ["fixed_steady", "adaptive_startup", "adaptive_steady"]
     diff = ran.loc[("taylor", 0), runs] - ran.loc[("npz_ignore", 0), runs]
     assert (diff.abs() < 0.1).all()
-    assert (study / "results" / "figures" / "figS6_inverse_comparison.png").exists()
+    assert (study / "results" / "figures" / "figS7_inverse_comparison.png").exists()
     tracking = pd.read_csv(study / "results" / "tables" / "nmp_tracking.csv")
     assert list(tracking.variant) == [
         "adaptive_baseline",
@@ -256,7 +256,7 @@ def test_inverse_comparison_outputs(study):
     ]
     counts = tracking.seeks_with_true_count + tracking.seeks_with_more + tracking.seeks_with_fewer
     assert (counts == tracking.seeks).all() and (tracking.seeks == 60).all()
-    assert (study / "results" / "figures" / "figS7_nmp_tracking.png").exists()
+    assert (study / "results" / "figures" / "figS8_nmp_tracking.png").exists()
     html = (study / "results" / "paper" / "paper.html").read_text()
     assert "NMP inverses compared" in html and "Table VI" in html
 
@@ -470,6 +470,48 @@ def test_paper_builds_without_system_pandoc_or_tex(study, tmp_path):
     assert proc.returncode == 0, (proc.stdout + proc.stderr)[-3000:]
     pdf = (study / "results" / "paper" / "paper.pdf").read_bytes()
     assert pdf[:4] == b"%PDF" and b"typst" in pdf.lower()
+
+
+def test_the_paper_writes_its_ledger_of_claims(study):
+    """results/paper/claims.csv: every claim of the paper once, asserted ones all held (the
+    build stopped otherwise), both kinds present, each with the numbers it rests on."""
+    table = pd.read_csv(study / "results" / "paper" / "claims.csv")
+    assert table.claim.is_unique and len(table) >= 10
+    assert set(table.kind) == {"asserted", "generated"}
+    assert table[table.kind == "asserted"].holds.all()
+    assert table.evidence.str.contains("=").all()
+    md = _paper_markdown(study)
+    asserted = table[table.kind == "asserted"]
+    for printed in asserted.printed:
+        assert " ".join(printed.split())[:40] in " ".join(md.split()), printed
+
+
+def test_a_result_that_falsifies_a_claim_fails_the_paper_naming_it(study, tmp_path):
+    """The flip test: the sensitivity row "identified at half the amplitude" made faster than the
+    calibration falsifies the paper's "identified at 0.1 track rms it grows"; the build stops
+    with the claim named, and writes no paper."""
+    from adaptive_inverse.paper import PaperBuildError, build_paper
+
+    results = tmp_path / "results"
+    shutil.copytree(study / "results", results, symlinks=True)
+    sens = results / "tables" / "sensitivity.csv"
+    table = pd.read_csv(sens)
+    half = table.scenario.str.startswith("identified at half the amplitude")
+    assert half.sum() == 1, "the small study runs the scenario the claim reads"
+    table.loc[half, "nonadaptive_mean"] = table.loc[0, "nonadaptive_mean"] - 1.0
+    table.to_csv(sens, index=False)
+    out = tmp_path / "out"
+    with pytest.raises(PaperBuildError) as err:
+        build_paper(
+            study / "paper" / "paper.md",
+            results,
+            out / "paper.html",
+            out / "paper.pdf",
+            out / "paper.ipynb",
+            claims_out=out / "claims.csv",
+        )
+    assert "identified_at_half_amplitude_misidentification_grows" in str(err.value)
+    assert not out.exists() or not any(out.iterdir())
 
 
 # --- corrupt intermediates and the code the jobs run

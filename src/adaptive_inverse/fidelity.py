@@ -143,6 +143,9 @@ def run_metrics(
     lpf, rst = runs.get("adaptive_lpf"), runs.get("adaptive_lpf_reset")
     if lpf is not None:
         m["lpf_first5_median"] = float(np.median(lpf.settling[:5]))
+        # seek 1: the unity-gain start inverts to r = y_d, so this is the truth's own
+        # response to y_d at seek amplitude (eq. (10) alone: 26 samples; the paper's STW: 25)
+        m["lpf_seek1"] = float(lpf.settling[0])
         m["lpf_late_median"] = float(np.median(lpf.settling[20:]))
     if rst is not None:
         ts = rst.settling

@@ -34,11 +34,14 @@ def theta_labels(n: int, m: int) -> list[str]:
     ]
 
 
-def _title(ax, title: str, width: int = 66) -> None:
-    """A figure title wrapped to the axes' width."""
+def _title(ax, title: str | None, width: int = 66) -> None:
+    """A title wrapped to the axes' width, if one is given.  The pipeline's figures have none:
+    the paper's and the report's captions number and name them, and a title in the image
+    would repeat the caption."""
     import textwrap
 
-    ax.set_title(textwrap.fill(title, width))
+    if title:
+        ax.set_title(textwrap.fill(title, width))
 
 
 def _db(x):
@@ -86,7 +89,6 @@ def fig1_block_diagram():
     _arrow(ax, (7.5, 0.5), (8.4, 0.5), r"$y$")
     ax.set_xlim(0, 8.6)
     ax.set_ylim(-0.1, 1.1)
-    ax.set_title("Fig. 1. NMP dynamic inversion for settling time reduction")
     return fig
 
 
@@ -132,10 +134,6 @@ def fig7_timing_diagram(n: int, kf: int):
     )
     ax.set_xlim(0, 8.2)
     ax.set_ylim(0.0, 2.45)
-    ax.set_title(
-        r"Fig. 7. Timing: when $\phi(i, j)$ is measured and $\hat\theta$, "
-        r"$\hat\theta_{inv}$ are updated"
-    )
     return fig
 
 
@@ -165,7 +163,6 @@ def fig6_block_diagram():
     ax.text(1.2, 0.7, r"$\hat\theta_{inv}$" "\n(held over the\nnext seek)", ha="center", fontsize=9)
     ax.set_xlim(0, 8.6)
     ax.set_ylim(-0.8, 2.6)
-    ax.set_title("Fig. 6. Indirect adaptive dynamic inversion")
     return fig
 
 
@@ -205,7 +202,6 @@ def fig2_frf(
     ap.set_xlabel("frequency (Hz)")
     am.set_ylim(-40, 15)
     am.legend(loc="lower left")
-    am.set_title("Fig. 2. Identified and modelled closed-loop frequency responses")
     fig.tight_layout()
     return fig
 
@@ -218,7 +214,6 @@ def fig3_magnitude_vs_track(tracks, mags, at_hz=(100, 1000, 3000)):
     ax.set_xlabel("track")
     ax.set_ylabel(r"$|H_{CL}|$ minus its mean over tracks (dimensionless)")
     ax.legend()
-    ax.set_title("Fig. 3. Closed-loop magnitude versus track (56-track encoder period)")
     fig.tight_layout()
     return fig
 
@@ -226,7 +221,7 @@ def fig3_magnitude_vs_track(tracks, mags, at_hz=(100, 1000, 3000)):
 # --- seek runs
 
 
-def fig_settling_vs_seek(settling, censored, title, ideal=None, ylim_max=None):
+def fig_settling_vs_seek(settling, censored, title=None, ideal=None, ylim_max=None):
     """Settling time per seek (Figs. 4, 11, 13), simulated ideal drawn as a line, and
     the distribution of t_s beside it (a histogram on the same axis)."""
     settling = np.asarray(settling)
@@ -258,13 +253,14 @@ def fig_settling_vs_seek(settling, censored, title, ideal=None, ylim_max=None):
     ax.set_xlabel("seek number")
     ax.set_ylabel("settling time $t_s$ (samples)")
     ax.set_ylim(0, top)
-    ax.legend(loc="upper right")
+    # above the axes, never over the seeks
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=2, frameon=False, fontsize=7)
     _title(ax, title)
     fig.tight_layout()
     return fig
 
 
-def fig_trajectories(y, ideal, window, title, highlight=None, show_all=True, *, dt):
+def fig_trajectories(y, ideal, window, title=None, highlight=None, show_all=True, *, dt):
     """Output trajectories (Figs. 5, 8, 10): all seeks, their average, the ideal, the band."""
     y = np.asarray(y)
     k = np.arange(y.shape[1])
@@ -306,13 +302,13 @@ def fig_trajectories(y, ideal, window, title, highlight=None, show_all=True, *, 
     return fig
 
 
-def fig_theta(theta, n, title):
+def fig_theta(theta, n, title=None):
     """Parameter estimates at the end of each seek (Figs. 9, 12); ``n`` poles."""
     theta = np.asarray(theta)
     m = theta.shape[1] - n - 1
     labels = theta_labels(n, m)
     seeks = np.arange(1, theta.shape[0] + 1)
-    fig, (aa, ab) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
+    fig, (aa, ab) = plt.subplots(2, 1, figsize=(7.4, 5.0), sharex=True)
     for j in range(n):
         aa.plot(seeks, theta[:, j], lw=0.8, label=labels[j])
     for j in range(n, theta.shape[1]):
@@ -320,14 +316,15 @@ def fig_theta(theta, n, title):
     aa.set_ylabel(r"$\hat a_i(i, k_f)$ (dimensionless)")
     ab.set_ylabel(r"$\hat b_i(i, k_f)$ (dimensionless)")
     ab.set_xlabel("seek number")
-    aa.legend(ncol=min(n, 7), loc="upper right", fontsize=7)
-    ab.legend(ncol=min(m + 1, 7), loc="upper right", fontsize=7)
+    # beside the axes, never over the estimates
+    for ax in (aa, ab):
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     _title(aa, title)
     fig.tight_layout()
     return fig
 
 
-def fig_identified_vs_true(freqs_hz, H_true, models, title):
+def fig_identified_vs_true(freqs_hz, H_true, models, title=None):
     """Diagnostic: final RLS models of each variant vs the true closed loop."""
     fig, (am, ap) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
     am.semilogx(freqs_hz, _db(H_true), "k", lw=2, label="true closed loop (last track)")
@@ -346,14 +343,14 @@ def fig_identified_vs_true(freqs_hz, H_true, models, title):
 
 
 def fig_longrun(blocks, ideal: int):
-    """Long runs in blocks (Fig. S5): mean t_s (+- std) and the seeks slower than ideal + 1.
+    """Long runs in blocks (Fig. S6): mean t_s (+- std) and the seeks slower than ideal + 1.
 
     ``blocks`` is the long-run table (one row per run and block, ``variant``
     naming the run: a variant, or a variant with ``_leak`` for leakage).
     """
     from .variants import VARIANT_LABELS
 
-    fig, (at, an) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
+    fig, (at, an) = plt.subplots(2, 1, figsize=(8.0, 5.6), sharex=True)
     for n, (name, rows) in enumerate(blocks.groupby("variant", sort=False)):
         base = name.removesuffix("_leak")
         label = VARIANT_LABELS.get(base, base) + (
@@ -376,17 +373,20 @@ def fig_longrun(blocks, ideal: int):
     at.set_ylabel("$t_s$ per block, mean $\\pm$ std (samples)")
     an.set_ylabel(f"seeks with $t_s > {ideal + 1}$ per block")
     an.set_xlabel("seek number (block centre)")
-    at.legend(loc="upper left", fontsize=7)
-    _title(at, "Fig. S5. Long runs: settling time per block of seeks")
-    fig.tight_layout()
+    handles, labels = at.get_legend_handles_labels()  # below the panels, never over the blocks
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
     return fig
 
 
 #: How the sweep figures name a swept key (with its unit).
+#: A swept key's name in words (the axis label, the paper's captions) and whether its axis is
+#: logarithmic; a key not listed is shown as itself.
 SWEEP_AXES = {
     "prefilter.corner_hz": ("prefilter corner frequency (Hz)", True),
     "trajectory.d": ("trajectory half-length $d$ (samples)", False),
     "inverse.taylor_order": ("Taylor order $m_T$", False),
+    "inverse.method": ("NMP inverse", False),
     "covariance_reset.seek": ("covariance reset seek", True),
     "rls.forgetting": ("forgetting factor $\\lambda$", False),
     "settling.window": ("settling band half-width $w$ (track)", True),
@@ -405,7 +405,7 @@ def fig_sweep(table, key: str, values, startup_seeks: int, name: str = ""):
     xlabel, log_x = SWEEP_AXES.get(key, (key, False))
     numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v in values)
     x_of = dict(zip(table["value"].drop_duplicates(), values, strict=True))
-    fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.4), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.9), sharey=True)
     phases = (
         ("startup", f"start-up (seeks 1-{startup_seeks})"),
         ("steady", f"steady state (seeks {startup_seeks + 1}-)"),
@@ -439,20 +439,18 @@ def fig_sweep(table, key: str, values, startup_seeks: int, name: str = ""):
         ax.set_xlabel(xlabel)
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("mean settling time $t_s$ (samples)")
-    axes[1].legend(fontsize=7, loc="best")
-    fig.suptitle(
-        f"Sweep {name} ({key}): settling time, mean and spread over the seeds", fontsize=10
-    )
-    fig.tight_layout()
+    handles, labels = axes[1].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, 0.16, 1, 1))
     return fig
 
 
 def fig_nmp_tracking(tracks: dict, true_count: int):
-    """Fig. S7: per seek, the NMP zeros of each adaptive estimate and how far the true NMP
+    """Fig. S8: per seek, the NMP zeros of each adaptive estimate and how far the true NMP
     zeros are from the estimate's nearest zeros."""
     from .variants import VARIANT_LABELS
 
-    fig, (ac, ad) = plt.subplots(2, 1, figsize=(7.0, 4.8), sharex=True)
+    fig, (ac, ad) = plt.subplots(2, 1, figsize=(8.0, 5.6), sharex=True)
     for n, (variant, t) in enumerate(tracks.items()):
         seek = np.arange(1, t["n_nmp"].size + 1)
         label = VARIANT_LABELS.get(variant, variant)
@@ -462,18 +460,20 @@ def fig_nmp_tracking(tracks: dict, true_count: int):
     ac.set_ylabel("NMP zeros of the estimate")
     top = max(int(t["n_nmp"].max()) for t in tracks.values()) if tracks else true_count
     ac.set_yticks(range(0, max(top, true_count) + 1))
-    ac.legend(fontsize=7, markerscale=4, loc="lower left", ncol=2)
+    handles, labels = ac.get_legend_handles_labels()  # below the panels, never over the zeros
+    fig.legend(
+        handles, labels, loc="lower center", ncol=2, fontsize=7, markerscale=4, frameon=False
+    )
     ad.set_ylabel("true NMP zeros to the\nestimate's nearest zero")
     ad.set_xlabel("seek number (estimate after the seek)")
     for ax in (ac, ad):
         ax.grid(alpha=0.3)
-    _title(ac, "Fig. S7. NMP zeros of the adaptive estimates, seek by seek")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
     return fig
 
 
 def fig_population(table, variants, tracks_per_surface: int, startup_seeks: int):
-    """Fig. S8: a population of drives -- the distribution over the drives of the mean
+    """Fig. S9: a population of drives -- the distribution over the drives of the mean
     settling time (all seeks; dashed: the steady state) and of the worst steady-state seek
     per variant (ECDFs), and of the servo-track-writer time each adaptive variant saves
     per surface (histogram)."""
@@ -527,17 +527,12 @@ def fig_population(table, variants, tracks_per_surface: int, startup_seeks: int)
     ax.grid(alpha=0.3)
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
-    fig.suptitle(
-        f"Fig. S8. A population of {D} drives: settling time of the fixed inverse of the "
-        "nominal drive's model and of the adaptive inverse",
-        fontsize=10,
-    )
     fig.tight_layout(rect=(0, 0.12, 1, 1))
     return fig
 
 
-def fig_mechanism(freqs_hz, ratio, run, window: float, ideal: int, title: str):
-    """Fig. S9: the seek loop over the identified loop (magnitude and phase), and the
+def fig_mechanism(freqs_hz, ratio, run, window: float, ideal: int, title: str | None = None):
+    """Fig. S1: the seek loop over the identified loop (magnitude and phase), and the
     noise-free errors of one encoder period of fixed-inverse seeks, coloured by the
     encoder gain, against the settling band."""
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.5, 3.6))
@@ -563,7 +558,8 @@ def fig_mechanism(freqs_hz, ratio, run, window: float, ideal: int, title: str):
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=a2, label="encoder gain $k(x)$")
     a2.legend(loc="lower right", fontsize=8)
-    fig.suptitle(title, fontsize=10)
+    if title:
+        fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -608,9 +604,5 @@ def fig_loop_suite(table, ideal_label: str = "ideal $t_s$ of the fit"):
         ax.grid(axis="y", alpha=0.3)
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
-    fig.suptitle(
-        "Fig. S10. The loop suite: steady-state settling time of each variant on each loop",
-        fontsize=10,
-    )
     fig.tight_layout(rect=(0, 0.08, 1, 1))
     return fig

@@ -1,4 +1,4 @@
-"""Fig. S6: the NMP inverses compared (kept apart from :mod:`.figures`, which the
+"""Fig. S7: the NMP inverses compared (kept apart from :mod:`.figures`, which the
 workflow's other figure rules use, because it runs the inverses and the seek module's
 ideal response: a change there reruns only this figure)."""
 
@@ -10,7 +10,7 @@ from .figures import _title, plt  # noqa: F401  (the figure style)
 
 
 def fig_inverse_comparison(B, A, dt: float, settings):
-    """Fig. S6: each NMP inverse on the noise-free model: its ideal response (eq. 9 for
+    """Fig. S7: each NMP inverse on the noise-free model: its ideal response (eq. 9 for
     Taylor) and the magnitude and phase of ``T = H H_inv`` with its delay removed."""
     from .nmp_inverses import OMEGA, compared
 
@@ -21,9 +21,23 @@ def fig_inverse_comparison(B, A, dt: float, settings):
     window = settings.window
     for n, (method, _, label, _, y, T) in enumerate(compared(B, A, settings)):
         ls = styles.get(method, "-")
-        ay.plot(k, y, ls, color=f"C{n}", lw=1.2, label=label)
-        am.plot(f_hz, np.abs(T), ls, color=f"C{n}", lw=1.2)
-        ap.plot(f_hz, np.degrees(np.unwrap(np.angle(T))), ls, color=f"C{n}", lw=1.2)
+        # NPZ-ignore can coincide with the zero-order Taylor inverse (the paper's): open
+        # markers on top keep it visible where the two lines are one
+        marks = (
+            {"marker": "o", "mfc": "none", "ms": 4, "zorder": 5} if method == "npz_ignore" else {}
+        )
+        every = max(f_hz.size // 12, 1)
+        ay.plot(k, y, ls, color=f"C{n}", lw=1.2, label=label, **marks)
+        am.plot(f_hz, np.abs(T), ls, color=f"C{n}", lw=1.2, markevery=every, **marks)
+        ap.plot(
+            f_hz,
+            np.degrees(np.unwrap(np.angle(T))),
+            ls,
+            color=f"C{n}",
+            lw=1.2,
+            markevery=every,
+            **marks,
+        )
     ay.axhspan(
         1 - window, 1 + window, color="tab:green", alpha=0.12, label=f"$\\pm${window:g} track"
     )
@@ -36,6 +50,5 @@ def fig_inverse_comparison(B, A, dt: float, settings):
         ax.title.set_fontsize(9)
         ax.grid(alpha=0.3)
     ay.grid(alpha=0.3)
-    fig.suptitle("Fig. S6. NMP inverses on the fitted model (noise-free)", fontsize=10)
     fig.tight_layout()
     return fig

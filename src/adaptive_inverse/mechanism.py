@@ -10,7 +10,12 @@ difference and what it does to a noise-free seek of the fixed inverse:
 * :func:`noise_free_period`: one encoder period of noise-free seeks with the
   fixed inverse, and :func:`error_table`, per seek: its settling time and the
   extremes of its error after the ideal settling time (the low-frequency
-  overshoot and the undershoot after it, Fig. 5).
+  overshoot and the undershoot after it, Fig. 5);
+* :func:`first_seek_table`: seek 1 of the adaptive inverse from the paper's unity-gain
+  start, which inverts to ``r = y_d``: the truth's own response to the trajectory, the
+  start-up of Fig. 11 and 13.  Noise-free and over noise seeds, on the calibrated truth,
+  without its pivot friction, with the loop file taken at the seeks' amplitude, and on the
+  loop file alone: whether the start-up tells the pivot apart.
 """
 
 from __future__ import annotations
@@ -77,6 +82,57 @@ def error_table(run: SeekRun, ideal_settling: int) -> list[dict]:
                 "overshoot_sample": ideal_settling + 1 + k_hi,
                 "undershoot": float(e[k_lo]),
                 "undershoot_sample": ideal_settling + 1 + k_lo,
+            }
+        )
+    return rows
+
+
+#: the identification rms whose equivalent amplitude is a one-track seek's
+SEEK_RMS = SEEK_AMPLITUDE / np.sqrt(2.0)
+
+
+def first_seek(plant: Plant, settings: SeekSettings, seed: int = 0):
+    """Seek 1 of RLS + LPF from the unity-gain start (Section V-B: ``r = y_d``): its
+    settling time and output, on ``plant`` as it is (noise and all) with ``seed``."""
+    one = replace(settings, n_seeks=1)
+    run = run_seeks(plant, paper_variant("adaptive_lpf"), one, seed=seed)
+    return int(run.settling[0]), run.y[0]
+
+
+def first_seek_table(plant: Plant, settings: SeekSettings, seeds) -> list[dict]:
+    """Per truth, seek 1 noise-free and over ``seeds``, and how close the noise-free tail
+    comes to the band's edge after it settles (``band_margin``: the band's half-width less
+    the largest error after the settling time; a margin of a noise standard deviation or two
+    lets noise push the tail out again, which makes seek 1 late).
+
+    The truths: the plant as configured, without its pivot friction, with the loop file
+    taken as the loop at the seeks' amplitude (``pivot_reference_rms`` at a one-track seek's
+    equivalent rms, so that the seeks see the loop file and the identification a stiffer
+    loop), and the loop file alone (no pivot, no structural mode)."""
+    p = plant.params
+    truths = {"as configured": plant}
+    if p.pivot_freq_hz > 0:
+        truths["without the pivot friction"] = plant.with_params(pivot_freq_hz=0.0)
+        truths["loop file at the seeks' amplitude"] = plant.with_params(
+            pivot_reference_rms=float(SEEK_RMS)
+        )
+    truths["loop file alone"] = plant.with_params(pivot_freq_hz=0.0, mode_freq_hz=0.0)
+    rows = []
+    for name, truth in truths.items():
+        quiet = truth.with_params(sensor_noise=0.0, quantisation=0.0, disturbance_rms=0.0)
+        t0, y0 = first_seek(quiet, settings)
+        tail = np.abs(y0[t0 + 1 :] - 1.0).max() if t0 + 1 < y0.size else np.nan
+        noisy = np.array([first_seek(truth, settings, int(s))[0] for s in seeds])
+        rows.append(
+            {
+                "truth": name,
+                "noise_free": t0,
+                "band_margin": float(settings.window - tail),
+                "sensor_noise": float(p.sensor_noise),
+                "noisy_median": float(np.median(noisy)),
+                "noisy_min": int(noisy.min()),
+                "noisy_max": int(noisy.max()),
+                "seeds": len(noisy),
             }
         )
     return rows

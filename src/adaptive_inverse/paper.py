@@ -61,14 +61,25 @@ class PaperBuildError(RuntimeError):
     """A step of the paper build failed (message says which and why)."""
 
 
-def execute_notebook(source, results_dir, timeout: int = 600):
-    """Read a jupytext file and execute it; returns the executed notebook."""
+def execute_notebook(source, results_dir, timeout: int = 600, claims_out=None):
+    """Read a jupytext file and execute it; returns the executed notebook.
+
+    ``claims_out``: where the notebook writes its ledger of claims
+    (:mod:`adaptive_inverse.claims`, ``$PAPER_CLAIMS``).  An asserted claim that does not
+    hold on the results stops the build with a :class:`PaperBuildError` naming it.
+    """
     import jupytext
     from nbclient import NotebookClient
+    from nbclient.exceptions import CellExecutionError
+
+    from .claims import LEDGER_ENV
 
     nb = jupytext.read(source)
-    old = os.environ.get("PAPER_RESULTS")
-    os.environ["PAPER_RESULTS"] = str(Path(results_dir).resolve())
+    env = {"PAPER_RESULTS": str(Path(results_dir).resolve())}
+    if claims_out is not None:
+        env[LEDGER_ENV] = str(Path(claims_out).resolve())
+    old = {key: os.environ.get(key) for key in env}
+    os.environ.update(env)
     try:
         NotebookClient(
             nb,
@@ -76,11 +87,18 @@ def execute_notebook(source, results_dir, timeout: int = 600):
             kernel_name="python3",
             resources={"metadata": {"path": str(Path(source).resolve().parent)}},
         ).execute()
+    except CellExecutionError as exc:
+        if getattr(exc, "ename", "") == "ClaimFailed":
+            raise PaperBuildError(
+                f"{Path(source).name}: the paper states what its results do not show: {exc.evalue}"
+            ) from None
+        raise
     finally:
-        if old is None:
-            os.environ.pop("PAPER_RESULTS", None)
-        else:
-            os.environ["PAPER_RESULTS"] = old
+        for key, value in old.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
     return nb
 
 
@@ -214,20 +232,27 @@ def build_paper(
     notebook_out,
     assets: Path = ASSETS,
     metadata: dict | None = None,
+    claims_out=None,
 ):
     """The whole build: execute, export, render.  Outputs appear only on success.
 
     ``metadata``: as in :func:`render` (default: the version line of this checkout).
+    ``claims_out``: the ledger of the paper's claims (``results/paper/claims.csv``).
     """
     import nbformat
 
-    nb = execute_notebook(source, results_dir)
     with tempfile.TemporaryDirectory() as tmp:
+        ledger = Path(tmp) / "claims.csv"
+        nb = execute_notebook(source, results_dir, claims_out=ledger)
         md = export_markdown(nb, tmp)
         html_tmp, pdf_tmp = Path(tmp) / "out.html", Path(tmp) / "out.pdf"
         render(md, html_tmp, pdf_tmp, Path(assets), metadata)
         for path in (html_out, pdf_out, notebook_out):
             Path(path).parent.mkdir(parents=True, exist_ok=True)
+        if claims_out is not None:
+            if not ledger.is_file():
+                raise PaperBuildError(f"{Path(source).name} wrote no ledger of its claims")
+            shutil.move(ledger, claims_out)
         shutil.move(html_tmp, html_out)
         shutil.move(pdf_tmp, pdf_out)
     nbformat.write(nb, notebook_out)

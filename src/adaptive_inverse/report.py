@@ -112,14 +112,22 @@ TABLES = {
         "and the servo-track-writer time saved per 1000 seeks and per surface.",
     ),
     "pivot": (
-        "Table IX",
+        "Table I (b)",
         "The mechanism: the pivot friction's pre-sliding resonance during the identification "
         "and during the seeks, and the seek loop over the identified loop at 100, 1000, 3000 Hz.",
     ),
     "mechanism": (
-        "Table IX, per seek",
+        "Table I (b), per seek",
         "One encoder period of noise-free seeks with the fixed inverse: settling time, and the "
         "largest overshoot and undershoot after the ideal settling time with their samples.",
+    ),
+    "first_seek": (
+        "Table IV (c)",
+        "The start-up as evidence: seek 1 of RLS + LPF from the unity-gain start (r = y_d, the "
+        "truth's own response to the trajectory), noise-free and over the fidelity seeds, on "
+        "the calibrated truth, without its pivot friction, with the loop file at the seeks' "
+        "amplitude and on the loop file alone, and how close its noise-free tail comes to the "
+        "band's edge.",
     ),
     "loop_suite": (
         "Table L2",

@@ -277,13 +277,16 @@ def table_labels(wildcards):
 
 
 def figure_number(stem):
-    """``fig04_settling_nonadaptive`` -> ``Fig. 4``; ``figS1_...`` -> ``Fig. S1``.
+    """``fig04_settling_nonadaptive`` -> ``Fig. 4``; ``figS2_...`` -> ``Fig. S 2``.
 
     One-digit numbers are padded with a figure space (U+2007), so that the
     report, which sorts labels as text, lists Fig. 1 to 9 before Fig. 10."""
     number = stem.split("_")[0].removeprefix("fig")
+    space = "\u2007"
     if number.isdigit():
-        number = number.lstrip("0").rjust(2, "\u2007")
+        number = number.lstrip("0").rjust(2, space)
+    elif number.startswith("S") and number[1:].isdigit():
+        number = f"S{number[1:].rjust(2, space)}"  # S1 to S9 before S10
     return f"Fig. {number}"
 
 

@@ -23,15 +23,15 @@ FIGURE_TITLES = {
     "fig11_settling_adaptive_lpf": "settling time, adaptive with prefilters",
     "fig12_theta_adaptive_lpf_reset": "parameter estimates, prefilters and covariance resetting",
     "fig13_settling_adaptive_lpf_reset": "settling time, prefilters and covariance resetting",
-    "figS1_settling_adaptive_baseline": "settling time, baseline adaptive",
-    "figS2_theta_adaptive_lpf": "parameter estimates, adaptive with prefilters",
-    "figS3_trajectories_adaptive_lpf_reset": "output trajectories, prefilters and resetting",
-    "figS4_identified_vs_true": "final RLS models against the true loop",
-    "figS5_longrun": "long runs in blocks, with and without leakage",
-    "figS6_inverse_comparison": "NMP inverses compared on the noise-free model",
-    "figS7_nmp_tracking": "NMP zeros of the adaptive estimates, seek by seek",
-    "figS8_population": "a population of drives: settling time and time saved",
-    "figS9_mechanism": "the mechanism: pivot friction in the identification and the seeks",
+    "figS1_mechanism": "the mechanism: pivot friction in the identification and the seeks",
+    "figS2_settling_adaptive_baseline": "settling time, baseline adaptive",
+    "figS3_theta_adaptive_lpf": "parameter estimates, adaptive with prefilters",
+    "figS4_trajectories_adaptive_lpf_reset": "output trajectories, prefilters and resetting",
+    "figS5_identified_vs_true": "final RLS models against the true loop",
+    "figS6_longrun": "long runs in blocks, with and without leakage",
+    "figS7_inverse_comparison": "NMP inverses compared on the noise-free model",
+    "figS8_nmp_tracking": "NMP zeros of the adaptive estimates, seek by seek",
+    "figS9_population": "a population of drives: settling time and time saved",
     "figS10_loop_suite": "the loop suite: settling time of each variant on each loop",
 }
 
@@ -79,20 +79,20 @@ SEEK_FIGURES = {
         "adaptive_lpf_reset",
         "Fig. 13. Settling time over the seeks, adaptive inversion with prefilters and covariance resetting.",
     ),
-    "figS1_settling_adaptive_baseline": (
+    "figS2_settling_adaptive_baseline": (
         "settling",
         "adaptive_baseline",
-        "Fig. S1 (not in the paper). Settling time over the seeks, baseline adaptive inversion.",
+        "Fig. S2 (not in the paper). Settling time over the seeks, baseline adaptive inversion.",
     ),
-    "figS2_theta_adaptive_lpf": (
+    "figS3_theta_adaptive_lpf": (
         "theta",
         "adaptive_lpf",
-        "Fig. S2 (not in the paper). Parameter estimates, adaptive inversion with prefilters, no reset.",
+        "Fig. S3 (not in the paper). Parameter estimates, adaptive inversion with prefilters, no reset.",
     ),
-    "figS3_trajectories_adaptive_lpf_reset": (
+    "figS4_trajectories_adaptive_lpf_reset": (
         "trajectories",
         "adaptive_lpf_reset",
-        "Fig. S3 (not in the paper). Output trajectories with prefilters and covariance resetting.",
+        "Fig. S4 (not in the paper). Output trajectories with prefilters and covariance resetting.",
     ),
 }
 SEEK_FIGURES = {stem: spec for stem, spec in SEEK_FIGURES.items() if spec[1] in VARIANTS}
@@ -105,7 +105,7 @@ OTHER_FIGURES = [
     "fig03_magnitude_vs_track",
 ]
 if "adaptive_baseline" in VARIANTS:
-    OTHER_FIGURES.append("figS4_identified_vs_true")
+    OTHER_FIGURES.append("figS5_identified_vs_true")
 ALL_FIGURES = [f for stem in [*OTHER_FIGURES, *SEEK_FIGURES] for f in figure_files(stem)]
 
 
@@ -197,20 +197,20 @@ rule seek_figure:
 
 
 rule figure_identified_vs_true:
-    """Fig. S4 (diagnostic): final RLS models of the adaptive variants vs the true loop."""
+    """Fig. S5 (diagnostic): final RLS models of the adaptive variants vs the true loop."""
     input:
         src("figures", "seeks", "plant", "io"),
         runs=[seek_run(v) for v in ADAPTIVE_VARIANTS],
         loop=LOOP_FILE,
     output:
-        pdf="results/figures/figS4_identified_vs_true.pdf",
-        png=figure_report("results/figures/figS4_identified_vs_true.png"),
+        pdf="results/figures/figS5_identified_vs_true.pdf",
+        png=figure_report("results/figures/figS5_identified_vs_true.png"),
     log:
-        "results/logs/figures/figS4_identified_vs_true.log",
+        "results/logs/figures/figS5_identified_vs_true.log",
     benchmark:
-        "results/benchmarks/figures/figS4_identified_vs_true.tsv"
+        "results/benchmarks/figures/figS5_identified_vs_true.tsv"
     params:
-        caption="Fig. S4 (diagnostic, not in the paper). Frequency response of each adaptive "
+        caption="Fig. S5 (diagnostic, not in the paper). Frequency response of each adaptive "
         "variant's final RLS model against the true closed loop at the last seek's track.",
         plant=config["plant"],
     script:

@@ -4,13 +4,13 @@
 
 
 rule inverse_comparison:
-    """Noise-free metrics of every inverse, with the sweeps' seek-run results: table, Fig. S6."""
+    """Noise-free metrics of every inverse, with the sweeps' seek-run results: table, Fig. S7."""
     input:
         unpack(inverse_comparison_inputs),
     output:
         table=INVERSE_TABLE,
-        pdf="results/figures/figS6_inverse_comparison.pdf",
-        png=figure_report("results/figures/figS6_inverse_comparison.png"),
+        pdf="results/figures/figS7_inverse_comparison.pdf",
+        png=figure_report("results/figures/figS7_inverse_comparison.png"),
     log:
         "results/logs/inverse_comparison.log",
     benchmark:
@@ -29,8 +29,8 @@ rule nmp_tracking:
         loop=LOOP_FILE,
     output:
         table=NMP_TRACKING_TABLE,
-        pdf="results/figures/figS7_nmp_tracking.pdf",
-        png=figure_report("results/figures/figS7_nmp_tracking.png"),
+        pdf="results/figures/figS8_nmp_tracking.pdf",
+        png=figure_report("results/figures/figS8_nmp_tracking.png"),
     log:
         "results/logs/nmp_tracking.log",
     benchmark:

@@ -32,15 +32,15 @@ rule longrun_run:
 
 
 rule longrun_table:
-    """The long runs in blocks: table and figure (Fig. S5)."""
+    """The long runs in blocks: table and figure (Fig. S6)."""
     input:
         src("fidelity", "figures", "seeks", "io"),
         runs=expand("results/longrun/{longrun}.npz", longrun=LONGRUNS),
         model=model_file(),
     output:
         table=LONGRUN_TABLE,
-        pdf="results/figures/figS5_longrun.pdf",
-        png=figure_report("results/figures/figS5_longrun.png"),
+        pdf="results/figures/figS6_longrun.pdf",
+        png=figure_report("results/figures/figS6_longrun.png"),
     log:
         "results/logs/longrun/table.log",
     benchmark:
@@ -49,7 +49,7 @@ rule longrun_table:
         block=LONGRUN["block_seeks"],
         settings=settings_params(),
         period=config["plant"]["encoder_period"],
-        caption="Fig. S5 (not in the paper). Long runs in blocks: mean settling time and the "
+        caption="Fig. S6 (not in the paper). Long runs in blocks: mean settling time and the "
         "seeks slower than the ideal + 1 sample per block, with and without leakage.",
     script:
         "../scripts/longrun_table.py"

@@ -10,19 +10,19 @@ PAPER_INPUTS = {
 }
 PAPER_INPUTS["fidelity"] = FIDELITY_TABLE
 PAPER_INPUTS["sensitivity"] = SENSITIVITY_TABLE
-PAPER_INPUTS["longrun"] = [LONGRUN_TABLE, "results/figures/figS5_longrun.png"]
+PAPER_INPUTS["longrun"] = [LONGRUN_TABLE, "results/figures/figS6_longrun.png"]
 PAPER_INPUTS["inverses"] = [
     INVERSE_TABLE,
-    "results/figures/figS6_inverse_comparison.png",
+    "results/figures/figS7_inverse_comparison.png",
     NMP_TRACKING_TABLE,
-    "results/figures/figS7_nmp_tracking.png",
+    "results/figures/figS8_nmp_tracking.png",
 ]
 PAPER_INPUTS["population"] = [
     POPULATION_TABLE,
     POPULATION_SUMMARY,
-    "results/figures/figS8_population.png",
+    "results/figures/figS9_population.png",
 ]
-PAPER_INPUTS["mechanism"] = [*MECHANISM_TABLES, "results/figures/figS9_mechanism.png"]
+PAPER_INPUTS["mechanism"] = [*MECHANISM_TABLES, "results/figures/figS1_mechanism.png"]
 PAPER_INPUTS["loop_suite"] = [
     LOOP_SUITE_TABLE,
     LOOP_SUITE_CHECK,
@@ -84,7 +84,7 @@ rule paper:
     """Execute the paper notebook and render it to HTML and PDF."""
     input:
         **PAPER_INPUTS,
-        code=src("paper", "seeks", "identification", "io"),
+        code=src("paper", "claims", "seeks", "identification", "io"),
         # the version under the title is read from pyproject.toml; the commit is not an
         # input (adaptive_inverse.paper: the paper names the commit it was built at)
         version=[workflow_file(f) for f in ["pyproject.toml"] if (ROOT / f).is_file()],
@@ -109,6 +109,8 @@ rule paper:
             labels={"document": "the paper (PDF)"},
         ),
         notebook="results/paper/paper.ipynb",
+        # every claim of the paper, with the numbers it rests on (adaptive_inverse.claims)
+        claims="results/paper/claims.csv",
     log:
         "results/logs/paper.log",
     benchmark:

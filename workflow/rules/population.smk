@@ -1,6 +1,6 @@
 # A population of drives (config population): every drive its own closed loop, each
 # chunk of drives x variant one job simulating its drives at once (adaptive_inverse.batched),
-# then the per-drive table, its summary over the drives and Fig. S8.
+# then the per-drive table, its summary over the drives and Fig. S9.
 
 
 wildcard_constraints:
@@ -25,7 +25,7 @@ rule population_chunk:
 
 
 rule population_table:
-    """The per-drive table, the summary over the drives and Fig. S8."""
+    """The per-drive table, the summary over the drives and Fig. S9."""
     input:
         **POPULATION_CHUNKS,
         code=src("population", "figures", "structure", "io"),
@@ -33,8 +33,8 @@ rule population_table:
     output:
         table=POPULATION_TABLE,
         summary=POPULATION_SUMMARY,
-        pdf="results/figures/figS8_population.pdf",
-        png=figure_report("results/figures/figS8_population.png"),
+        pdf="results/figures/figS9_population.pdf",
+        png=figure_report("results/figures/figS9_population.png"),
     log:
         "results/logs/population/table.log",
     benchmark:

@@ -1,4 +1,4 @@
-"""Rule figure_identified_vs_true: Fig. S4, final RLS models vs the true closed loop."""
+"""Rule figure_identified_vs_true: Fig. S5, final RLS models vs the true closed loop."""
 
 import numpy as np
 
@@ -27,6 +27,6 @@ with log_to(snakemake.log[0]):
         f,
         freqresp(num, den, f, dt),
         models,
-        f"Fig. S4. Final RLS models vs the true loop at track {track}",
+        f"the true loop at track {track}",  # the caption names the figure
     )
     save_figure(fig, [snakemake.output.pdf, snakemake.output.png])

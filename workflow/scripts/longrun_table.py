@@ -1,4 +1,4 @@
-"""Rule longrun_table: the long runs in blocks (table) and Fig. S5."""
+"""Rule longrun_table: the long runs in blocks (table) and Fig. S6."""
 
 import pandas as pd
 

@@ -1,11 +1,18 @@
-"""Rule mechanism: the pivot friction's two loops, noise-free fixed-inverse seeks (Fig. S9)."""
+"""Rule mechanism: the pivot friction's two loops, noise-free fixed-inverse seeks (Fig. S1),
+seek 1 from the unity-gain start on four truths."""
 
 import numpy as np
 import pandas as pd
 
 from adaptive_inverse.figures import fig_mechanism
 from adaptive_inverse.io import load_model, log_to, save_csv, save_figure
-from adaptive_inverse.mechanism import error_table, loop_ratio, noise_free_period, pivot_summary
+from adaptive_inverse.mechanism import (
+    error_table,
+    first_seek_table,
+    loop_ratio,
+    noise_free_period,
+    pivot_summary,
+)
 from adaptive_inverse.plant import plant_from_config
 from adaptive_inverse.seeks import ideal_settling_time, settings_from_params
 
@@ -24,6 +31,9 @@ with log_to(snakemake.log[0]) as log:
     log.info("\n%s\n%s", summary.to_string(), errors.describe().to_string())
     save_csv(snakemake.output.pivot, summary)
     save_csv(snakemake.output.errors, errors)
+    first = pd.DataFrame(first_seek_table(plant, settings, [int(x) for x in p.first_seek_seeds]))
+    log.info("seek 1 from the unity-gain start:\n%s", first.to_string())
+    save_csv(snakemake.output.first_seek, first)
     f = np.logspace(1, np.log10(0.45 / plant.sample_time), 400)
     fig = fig_mechanism(
         f,
@@ -31,6 +41,5 @@ with log_to(snakemake.log[0]) as log:
         run,
         settings.window,
         ideal,
-        "Fig. S9. The mechanism: pivot friction seen by the identification and by the seeks",
     )
     save_figure(fig, [snakemake.output.pdf, snakemake.output.png])

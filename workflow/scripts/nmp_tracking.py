@@ -1,4 +1,4 @@
-"""Rule nmp_tracking: the adaptive estimates' NMP zeros, seek by seek (table, Fig. S7)."""
+"""Rule nmp_tracking: the adaptive estimates' NMP zeros, seek by seek (table, Fig. S8)."""
 
 import pandas as pd
 

@@ -9,5 +9,13 @@ with log_to(snakemake.log[0]) as log:
     out = snakemake.output
     results = Path(snakemake.input.config).parent  # results/config_used.json -> results
     assets = Path(snakemake.input.assets[0]).parent
-    build_paper(snakemake.input.source, results, out.html, out.pdf, out.notebook, assets)
+    build_paper(
+        snakemake.input.source,
+        results,
+        out.html,
+        out.pdf,
+        out.notebook,
+        assets,
+        claims_out=out.claims,
+    )
     log.info("paper built from %s", results)

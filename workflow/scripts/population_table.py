@@ -1,4 +1,4 @@
-"""Rule population_table: the per-drive table, its summary over the drives and Fig. S8."""
+"""Rule population_table: the per-drive table, its summary over the drives and Fig. S9."""
 
 import numpy as np
 import pandas as pd

@@ -1,7 +1,5 @@
 """Rule seek_figure: settling time, trajectories or theta of one variant (Figs. 4, 5, 8-13)."""
 
-import re
-
 from adaptive_inverse import figures
 from adaptive_inverse.io import load_json, load_model, log_to, save_figure
 from adaptive_inverse.seeks import (
@@ -10,13 +8,6 @@ from adaptive_inverse.seeks import (
     load_run,
     settings_from_params,
 )
-from adaptive_inverse.variants import VARIANT_LABELS
-
-KIND_TITLES = {
-    "settling": "Settling time per seek",
-    "trajectories": "Output trajectories",
-    "theta": "Parameter estimates at the end of each seek",
-}
 
 p = snakemake.params
 with log_to(snakemake.log[0]):
@@ -25,17 +16,13 @@ with log_to(snakemake.log[0]):
     B, A = load_model(snakemake.input.model)
     ideal = ideal_response(B, A, settings)
     dt = float(load_json(snakemake.input.model)["dt"])
-    number = re.match(r"Fig\. (\w+)[. ]", p.caption)
-    title = f"{KIND_TITLES[p.kind]}, {VARIANT_LABELS[run.variant]}"
-    title = f"Fig. {number.group(1)}. {title[0].upper()}{title[1:]}" if number else title
+    # no title in the image: the paper's and the report's captions name the figure
     if p.kind == "settling":
         ideal_ts = ideal_settling_time(B, A, settings)
-        fig = figures.fig_settling_vs_seek(run.settling, run.censored, title, ideal=ideal_ts)
+        fig = figures.fig_settling_vs_seek(run.settling, run.censored, ideal=ideal_ts)
     elif p.kind == "trajectories":
         highlight = {s: run.y[s - 1] for s in p.example_seeks if s <= run.y.shape[0]}
-        fig = figures.fig_trajectories(
-            run.y, ideal, settings.window, title, highlight=highlight, dt=dt
-        )
+        fig = figures.fig_trajectories(run.y, ideal, settings.window, highlight=highlight, dt=dt)
     else:
-        fig = figures.fig_theta(run.theta, run.meta["n"], title)
+        fig = figures.fig_theta(run.theta, run.meta["n"])
     save_figure(fig, [snakemake.output.pdf, snakemake.output.png])
