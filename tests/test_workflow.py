@@ -486,6 +486,16 @@ def test_the_paper_writes_its_ledger_of_claims(study):
         assert " ".join(printed.split())[:40] in " ".join(md.split()), printed
 
 
+def test_the_paper_prints_no_python_reprs(study):
+    """No cell's return value or print leaks into the paper (a PosixPath, a DataFrame's repr):
+    every output of the executed notebook is a Markdown display."""
+    nb = json.loads((study / "results" / "paper" / "paper.ipynb").read_text())
+    for cell in nb["cells"]:
+        for out in cell.get("outputs", []):
+            assert out["output_type"] == "display_data", (out["output_type"], str(out)[:200])
+            assert set(out["data"]) <= {"text/markdown", "text/plain"}, list(out["data"])
+
+
 def test_a_result_that_falsifies_a_claim_fails_the_paper_naming_it(study, tmp_path):
     """The flip test: the sensitivity row "identified at half the amplitude" made faster than the
     calibration falsifies the paper's "identified at 0.1 track rms it grows"; the build stops
