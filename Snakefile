@@ -84,6 +84,7 @@ include: "workflow/rules/inverses.smk"
 include: "workflow/rules/mechanism.smk"
 include: "workflow/rules/population.smk"
 include: "workflow/rules/loop_suite.smk"
+include: "workflow/rules/dsp.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/report.smk"
 
@@ -106,5 +107,6 @@ rule all:
         MECHANISM_TABLES,
         POPULATION_TABLE,
         LOOP_SUITE_TABLE,
+        DSP_TABLES,
         REPORT_TABLES,
         expand("results/seeks/{variant}.csv", variant=VARIANTS),

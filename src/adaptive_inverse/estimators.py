@@ -21,7 +21,13 @@ from __future__ import annotations
 import numpy as np
 
 from .model import theta_to_polys
-from .rls import covariance_trace, rls_reference, rls_seek_update, unity_gain_theta
+from .rls import (
+    covariance_trace,
+    fixed_gain_block,
+    rls_reference,
+    rls_seek_update,
+    unity_gain_theta,
+)
 
 
 class FixedModel:
@@ -100,13 +106,29 @@ class _RLS:
 class FastRLS(_RLS):
     """Per-seek square-root RLS (:func:`.rls.rls_seek_update`)."""
 
-    def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None, **leakage):
+    def __init__(
+        self,
+        n,
+        m,
+        p0: float,
+        theta0=None,
+        forgetting=1.0,
+        reset_seek=None,
+        dtype=np.float64,
+        **leakage,
+    ):
         super().__init__(n, m, theta0, forgetting, reset_seek, **leakage)
+        self.dtype = dtype
         self.state = np.eye(n + m + 1) / np.sqrt(p0)  # R with R^T R = P0^-1
+        if np.dtype(dtype) != np.float64:  # float64: the arrays as they always were
+            self.theta = self.theta.astype(dtype)
+            self.state = self.state.astype(dtype)
         self._factors = []
 
     def _update(self, Phi, Y):
-        self.theta, self.state = rls_seek_update(self.theta, self.state, Phi, Y, self.forgetting)
+        self.theta, self.state = rls_seek_update(
+            self.theta, self.state, Phi, Y, self.forgetting, self.dtype
+        )
         self._factors.append(self.state)
 
     def traces(self) -> np.ndarray:
@@ -146,5 +168,25 @@ class ReferenceRLS(_RLS):
         return np.array(self._traces, float)
 
 
+class FixedCovarianceRLS(ReferenceRLS):
+    """Eq. (14)-(16) until the covariance-reset seek, then ``P`` held at ``P(reset_seek, k_f)``
+    and only eq. (14)-(15) run (:func:`.rls.fixed_gain_block`): the paper's "fixed covariance
+    matrices" (Section VI), with the matrix covariance resetting would preload."""
+
+    def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None, **kw):
+        if reset_seek is None:
+            raise ValueError("a fixed covariance needs the seek whose P it holds (reset_seek)")
+        super().__init__(n, m, p0, theta0, forgetting, reset_seek, **kw)
+
+    def _update(self, Phi, Y):
+        if self._reset_state is None:  # up to the reset seek: eq. (14)-(16)
+            super()._update(Phi, Y)
+            return
+        self.theta = fixed_gain_block(
+            self.theta, self.state, Phi.astype(self.dtype), Y.astype(self.dtype), self.forgetting
+        )
+        self._traces.append(float(np.trace(self.state)))
+
+
 #: ``run_seeks(rls=...)``: the RLS form of the adaptive variants.
-RLS_FORMS = {"fast": FastRLS, "reference": ReferenceRLS}
+RLS_FORMS = {"fast": FastRLS, "reference": ReferenceRLS, "fixed": FixedCovarianceRLS}

@@ -129,6 +129,17 @@ TABLES = {
         "amplitude and on the loop file alone, and how close its noise-free tail comes to the "
         "band's edge.",
     ),
+    "dsp_cost": (
+        "Table D1",
+        "On a drive's DSP: each piece of the adaptive inverse's arithmetic (MAC, divisions, "
+        "square roots, memory words), per sample inside the sample period or per seek from the "
+        "cache, priced in cycles on the reference DSP against its budget.",
+    ),
+    "dsp_precision": (
+        "Table D2",
+        "On a drive's DSP: LPF + reset with its RLS in float64 and float32, in the square-root "
+        "and the covariance form, with absolute and seek-relative regressors.",
+    ),
     "loop_suite": (
         "Table L2",
         "The loop suite: per loop, STW setting and variant, the start-up and steady-state mean "

@@ -111,12 +111,29 @@ def rls_step(theta, P, phi, y, forgetting: float = 1.0):
 
 
 def rls_reference(theta, P, Phi, Y, forgetting: float = 1.0):
-    """RLS over a block of samples, one :func:`rls_step` per row."""
-    theta = np.array(theta, float)
-    P = np.array(P, float)
+    """RLS over a block of samples, one :func:`rls_step` per row, in ``P``'s floating dtype
+    (float64 for any other: float32 and long double stay what they are)."""
+    P = np.asarray(P)
+    dtype = P.dtype if np.issubdtype(P.dtype, np.floating) else np.float64
+    theta = np.array(theta, dtype)
+    P = np.array(P, dtype)
+    Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
     for phi, y in zip(Phi, Y, strict=True):
         theta, P = rls_step(theta, P, phi, y, forgetting)
     return theta, P
+
+
+def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
+    """Eq. (14)-(15) over a block with ``P`` held (the paper's "fixed covariance matrices",
+    Section VI): the gain ``P phi / (lambda + phi^T P phi)`` from the stored ``P``, no eq. (16)
+    -- the per-sample cost drops from ``~1.5 p^2`` to ``p^2`` MAC (``adaptive_inverse.dsp``)."""
+    P = np.asarray(P)
+    dtype = P.dtype if np.issubdtype(P.dtype, np.floating) else np.float64
+    theta = np.array(theta, dtype)
+    for phi, y in zip(np.asarray(Phi, dtype), np.asarray(Y, dtype), strict=True):
+        Pphi = P @ phi
+        theta = theta + Pphi * ((y - phi @ theta) / (forgetting + phi @ Pphi))
+    return theta
 
 
 @lru_cache(maxsize=8)
@@ -153,7 +170,7 @@ def covariance(R) -> np.ndarray:
     return 0.5 * (P + P.T)
 
 
-def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0):
+def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0, dtype=np.float64):
     """RLS over a block of samples as one least-squares update (see module doc).
 
     Works on the square-root information factor ``R`` (``R^T R = P^{-1}``):
@@ -170,18 +187,23 @@ def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0):
     Phi : (N, q) ndarray
     Y : (N,) ndarray
     forgetting : float in (0, 1]
+    dtype : ``np.float64`` or ``np.float32``
+        The arithmetic of the QR and the back substitution (LAPACK's d- or s-routines).
 
     Returns
     -------
     theta, R : the estimate and factor after the block; equal, up to
         round-off, to :func:`rls_reference` from ``P = covariance(R)``.
     """
-    Phi = np.asarray(Phi, float)
-    Y = np.asarray(Y, float)
+    dtype = np.dtype(dtype)
+    if dtype not in (np.float64, np.float32):
+        raise ValueError(f"dtype must be float64 or float32, got {dtype}")
+    Phi = np.asarray(Phi, dtype)
+    Y = np.asarray(Y, dtype)
     N, q = Phi.shape
     if N == 0:
-        return np.array(theta, float), np.array(R, float)
-    M = np.empty((q + N, q + 1))
+        return np.array(theta, dtype), np.array(R, dtype)
+    M = np.empty((q + N, q + 1), dtype)
     M[:q, :q] = R
     M[:q, q] = R @ theta
     M[q:, :q] = Phi
@@ -190,12 +212,16 @@ def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0):
         M[:q] *= np.sqrt(forgetting**N)
         M[q:] *= np.sqrt(forgetting ** np.arange(N - 1, -1, -1.0))[:, None]
     # LAPACK directly: the wrappers' checks cost more than the 56 x 14 QR itself
-    qr, _tau, _work, info = lapack.dgeqrf(M, overwrite_a=1)
+    geqrf, trtrs = (
+        (lapack.dgeqrf, lapack.dtrtrs) if dtype == np.float64 else (lapack.sgeqrf, lapack.strtrs)
+    )
+    qr, _tau, _work, info = geqrf(M, overwrite_a=1)
     if info != 0:
-        raise np.linalg.LinAlgError(f"dgeqrf failed (info={info})")
-    T = qr[: q + 1] * _upper_mask(q + 1)  # R factor (Householder vectors below removed)
+        raise np.linalg.LinAlgError(f"geqrf failed (info={info})")
+    # R factor (Householder vectors below removed), in the arithmetic's own dtype
+    T = (qr[: q + 1] * _upper_mask(q + 1)).astype(dtype, copy=False)
     Rn = T[:q, :q]
-    theta_new, info = lapack.dtrtrs(Rn, T[:q, q])
+    theta_new, info = trtrs(Rn, T[:q, q])
     if info != 0:
         raise np.linalg.LinAlgError(
             "singular information factor: no data and no prior in some direction"

@@ -389,8 +389,7 @@ def _estimator(variant: Variant, settings: SeekSettings, model, theta0, rls, rls
         leak_seeks=variant.leak_seeks,
         leak_start=variant.leak_start,
     )
-    if rls == "reference":
-        kwargs["dtype"] = rls_dtype
+    kwargs["dtype"] = rls_dtype
     return RLS_FORMS[rls](settings.n, settings.m, **kwargs)
 
 
@@ -433,11 +432,13 @@ def run_seeks(
         fixed inverse ``adaptive_safe`` starts from and falls back to (required there).
     theta0 : array_like, optional
         Initial estimate (adaptive); default unity gain.
-    rls : {"fast", "reference"}, optional
-        Per-seek square-root least-squares form, or per-sample eq. (14)-(16);
+    rls : {"fast", "reference", "fixed"}, optional
+        Per-seek square-root least-squares form, per-sample eq. (14)-(16), or eq. (14)-(16)
+        with ``P`` held after the covariance-reset seek (the paper's fixed covariance);
         default the variant's ``rls_form`` (``square_root`` is ``fast``).
     rls_dtype : numpy dtype
-        Arithmetic of the reference form (``np.longdouble`` for 80-bit).
+        Arithmetic of the RLS: the reference form in any (``np.longdouble`` for 80-bit), the
+        square-root form in ``np.float64`` or ``np.float32``.
 
     Returns
     -------

@@ -28,6 +28,7 @@ PAPER_INPUTS["loop_suite"] = [
     LOOP_SUITE_CHECK,
     "results/figures/figS10_loop_suite.png",
 ]
+PAPER_INPUTS["dsp"] = DSP_TABLES
 PAPER_INPUTS["sweeps"] = [*SWEEP_TABLES, *(f for f in SWEEP_FIGURES if f.endswith(".png"))]
 
 

@@ -1,0 +1,332 @@
+"""On a drive's DSP: the adaptive inverse's arithmetic counted, per sample and per seek.
+
+The paper favours the method as "computationally simple, lending itself to implementation on
+low-cost HDD digital signal processors" and schedules it around the real-time loop (Fig. 7):
+the prefiltered ``r`` and ``y`` are cached during seek ``i``, ``theta_hat`` is computed from the
+cache after it, and the inverse is recomputed once and held over seek ``i + 1``.  This module
+counts what each piece costs -- multiply-accumulates (MAC), divisions, square roots and memory
+words -- as functions of the orders ``n``, ``m``, the seek length ``k_f``, the prefilter order and
+the inverse's structure, and prices them on a stated reference DSP (:data:`REFERENCE_DSP`).
+
+Counting conventions (each a DSP's, and each tested against an instrumented implementation in
+``tests/test_dsp.py``):
+
+* a multiply and an add that follow it are one MAC; a lone multiply or add is one MAC too;
+* a direct-form-II-transposed biquad is 5 MAC per sample (its leading coefficient is 1);
+* the covariance form, eq. (14)-(16), keeps the symmetric ``P`` as its upper triangle;
+* the square-root form is one Householder QR of the stacked ``[R, R theta; Phi, Y]`` per seek
+  (:func:`adaptive_inverse.rls.rls_seek_update`) and a back substitution;
+* the inverse's recomputation is the roots of ``B_hat`` (the QR algorithm on the companion
+  matrix, ~10 m^3 MAC: an estimate, as its iteration count depends on the data), the NMP
+  split (``|z|^2`` against 1, no square root), the two factors' coefficients, the Taylor
+  coefficients and the DC normalisation of eq. (8).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+#: The reference DSP the cycles are priced on: a 200 MHz core with one single-cycle MAC unit,
+#: divisions and square roots by iteration (a Newton-Raphson reciprocal or root from a table
+#: seed, about 20 and 30 cycles): the class of a drive's servo DSP (e.g. a TI C28x or an ARM
+#: Cortex-M4F servo core at 150-300 MHz), without assuming a vector unit.
+REFERENCE_DSP = {"name": "200 MHz single-MAC DSP", "clock_hz": 200e6, "division": 20, "sqrt": 30}
+
+PARTS = ("real time, per sample", "per seek")
+
+
+@dataclass(frozen=True)
+class Piece:
+    """One piece of the adaptive inverse's arithmetic: per sample (inside the sample period)
+    or per seek (between seeks, from the cached data)."""
+
+    piece: str
+    part: str
+    macs: int
+    divisions: int
+    square_roots: int
+    words: int
+    note: str
+
+    def cycles(self, dsp: dict = REFERENCE_DSP) -> int:
+        return int(self.macs + dsp["division"] * self.divisions + dsp["sqrt"] * self.square_roots)
+
+
+def biquads(order: int) -> int:
+    """Second-order sections of an ``order``-th order prefilter (a first-order one if odd)."""
+    return (order + 1) // 2
+
+
+def prefilter_cost(order: int) -> Piece:
+    """Both prefilters (on ``r`` and on ``y``), per sample: 5 MAC per biquad and signal."""
+    s = biquads(order)
+    return Piece(
+        "prefilters on r and y (Section V-B)",
+        PARTS[0],
+        macs=2 * 5 * s,
+        divisions=0,
+        square_roots=0,
+        words=2 * s * (5 + 2),
+        note=f"{s} second-order section(s) per signal, direct form II transposed",
+    )
+
+
+def cache_cost(kf: int) -> Piece:
+    """The cache of the prefiltered ``r`` and ``y`` over the seek (Fig. 7): two stores per
+    sample; the regressors ``phi(i, j)`` are read from it, not built."""
+    return Piece(
+        "cache of prefiltered r and y (Fig. 7)",
+        PARTS[0],
+        macs=0,
+        divisions=0,
+        square_roots=0,
+        words=2 * (kf + 1),
+        note="two stores per sample; phi(i, j) is a window of the cache",
+    )
+
+
+def inverse_filter_cost(n: int, m_m: int, taylor_order: int) -> Piece:
+    """The held inverse, eq. (8), per sample: numerator ``A alpha`` (``n + m_T + 1`` taps) and
+    the recursive part ``B_m`` (``m_m`` taps; its leading coefficient scaled out)."""
+    taps = n + taylor_order + 1
+    return Piece(
+        "held inverse filter (eq. 8)",
+        PARTS[0],
+        macs=taps + m_m,
+        divisions=0,
+        square_roots=0,
+        words=2 * (taps + m_m),
+        note=f"{taps} feed-forward and {m_m} feedback taps, coefficients and states",
+    )
+
+
+def covariance_rls_cost(p: int, rows: int, forgetting: bool = False) -> Piece:
+    """Eq. (14)-(16) over ``rows`` cached samples, ``p`` parameters, ``P`` symmetric:
+    ``P phi`` (p^2), ``phi^T P phi`` (p), the error (p), the gain (1 division, p), the
+    estimate (p) and ``P - K (P phi)^T`` on the upper triangle (p(p+1)/2); with forgetting,
+    ``/lambda`` on the triangle (p(p+1)/2) and one division more."""
+    tri = p * (p + 1) // 2
+    per = p * p + 4 * p + tri + (tri if forgetting else 0)
+    return Piece(
+        "RLS, covariance form (eq. 14-16)",
+        PARTS[1],
+        macs=rows * per,
+        divisions=rows * (2 if forgetting else 1),
+        square_roots=0,
+        words=tri + 3 * p,
+        note=f"{rows} samples x ({per} MAC, {2 if forgetting else 1} division)",
+    )
+
+
+def fixed_covariance_cost(p: int, rows: int) -> Piece:
+    """Eq. (14)-(15) with ``P`` held (the paper's fixed covariance matrices): ``P phi`` (p^2),
+    ``phi^T P phi`` (p), the error (p), the gain (1 division, p), the estimate (p); no eq. (16).
+    The held ``P`` (its upper triangle) is stored once."""
+    per = p * p + 4 * p
+    return Piece(
+        "RLS, fixed covariance (eq. 14-15, P held)",
+        PARTS[1],
+        macs=rows * per,
+        divisions=rows,
+        square_roots=0,
+        words=p * (p + 1) // 2 + 3 * p,
+        note=f"{rows} samples x ({per} MAC, 1 division); P stored after the reset seek",
+    )
+
+
+def householder_cost(a: int, b: int) -> tuple[int, int, int]:
+    """(MAC, divisions, square roots) of a Householder QR of an ``a x b`` matrix (``a >= b``),
+    R only: per column ``k`` its norm (a - k MAC, 1 square root), the reflector (1 division,
+    a - k MAC) and its application to the ``b - k - 1`` columns on its right (2 (a - k) MAC
+    each)."""
+    macs = divs = roots = 0
+    for k in range(min(a - 1, b)):
+        rows = a - k
+        macs += rows + rows + 2 * rows * (b - k - 1)
+        divs += 1
+        roots += 1
+    return macs, divs, roots
+
+
+def square_root_rls_cost(p: int, rows: int) -> Piece:
+    """One Householder QR of the stacked ``(p + rows) x (p + 1)`` matrix
+    (:func:`adaptive_inverse.rls.rls_seek_update`), ``R theta`` to stack it (p(p+1)/2) and
+    the back substitution for ``theta`` (p(p-1)/2 MAC, p divisions)."""
+    macs, divs, roots = householder_cost(p + rows, p + 1)
+    tri = p * (p + 1) // 2
+    return Piece(
+        "RLS, square-root form (one QR per seek)",
+        PARTS[1],
+        macs=macs + tri + p * (p - 1) // 2,
+        divisions=divs + p,
+        square_roots=roots,
+        words=(p + rows) * (p + 1),
+        note=f"Householder QR of {p + rows} x {p + 1}, back substitution",
+    )
+
+
+def inverse_update_cost(n: int, m: int, m_n: int, taylor_order: int) -> Piece:
+    """The inverse recomputed from ``theta_hat`` once per seek (eq. 7-8)."""
+    m_m = m - m_n
+    roots = 10 * m**3  # QR algorithm on the m x m companion matrix (an estimate)
+    split = 2 * m  # |z|^2 against 1
+    factors = 2 * (m_m * (m_m + 1) // 2 + m_n * (m_n + 1) // 2)  # polynomials from zeros
+    taylor = (taylor_order + 1) * m_n  # alpha (order 0: 1 / B_n(0))
+    norm = m_n + 1 + (n + 1) * (taylor_order + 1)  # B_n(1), A alpha
+    return Piece(
+        "inverse recomputed (eq. 7-8)",
+        PARTS[1],
+        macs=roots + split + factors + taylor + norm,
+        divisions=1 + max(taylor_order, 0),
+        square_roots=0,
+        words=m * m + 2 * (n + m + 2),
+        note=f"roots of a degree-{m} B (companion QR, ~10 m^3: an estimate), NMP split",
+    )
+
+
+def cost_table(
+    n: int,
+    m: int,
+    kf: int,
+    prefilter_order: int,
+    m_n: int,
+    taylor_order: int = 0,
+    forgetting: bool = False,
+) -> list[Piece]:
+    """Every piece of one adaptive seek with ``n`` poles, ``m`` zeros (``m_n`` NMP), a seek of
+    ``k_f + 1`` samples and RLS over samples ``n..k_f`` (Section IV), in both RLS forms."""
+    p = n + m + 1
+    rows = kf + 1 - n
+    return [
+        prefilter_cost(prefilter_order),
+        cache_cost(kf),
+        inverse_filter_cost(n, m - m_n, taylor_order if m_n else 0),
+        covariance_rls_cost(p, rows, forgetting),
+        fixed_covariance_cost(p, rows),
+        square_root_rls_cost(p, rows),
+        inverse_update_cost(n, m, m_n, taylor_order if m_n else 0),
+    ]
+
+
+def budget(pieces: list[Piece], sample_time: float, kf: int, dsp: dict = REFERENCE_DSP):
+    """Rows of the table: each piece with its cycles and their share of the budget it must fit
+    in -- one sample period for the real-time part, one seek (``k_f + 1`` samples) for the
+    per-seek part, which runs between seeks from the cache."""
+    per_sample = dsp["clock_hz"] * sample_time
+    per_seek = per_sample * (kf + 1)
+    rows = []
+    for piece in pieces:
+        cycles = piece.cycles(dsp)
+        within = per_sample if piece.part == PARTS[0] else per_seek
+        rows.append(
+            {
+                **{k: getattr(piece, k) for k in ("piece", "part", "macs", "divisions")},
+                "square_roots": piece.square_roots,
+                "memory_words": piece.words,
+                "cycles": cycles,
+                "budget_cycles": int(round(within)),
+                "budget_percent": 100.0 * cycles / within,
+                "note": piece.note,
+            }
+        )
+    return rows
+
+
+# --- precision: the RLS in float64 and float32, in both forms and both regressor units
+
+#: The arithmetic of the RLS (the inverse's once-per-seek recomputation stays in float64 here).
+PRECISIONS = {"float64": "float64", "float32": "float32"}
+#: ``rls.form`` -> ``run_seeks(rls=...)``.
+DSP_FORMS = {"square_root": "fast", "covariance": "reference", "fixed_covariance": "fixed"}
+REGRESSORS = ("absolute", "relative")
+
+
+def regressor_rls(rls: dict, regressor: str) -> dict:
+    """The ``rls`` section with ``regressor``, and ``p0`` carried over as the same prior in the
+    new unit (``P0 = p0 I`` in counts is ``p0 c^2 I`` in tracks, c counts per track)."""
+    c2 = float(rls["counts_per_track"]) ** 2
+    p0 = float(rls["p0"])
+    if rls["regressor"] == "absolute" and regressor == "relative":
+        p0 *= c2
+    elif rls["regressor"] == "relative" and regressor == "absolute":
+        p0 /= c2
+    return {**rls, "regressor": regressor, "p0": p0}
+
+
+def run_summary(run, startup_seeks: int) -> dict:
+    """A run's steady state and start-up means, censored seeks, and its lost estimates (a
+    non-finite ``theta_hat`` or one that could not be inverted)."""
+    import numpy as np
+
+    ts = run.settling
+    lost = ~np.isfinite(run.theta).all(axis=1) | np.asarray(run.inverse_failed, bool)
+    return {
+        "steady_mean": float(ts[startup_seeks:].mean()),
+        "startup_mean": float(ts[:startup_seeks].mean()),
+        "censored": int(np.sum(run.censored)),
+        "lost": int(lost.sum()),
+    }
+
+
+def precision_table(run_cfg: dict, loop_file, model, seeds, startup_seeks: int) -> list[dict]:
+    """Form x precision x regressor: the variant of ``run_cfg`` (its rule's seek params) on
+    ``seeds``, means over the seeds, and the steady state against float64 square-root with the
+    same regressors.  A run whose estimate becomes non-finite stops (``RunError``): it is
+    counted in ``runs_stopped`` with the first message, and the row's means are NaN."""
+    import numpy as np
+
+    from .seeks import RunError, run_seeks, run_setup_from_config
+
+    rows = []
+    for regressor in REGRESSORS:
+        cfg = {**run_cfg, "rls": regressor_rls(run_cfg["rls"], regressor)}
+        plant, settings, variant = run_setup_from_config(cfg, loop_file)
+        for form, rls in DSP_FORMS.items():
+            for precision, dtype in PRECISIONS.items():
+                runs, stopped = [], []
+                for seed in seeds:
+                    try:
+                        with np.errstate(all="ignore"):  # float32 may overflow: it is measured
+                            run = run_seeks(
+                                plant,
+                                variant,
+                                settings,
+                                seed=int(seed),
+                                model=model,
+                                rls=rls,
+                                rls_dtype=np.dtype(dtype),
+                            )
+                    except RunError as exc:  # a non-finite estimate stops the run: it is lost
+                        stopped.append(str(exc))
+                        continue
+                    runs.append(run_summary(run, startup_seeks))
+                keys = ("steady_mean", "startup_mean", "censored", "lost")
+                mean = {
+                    k: float(np.mean([r[k] for r in runs])) if runs and not stopped else np.nan
+                    for k in keys
+                }
+                rows.append(
+                    {
+                        "form": form,
+                        "precision": precision,
+                        "regressor": regressor,
+                        "p0": cfg["rls"]["p0"],
+                        **mean,
+                        "steady_spread": (
+                            float(np.ptp([r["steady_mean"] for r in runs]))
+                            if runs and not stopped
+                            else np.nan
+                        ),
+                        "seeds": len(seeds),
+                        "runs_stopped": len(stopped),
+                        "first_stop": stopped[0].split(": ", 1)[-1] if stopped else "",
+                    }
+                )
+    ref = {
+        r["regressor"]: r["steady_mean"]
+        for r in rows
+        if r["form"] == "square_root" and r["precision"] == "float64"
+    }
+    for r in rows:
+        r["steady_vs_float64_square_root"] = r["steady_mean"] - ref[r["regressor"]]
+    return rows

@@ -1,0 +1,250 @@
+"""The DSP cost counts (``adaptive_inverse.dsp``) against instrumented implementations: each
+counts its own multiply-accumulates, divisions and square roots while computing the same numbers
+as the library code it stands for."""
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from adaptive_inverse import dsp
+from adaptive_inverse.rls import rls_reference
+
+
+class Ops:
+    """A DSP's operation counter."""
+
+    def __init__(self):
+        self.mac = self.div = self.sqrt = 0
+
+
+def biquad_df2t(sos_row, x, ops):
+    """One direct-form-II-transposed biquad, a0 = 1: 5 MAC per sample."""
+    b0, b1, b2, _, a1, a2 = sos_row
+    s1 = s2 = 0.0
+    out = []
+    for v in x:
+        y = b0 * v + s1
+        s1 = b1 * v - a1 * y + s2
+        s2 = b2 * v - a2 * y
+        ops.mac += 5
+        out.append(y)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("order", [1, 2, 4, 6])
+def test_prefilter_count_is_a_df2t_biquad_cascade(order):
+    sos = signal.butter(order, 0.05, output="sos")
+    x = np.random.default_rng(0).standard_normal(40)
+    ops = Ops()
+    y = x
+    for row in sos:
+        y = biquad_df2t(row, y, ops)
+    np.testing.assert_allclose(y, signal.sosfilt(sos, x), rtol=1e-12, atol=1e-12)
+    # both signals (r and y) per sample
+    assert dsp.prefilter_cost(order).macs == 2 * ops.mac // x.size
+
+
+def covariance_step(theta, P, phi, y, ops):
+    """Eq. (14)-(16), P's upper triangle updated and mirrored, every operation counted."""
+    p = theta.size
+    Pphi = np.zeros(p)
+    for i in range(p):
+        for j in range(p):
+            Pphi[i] += P[i, j] * phi[j]
+            ops.mac += 1
+    den = 1.0
+    for i in range(p):
+        den += phi[i] * Pphi[i]
+        ops.mac += 1
+    err = y
+    for i in range(p):
+        err -= phi[i] * theta[i]
+        ops.mac += 1
+    inv = 1.0 / den
+    ops.div += 1
+    K = np.zeros(p)
+    for i in range(p):
+        K[i] = Pphi[i] * inv
+        ops.mac += 1
+    theta = theta.copy()
+    for i in range(p):
+        theta[i] += K[i] * err
+        ops.mac += 1
+    P = P.copy()
+    for i in range(p):
+        for j in range(i, p):
+            P[i, j] -= K[i] * Pphi[j]
+            P[j, i] = P[i, j]
+            ops.mac += 1
+    return theta, P
+
+
+def test_covariance_count_is_eq_14_to_16_instrumented():
+    rng = np.random.default_rng(1)
+    p, rows = 6, 9
+    theta, P = np.zeros(p), np.eye(p)
+    Phi, Y = rng.standard_normal((rows, p)), rng.standard_normal(rows)
+    ops = Ops()
+    th, PP = theta, P
+    for k in range(rows):
+        th, PP = covariance_step(th, PP, Phi[k], Y[k], ops)
+    ref_theta, ref_P = rls_reference(theta, P, Phi, Y)
+    np.testing.assert_allclose(th, ref_theta, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(PP, ref_P, rtol=1e-10, atol=1e-12)
+    piece = dsp.covariance_rls_cost(p, rows)
+    assert (piece.macs, piece.divisions, piece.square_roots) == (ops.mac, ops.div, 0)
+
+
+def householder_r(M, ops):
+    """R of a Householder QR, every operation counted (the count of ``dsp.householder_cost``)."""
+    A = np.array(M, float)
+    a, b = A.shape
+    for k in range(min(a - 1, b)):
+        x = A[k:, k]
+        norm2 = 0.0
+        for v in x:
+            norm2 += v * v
+            ops.mac += 1
+        alpha = -np.copysign(np.sqrt(norm2), x[0])
+        ops.sqrt += 1
+        v = x.copy()
+        v[0] -= alpha
+        scale = 1.0 / (norm2 - x[0] * alpha)  # 2 / (v^T v) = 1 / (|x|^2 - x0 alpha)
+        ops.div += 1
+        ops.mac += x.size  # v scaled by the reflector's factor (folded into the update)
+        for j in range(k + 1, b):
+            dot = 0.0
+            for i in range(v.size):
+                dot += v[i] * A[k + i, j]
+                ops.mac += 1
+            f = dot * scale
+            for i in range(v.size):
+                A[k + i, j] -= f * v[i]
+                ops.mac += 1
+        A[k, k] = alpha
+        A[k + 1 :, k] = 0.0
+    return np.triu(A[:b])
+
+
+def test_square_root_count_is_a_householder_qr_instrumented():
+    rng = np.random.default_rng(2)
+    M = rng.standard_normal((12, 5))
+    ops = Ops()
+    R = householder_r(M, ops)
+    R_ref = np.linalg.qr(M, mode="r")
+    np.testing.assert_allclose(np.abs(R), np.abs(R_ref), rtol=1e-10, atol=1e-12)
+    assert dsp.householder_cost(12, 5) == (ops.mac, ops.div, ops.sqrt)
+
+
+def test_the_eq10_seek_fits_its_budgets_and_the_real_time_part_is_small():
+    """On eq. (10)'s orders (7 poles, 5 zeros, 2 NMP), k_f = 49, 68 us: the per-sample work fits
+    in a sample period and the per-seek work in a seek, on the reference DSP."""
+    rows = dsp.budget(dsp.cost_table(7, 5, 49, 2, 2), 68e-6, 49)
+    assert all(r["budget_percent"] < 100 for r in rows)
+    real_time = sum(r["macs"] for r in rows if r["part"] == dsp.PARTS[0])
+    assert real_time == 2 * 5 + (8 + 3)  # two biquads, 8 + 3 inverse taps
+
+
+def test_counts_grow_with_the_orders_as_their_formulas_say():
+    small, big = dsp.covariance_rls_cost(6, 40), dsp.covariance_rls_cost(12, 40)
+    assert big.macs > 3 * small.macs  # ~p^2
+    qr_small, qr_big = dsp.square_root_rls_cost(6, 40), dsp.square_root_rls_cost(12, 40)
+    assert qr_big.macs > 3 * qr_small.macs
+
+
+def test_square_root_rls_in_float32_is_float32_and_close_on_a_well_conditioned_block():
+    from adaptive_inverse.rls import rls_seek_update
+
+    rng = np.random.default_rng(3)
+    q, N = 5, 30
+    theta, R = np.zeros(q), np.eye(q)
+    Phi, Y = rng.standard_normal((N, q)), rng.standard_normal(N)
+    t64, R64 = rls_seek_update(theta, R, Phi, Y)
+    t32, R32 = rls_seek_update(theta, R, Phi, Y, dtype=np.float32)
+    assert t32.dtype == np.float32 and R32.dtype == np.float32
+    np.testing.assert_allclose(t32, t64, rtol=1e-4, atol=1e-5)
+    with pytest.raises(ValueError, match="float64 or float32"):
+        rls_seek_update(theta, R, Phi, Y, dtype=np.float16)
+
+
+def test_regressor_units_carry_the_same_prior():
+    rls = {"p0": 1.0, "counts_per_track": 2000.0, "regressor": "absolute"}
+    rel = dsp.regressor_rls(rls, "relative")
+    assert rel["p0"] == 4e6 and rel["regressor"] == "relative"
+    assert dsp.regressor_rls(rel, "absolute")["p0"] == 1.0
+    assert dsp.regressor_rls(rls, "absolute") == rls
+
+
+def fixed_gain_step(theta, P, phi, y, ops):
+    """Eq. (14)-(15) with P held, counted: the covariance step without eq. (16)."""
+    p = theta.size
+    Pphi = np.zeros(p)
+    for i in range(p):
+        for j in range(p):
+            Pphi[i] += P[i, j] * phi[j]
+            ops.mac += 1
+    den = 1.0
+    for i in range(p):
+        den += phi[i] * Pphi[i]
+        ops.mac += 1
+    err = y
+    for i in range(p):
+        err -= phi[i] * theta[i]
+        ops.mac += 1
+    inv = 1.0 / den
+    ops.div += 1
+    theta = theta.copy()
+    for i in range(p):
+        k = Pphi[i] * inv
+        ops.mac += 1
+        theta[i] += k * err
+        ops.mac += 1
+    return theta
+
+
+def test_fixed_covariance_count_and_arithmetic():
+    from adaptive_inverse.rls import fixed_gain_block
+
+    rng = np.random.default_rng(4)
+    p, rows = 5, 8
+    A = rng.standard_normal((p, p))
+    P = A @ A.T + np.eye(p)
+    theta = rng.standard_normal(p)
+    Phi, Y = rng.standard_normal((rows, p)), rng.standard_normal(rows)
+    ops = Ops()
+    th = theta
+    for k in range(rows):
+        th = fixed_gain_step(th, P, Phi[k], Y[k], ops)
+    np.testing.assert_allclose(fixed_gain_block(theta, P, Phi, Y), th, rtol=1e-12)
+    piece = dsp.fixed_covariance_cost(p, rows)
+    assert (piece.macs, piece.divisions) == (ops.mac, ops.div)
+
+
+def test_fixed_covariance_estimator_is_the_covariance_form_until_the_reset_then_holds_p():
+    from adaptive_inverse.estimators import FixedCovarianceRLS, ReferenceRLS
+
+    rng = np.random.default_rng(5)
+    n, m = 2, 1
+    fixed = FixedCovarianceRLS(n, m, p0=10.0, reset_seek=2)
+    ref = ReferenceRLS(n, m, p0=10.0, reset_seek=2)
+    blocks = [(rng.standard_normal((6, 4)), rng.standard_normal(6)) for _ in range(4)]
+    for Phi, Y in blocks[:2]:
+        fixed.update(Phi, Y)
+        ref.update(Phi, Y)
+    np.testing.assert_array_equal(fixed.theta, ref.theta)
+    held = fixed.state.copy()
+    for Phi, Y in blocks[2:]:
+        fixed.update(Phi, Y)
+    np.testing.assert_array_equal(fixed.state, held)
+    with pytest.raises(ValueError, match="reset_seek"):
+        FixedCovarianceRLS(n, m, p0=1.0)
+
+
+def test_the_covariance_form_keeps_its_dtype():
+    """rls_reference in float32 (and long double) computes in it, not in float64."""
+    rng = np.random.default_rng(6)
+    P = np.eye(3, dtype=np.float32)
+    theta, Pn = rls_reference(np.zeros(3), P, rng.standard_normal((4, 3)), rng.standard_normal(4))
+    assert theta.dtype == np.float32 and Pn.dtype == np.float32
+    _, Pl = rls_reference(np.zeros(3), P.astype(np.longdouble), np.ones((2, 3)), np.ones(2))
+    assert Pl.dtype == np.longdouble

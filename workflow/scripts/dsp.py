@@ -1,0 +1,32 @@
+"""Rule dsp: the adaptive inverse's cost per sample and per seek, and its RLS precision."""
+
+import pandas as pd
+
+from adaptive_inverse.dsp import budget, cost_table, precision_table
+from adaptive_inverse.inversion import split_zeros
+from adaptive_inverse.io import load_json, load_model, log_to, save_csv
+
+p = snakemake.params
+cfg = p.cfg
+with log_to(snakemake.log[0]) as log:
+    B, A = load_model(snakemake.input.model)
+    dt = float(load_json(snakemake.input.model)["dt"])
+    m_n = int(split_zeros(B)[3].size)  # NMP zeros of the fitted model: the inverse's shape
+    n, m = int(cfg["fit"]["n_poles"]), int(cfg["fit"]["n_zeros"])
+    kf = int(cfg["seeks"]["kf"])
+    pieces = cost_table(
+        n,
+        m,
+        kf,
+        int(cfg["prefilter"]["order"]),
+        m_n,
+        int(cfg["inverse"]["taylor_order"]),
+        forgetting=float(cfg["rls"]["forgetting"]) != 1.0,
+    )
+    cost = pd.DataFrame(budget(pieces, dt, kf))
+    log.info("\n%s", cost.drop(columns="note").to_string())
+    save_csv(snakemake.output.cost, cost)
+    rows = precision_table(cfg, snakemake.input.loop, (B, A), p.seeds, int(p.startup_seeks))
+    precision = pd.DataFrame(rows)
+    log.info("\n%s", precision.to_string())
+    save_csv(snakemake.output.precision, precision)
