@@ -479,7 +479,9 @@ def test_dsp_tables(study):
     assert {"piece", "part", "macs", "cycles", "budget_percent"} <= set(cost.columns)
     assert (cost.budget_percent < 100).all() and (cost.macs >= 0).all()
     prec = pd.read_csv(study / "results" / "tables" / "dsp_precision.csv")
-    assert len(prec) == 12 and {"form", "precision", "regressor", "steady_mean"} <= set(prec.columns)
+    assert len(prec) == 12 and {"form", "precision", "regressor", "steady_mean"} <= set(
+        prec.columns
+    )
     assert set(prec.form) == {"square_root", "covariance", "fixed_covariance"}
     ref = prec[(prec.form == "square_root") & (prec.precision == "float64")]
     assert (ref.steady_vs_float64_square_root == 0).all()
