@@ -44,8 +44,9 @@ def test_prefilter_count_is_a_df2t_biquad_cascade(order):
     assert dsp.prefilter_cost(order).macs == 2 * ops.mac // x.size
 
 
-def covariance_step(theta, P, phi, y, ops):
-    """Eq. (14)-(16), P's upper triangle updated and mirrored, every operation counted."""
+def gain_parts(theta, P, phi, y, ops):
+    """``P phi``, ``1 / (1 + phi^T P phi)`` and the error ``y - phi^T theta``, counted: what
+    eq. (14)-(15) share with and without eq. (16)."""
     p = theta.size
     Pphi = np.zeros(p)
     for i in range(p):
@@ -60,8 +61,14 @@ def covariance_step(theta, P, phi, y, ops):
     for i in range(p):
         err -= phi[i] * theta[i]
         ops.mac += 1
-    inv = 1.0 / den
     ops.div += 1
+    return Pphi, 1.0 / den, err
+
+
+def covariance_step(theta, P, phi, y, ops):
+    """Eq. (14)-(16), P's upper triangle updated and mirrored, every operation counted."""
+    p = theta.size
+    Pphi, inv, err = gain_parts(theta, P, phi, y, ops)
     K = np.zeros(p)
     for i in range(p):
         K[i] = Pphi[i] * inv
@@ -178,21 +185,7 @@ def test_regressor_units_carry_the_same_prior():
 def fixed_gain_step(theta, P, phi, y, ops):
     """Eq. (14)-(15) with P held, counted: the covariance step without eq. (16)."""
     p = theta.size
-    Pphi = np.zeros(p)
-    for i in range(p):
-        for j in range(p):
-            Pphi[i] += P[i, j] * phi[j]
-            ops.mac += 1
-    den = 1.0
-    for i in range(p):
-        den += phi[i] * Pphi[i]
-        ops.mac += 1
-    err = y
-    for i in range(p):
-        err -= phi[i] * theta[i]
-        ops.mac += 1
-    inv = 1.0 / den
-    ops.div += 1
+    Pphi, inv, err = gain_parts(theta, P, phi, y, ops)
     theta = theta.copy()
     for i in range(p):
         k = Pphi[i] * inv

@@ -103,8 +103,8 @@ class _RLS:
         return np.asarray(self.theta, float)
 
 
-class FastRLS(_RLS):
-    """Per-seek square-root RLS (:func:`.rls.rls_seek_update`)."""
+class _SingleDriveRLS(_RLS):
+    """One drive's RLS from ``P0 = p0 I`` in ``dtype`` arithmetic; the form sets its state."""
 
     def __init__(
         self,
@@ -119,10 +119,20 @@ class FastRLS(_RLS):
     ):
         super().__init__(n, m, theta0, forgetting, reset_seek, **leakage)
         self.dtype = dtype
-        self.state = np.eye(n + m + 1) / np.sqrt(p0)  # R with R^T R = P0^-1
-        if np.dtype(dtype) != np.float64:  # float64: the arrays as they always were
-            self.theta = self.theta.astype(dtype)
-            self.state = self.state.astype(dtype)
+        self._start(n + m + 1, p0)
+
+    def _start(self, q: int, p0: float) -> None:
+        raise NotImplementedError
+
+
+class FastRLS(_SingleDriveRLS):
+    """Per-seek square-root RLS (:func:`.rls.rls_seek_update`)."""
+
+    def _start(self, q, p0):
+        self.state = np.eye(q) / np.sqrt(p0)  # R with R^T R = P0^-1
+        if np.dtype(self.dtype) != np.float64:  # float64: the arrays as they always were
+            self.theta = self.theta.astype(self.dtype)
+            self.state = self.state.astype(self.dtype)
         self._factors = []
 
     def _update(self, Phi, Y):
@@ -138,24 +148,12 @@ class FastRLS(_RLS):
         return covariance_trace(np.stack(self._factors))
 
 
-class ReferenceRLS(_RLS):
+class ReferenceRLS(_SingleDriveRLS):
     """Eq. (14)-(16) sample by sample, ``P`` kept, in ``dtype`` arithmetic."""
 
-    def __init__(
-        self,
-        n,
-        m,
-        p0: float,
-        theta0=None,
-        forgetting=1.0,
-        reset_seek=None,
-        dtype=np.float64,
-        **leakage,
-    ):
-        super().__init__(n, m, theta0, forgetting, reset_seek, **leakage)
-        self.dtype = dtype
-        self.theta = self.theta.astype(dtype)
-        self.state = p0 * np.eye(n + m + 1, dtype=dtype)
+    def _start(self, q, p0):
+        self.theta = self.theta.astype(self.dtype)
+        self.state = p0 * np.eye(q, dtype=self.dtype)
         self._traces = []
 
     def _update(self, Phi, Y):
