@@ -241,3 +241,88 @@ def test_the_covariance_form_keeps_its_dtype():
     assert theta.dtype == np.float32 and Pn.dtype == np.float32
     _, Pl = rls_reference(np.zeros(3), P.astype(np.longdouble), np.ones((2, 3)), np.ones(2))
     assert Pl.dtype == np.longdouble
+
+
+def ud_step_counted(U, D, theta, phi, y, ops):
+    """Bierman's UD update (forgetting 1), every operation counted."""
+    p = theta.size
+    U, D = U.copy(), D.copy()
+    f = np.zeros(p)
+    for j in range(p):
+        f[j] = phi[j]
+        for i in range(j):
+            f[j] += U[i, j] * phi[i]
+            ops.mac += 1
+    v = np.zeros(p)
+    for j in range(p):
+        v[j] = D[j] * f[j]
+        ops.mac += 1
+    alpha = 1.0 + v[0] * f[0]
+    ops.mac += 1
+    D[0] *= 1.0 / alpha
+    ops.div += 1
+    ops.mac += 1
+    b = np.zeros(p)
+    b[0] = v[0]
+    for j in range(1, p):
+        beta = alpha
+        alpha = alpha + v[j] * f[j]
+        ops.mac += 1
+        lam = -f[j] / beta
+        ops.div += 1
+        D[j] *= beta / alpha
+        ops.div += 1
+        ops.mac += 1
+        for i in range(j):
+            u = U[i, j]
+            U[i, j] = u + b[i] * lam
+            b[i] = b[i] + v[j] * u
+            ops.mac += 2
+        b[j] = v[j]
+    err = y
+    for i in range(p):
+        err -= phi[i] * theta[i]
+        ops.mac += 1
+    e = err / alpha
+    ops.div += 1
+    theta = theta.copy()
+    for i in range(p):
+        theta[i] += b[i] * e
+        ops.mac += 1
+    return U, D, theta
+
+
+def test_ud_count_and_arithmetic_match_eq_14_to_16():
+    from adaptive_inverse.rls import rls_step, ud_step
+
+    rng = np.random.default_rng(7)
+    p, rows = 5, 7
+    U, D, theta = np.eye(p), np.full(p, 3.0), np.zeros(p)
+    P, th_ref = 3.0 * np.eye(p), np.zeros(p)
+    Phi, Y = rng.standard_normal((rows, p)), rng.standard_normal(rows)
+    ops = Ops()
+    Uc, Dc, thc = U, D, theta
+    for k in range(rows):
+        U, D, theta = ud_step(U, D, theta, Phi[k], Y[k])
+        Uc, Dc, thc = ud_step_counted(Uc, Dc, thc, Phi[k], Y[k], ops)
+        th_ref, P = rls_step(th_ref, P, Phi[k], Y[k])
+    np.testing.assert_allclose(theta, th_ref, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(U @ np.diag(D) @ U.T, P, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(thc, theta, rtol=1e-12)
+    assert np.allclose(np.tril(U, -1), 0) and np.allclose(np.diag(U), 1)
+    piece = dsp.ud_rls_cost(p, rows)
+    assert (piece.macs, piece.divisions, piece.square_roots) == (ops.mac, ops.div, 0)
+
+
+def test_ud_with_forgetting_is_eq_14_to_16_with_forgetting():
+    from adaptive_inverse.rls import rls_reference, rls_ud
+
+    rng = np.random.default_rng(8)
+    p = 4
+    Phi, Y = rng.standard_normal((12, p)), rng.standard_normal(12)
+    UD = np.column_stack((np.eye(p), np.full(p, 2.0)))
+    theta, UD = rls_ud(np.zeros(p), UD, Phi, Y, forgetting=0.97)
+    ref_theta, ref_P = rls_reference(np.zeros(p), 2.0 * np.eye(p), Phi, Y, forgetting=0.97)
+    U, D = UD[:, :p], UD[:, p]
+    np.testing.assert_allclose(theta, ref_theta, rtol=1e-10)
+    np.testing.assert_allclose(U @ np.diag(D) @ U.T, ref_P, rtol=1e-10, atol=1e-12)

@@ -473,16 +473,16 @@ def test_paper_builds_without_system_pandoc_or_tex(study, tmp_path):
 
 
 def test_dsp_tables(study):
-    """Tables D1 and D2: every piece within its budget on eq. (10); twelve combinations of form,
+    """Tables D1 and D2: every piece within its budget on eq. (10); sixteen combinations of form,
     precision and regressor, float64 square-root the reference of its regressor."""
     cost = pd.read_csv(study / "results" / "tables" / "dsp_cost.csv")
     assert {"piece", "part", "macs", "cycles", "budget_percent"} <= set(cost.columns)
     assert (cost.budget_percent < 100).all() and (cost.macs >= 0).all()
     prec = pd.read_csv(study / "results" / "tables" / "dsp_precision.csv")
-    assert len(prec) == 12 and {"form", "precision", "regressor", "steady_mean"} <= set(
+    assert len(prec) == 16 and {"form", "precision", "regressor", "steady_mean"} <= set(
         prec.columns
     )
-    assert set(prec.form) == {"square_root", "covariance", "fixed_covariance"}
+    assert set(prec.form) == {"square_root", "covariance", "ud", "fixed_covariance"}
     ref = prec[(prec.form == "square_root") & (prec.precision == "float64")]
     assert (ref.steady_vs_float64_square_root == 0).all()
     assert set(prec.precision) == {"float64", "float32"}

@@ -134,6 +134,25 @@ def fixed_covariance_cost(p: int, rows: int) -> Piece:
     )
 
 
+def ud_rls_cost(p: int, rows: int, forgetting: bool = False) -> Piece:
+    """Bierman's UD update (:func:`adaptive_inverse.rls.ud_step`) over ``rows`` samples:
+    ``f = U^T phi`` (p(p-1)/2), ``v = D f`` (p), per column ``j`` the running ``alpha`` (1),
+    ``lambda = -f_j/beta`` (1 division), ``D_j beta/alpha`` (1 division, 1 MAC) and 2 MAC per
+    entry above the diagonal (p(p-1)), the error (p) and the estimate (1 division, p); with
+    forgetting ``D / lambda`` (p)."""
+    per = p * (p - 1) // 2 + p + p + p + p * (p - 1) + p + p + (p if forgetting else 0)
+    divs = 1 + 2 * (p - 1) + 1 + (1 if forgetting else 0)  # D_0, per column 2, the error
+    return Piece(
+        "RLS, UD factorisation (Bierman)",
+        PARTS[1],
+        macs=rows * per,
+        divisions=rows * divs,
+        square_roots=0,
+        words=p * (p + 1) // 2 + 3 * p,
+        note=f"{rows} samples x ({per} MAC, {divs} divisions), no square roots",
+    )
+
+
 def householder_cost(a: int, b: int) -> tuple[int, int, int]:
     """(MAC, divisions, square roots) of a Householder QR of an ``a x b`` matrix (``a >= b``),
     R only: per column ``k`` its norm (a - k MAC, 1 square root), the reflector (1 division,
@@ -202,6 +221,7 @@ def cost_table(
         cache_cost(kf),
         inverse_filter_cost(n, m - m_n, taylor_order if m_n else 0),
         covariance_rls_cost(p, rows, forgetting),
+        ud_rls_cost(p, rows, forgetting),
         fixed_covariance_cost(p, rows),
         square_root_rls_cost(p, rows),
         inverse_update_cost(n, m, m_n, taylor_order if m_n else 0),
@@ -237,7 +257,12 @@ def budget(pieces: list[Piece], sample_time: float, kf: int, dsp: dict = REFEREN
 #: The arithmetic of the RLS (the inverse's once-per-seek recomputation stays in float64 here).
 PRECISIONS = {"float64": "float64", "float32": "float32"}
 #: ``rls.form`` -> ``run_seeks(rls=...)``.
-DSP_FORMS = {"square_root": "fast", "covariance": "reference", "fixed_covariance": "fixed"}
+DSP_FORMS = {
+    "square_root": "fast",
+    "covariance": "reference",
+    "ud": "ud",
+    "fixed_covariance": "fixed",
+}
 REGRESSORS = ("absolute", "relative")
 
 

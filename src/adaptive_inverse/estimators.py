@@ -26,6 +26,7 @@ from .rls import (
     fixed_gain_block,
     rls_reference,
     rls_seek_update,
+    rls_ud,
     unity_gain_theta,
 )
 
@@ -186,5 +187,31 @@ class FixedCovarianceRLS(ReferenceRLS):
         self._traces.append(float(np.trace(self.state)))
 
 
+class UDRLS(_SingleDriveRLS):
+    """Eq. (14)-(16) sample by sample on ``P = U D U^T`` (Bierman's UD factorisation,
+    :func:`.rls.rls_ud`): no square roots, ``P`` symmetric and positive by construction."""
+
+    def _start(self, q, p0):
+        self.theta = self.theta.astype(self.dtype)
+        self.state = np.column_stack((np.eye(q), np.full(q, p0))).astype(self.dtype)
+        self._traces = []
+
+    def _update(self, Phi, Y):
+        self.theta, self.state = rls_ud(
+            self.theta, self.state, Phi.astype(self.dtype), Y.astype(self.dtype), self.forgetting
+        )
+        q = self.state.shape[0]
+        U, D = self.state[:, :q].astype(float), self.state[:, q].astype(float)
+        self._traces.append(float(np.sum(U**2 * D)))  # trace(U D U^T)
+
+    def traces(self) -> np.ndarray:
+        return np.array(self._traces, float)
+
+
 #: ``run_seeks(rls=...)``: the RLS form of the adaptive variants.
-RLS_FORMS = {"fast": FastRLS, "reference": ReferenceRLS, "fixed": FixedCovarianceRLS}
+RLS_FORMS = {
+    "fast": FastRLS,
+    "reference": ReferenceRLS,
+    "fixed": FixedCovarianceRLS,
+    "ud": UDRLS,
+}

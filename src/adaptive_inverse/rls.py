@@ -136,6 +136,49 @@ def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
     return theta
 
 
+def ud_step(U, D, theta, phi, y, forgetting: float = 1.0):
+    """One RLS step, eq. (14)-(16), on the factors ``P = U diag(D) U^T`` (``U`` unit upper
+    triangular): Bierman's measurement update (G. J. Bierman, *Factorization Methods for
+    Discrete Sequential Estimation*, 1977), square-root-free, with the measurement variance
+    ``lambda`` and ``P / lambda`` after it for forgetting.  Returns new ``(U, D, theta)``;
+    ``U D U^T`` equals :func:`rls_step`'s ``P`` up to round-off."""
+    U, D = U.copy(), D.copy()
+    f = U.T @ phi
+    v = D * f
+    p = f.size
+    alpha = forgetting + v[0] * f[0]
+    D[0] *= forgetting / alpha
+    b = np.zeros_like(v)
+    b[0] = v[0]
+    for j in range(1, p):
+        beta = alpha
+        alpha = alpha + v[j] * f[j]
+        lam = -f[j] / beta
+        D[j] *= beta / alpha
+        col = U[:j, j].copy()
+        U[:j, j] = col + b[:j] * lam
+        b[:j] = b[:j] + v[j] * col
+        b[j] = v[j]
+    theta = theta + b * ((y - phi @ theta) / alpha)
+    if forgetting != 1.0:
+        D = D / forgetting
+    return U, D, theta
+
+
+def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0):
+    """RLS over a block on the stacked factors ``UD = [U | D]`` (``q x (q + 1)``), one
+    :func:`ud_step` per row, in ``UD``'s floating dtype."""
+    UD = np.array(UD)
+    dtype = UD.dtype if np.issubdtype(UD.dtype, np.floating) else np.float64
+    UD = UD.astype(dtype, copy=False)
+    q = UD.shape[0]
+    U, D = UD[:, :q].copy(), UD[:, q].copy()
+    theta = np.array(theta, dtype)
+    for phi, y in zip(np.asarray(Phi, dtype), np.asarray(Y, dtype), strict=True):
+        U, D, theta = ud_step(U, D, theta, phi, y, forgetting)
+    return theta, np.column_stack((U, D))
+
+
 @lru_cache(maxsize=8)
 def _upper_mask(n: int) -> np.ndarray:
     mask = np.triu(np.ones((n, n)))
