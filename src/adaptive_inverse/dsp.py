@@ -255,7 +255,7 @@ def budget(pieces: list[Piece], sample_time: float, kf: int, dsp: dict = REFEREN
 # --- precision: the RLS in float64 and float32, in both forms and both regressor units
 
 #: The arithmetic of the RLS (the inverse's once-per-seek recomputation stays in float64 here).
-PRECISIONS = {"float64": "float64", "float32": "float32"}
+PRECISIONS = ("float64", "float32")
 #: ``rls.form`` -> ``run_seeks(rls=...)``.
 DSP_FORMS = {
     "square_root": "fast",
@@ -307,7 +307,7 @@ def precision_table(run_cfg: dict, loop_file, model, seeds, startup_seeks: int) 
         cfg = {**run_cfg, "rls": regressor_rls(run_cfg["rls"], regressor)}
         plant, settings, variant = run_setup_from_config(cfg, loop_file)
         for form, rls in DSP_FORMS.items():
-            for precision, dtype in PRECISIONS.items():
+            for precision in PRECISIONS:
                 runs, stopped = [], []
                 for seed in seeds:
                     try:
@@ -319,7 +319,7 @@ def precision_table(run_cfg: dict, loop_file, model, seeds, startup_seeks: int) 
                                 seed=int(seed),
                                 model=model,
                                 rls=rls,
-                                rls_dtype=np.dtype(dtype),
+                                rls_dtype=np.dtype(precision),
                             )
                     except RunError as exc:  # a non-finite estimate stops the run: it is lost
                         stopped.append(str(exc))

@@ -181,9 +181,7 @@ class FixedCovarianceRLS(ReferenceRLS):
         if self._reset_state is None:  # up to the reset seek: eq. (14)-(16)
             super()._update(Phi, Y)
             return
-        self.theta = fixed_gain_block(
-            self.theta, self.state, Phi.astype(self.dtype), Y.astype(self.dtype), self.forgetting
-        )
+        self.theta = fixed_gain_block(self.theta, self.state, Phi, Y, self.forgetting)
         self._traces.append(float(np.trace(self.state)))
 
 
@@ -197,9 +195,7 @@ class UDRLS(_SingleDriveRLS):
         self._traces = []
 
     def _update(self, Phi, Y):
-        self.theta, self.state = rls_ud(
-            self.theta, self.state, Phi.astype(self.dtype), Y.astype(self.dtype), self.forgetting
-        )
+        self.theta, self.state = rls_ud(self.theta, self.state, Phi, Y, self.forgetting)
         q = self.state.shape[0]
         U, D = self.state[:, :q].astype(float), self.state[:, q].astype(float)
         self._traces.append(float(np.sum(U**2 * D)))  # trace(U D U^T)

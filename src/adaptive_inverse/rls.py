@@ -110,11 +110,16 @@ def rls_step(theta, P, phi, y, forgetting: float = 1.0):
     return theta, P
 
 
+def _float_dtype(a) -> np.dtype:
+    """``a``'s dtype if it is floating (float32, long double stay what they are), else float64."""
+    dtype = np.asarray(a).dtype
+    return dtype if np.issubdtype(dtype, np.floating) else np.dtype(np.float64)
+
+
 def rls_reference(theta, P, Phi, Y, forgetting: float = 1.0):
     """RLS over a block of samples, one :func:`rls_step` per row, in ``P``'s floating dtype
     (float64 for any other: float32 and long double stay what they are)."""
-    P = np.asarray(P)
-    dtype = P.dtype if np.issubdtype(P.dtype, np.floating) else np.float64
+    dtype = _float_dtype(P)
     theta = np.array(theta, dtype)
     P = np.array(P, dtype)
     Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
@@ -128,7 +133,7 @@ def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
     Section VI): the gain ``P phi / (lambda + phi^T P phi)`` from the stored ``P``, no eq. (16)
     -- the per-sample cost drops from ``~1.5 p^2`` to ``p^2`` MAC (``adaptive_inverse.dsp``)."""
     P = np.asarray(P)
-    dtype = P.dtype if np.issubdtype(P.dtype, np.floating) else np.float64
+    dtype = _float_dtype(P)
     theta = np.array(theta, dtype)
     for phi, y in zip(np.asarray(Phi, dtype), np.asarray(Y, dtype), strict=True):
         Pphi = P @ phi
@@ -168,9 +173,8 @@ def ud_step(U, D, theta, phi, y, forgetting: float = 1.0):
 def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0):
     """RLS over a block on the stacked factors ``UD = [U | D]`` (``q x (q + 1)``), one
     :func:`ud_step` per row, in ``UD``'s floating dtype."""
-    UD = np.array(UD)
-    dtype = UD.dtype if np.issubdtype(UD.dtype, np.floating) else np.float64
-    UD = UD.astype(dtype, copy=False)
+    dtype = _float_dtype(UD)
+    UD = np.asarray(UD, dtype)
     q = UD.shape[0]
     U, D = UD[:, :q].copy(), UD[:, q].copy()
     theta = np.array(theta, dtype)
