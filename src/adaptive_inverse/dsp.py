@@ -24,7 +24,12 @@ Counting conventions (each a DSP's, and each tested against an instrumented impl
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import partial
+
+import numpy as np
+
+from .fixed_point import WORDS, Saturation, frac_bits, quantize, scaling, to_float
 
 #: The reference DSP the cycles are priced on: a 200 MHz core with one single-cycle MAC unit,
 #: divisions and square roots by iteration (a Newton-Raphson reciprocal or root from a table
@@ -252,10 +257,12 @@ def budget(pieces: list[Piece], sample_time: float, kf: int, dsp: dict = REFEREN
     return rows
 
 
-# --- precision: the RLS in float64 and float32, in both forms and both regressor units
+# --- precision: the RLS and the inverse's coefficients in float64, float32 and fixed point
 
-#: The arithmetic of the RLS (the inverse's once-per-seek recomputation stays in float64 here).
-PRECISIONS = ("float64", "float32")
+#: Floating-point arithmetics of the RLS (and of the inverse's stored coefficients).
+FLOATS = ("float64", "float32")
+#: Every precision of the table: the floats and the fixed-point words (:data:`.fixed_point.WORDS`).
+PRECISIONS = (*FLOATS, *WORDS)
 #: ``rls.form`` -> ``run_seeks(rls=...)``.
 DSP_FORMS = {
     "square_root": "fast",
@@ -263,7 +270,43 @@ DSP_FORMS = {
     "ud": "ud",
     "fixed_covariance": "fixed",
 }
+#: The forms simulated in fixed point: eq. (14)-(16), and eq. (14)-(15) with ``P`` held.
+FIXED_POINT_FORMS = ("covariance", "fixed_covariance")
 REGRESSORS = ("absolute", "relative")
+
+
+def _in_words(c, word) -> np.ndarray:
+    """Coefficients stored in ``word`` with the binary point of their largest magnitude."""
+    sat = Saturation(word)
+    f = frac_bits(float(np.max(np.abs(c))), word)
+    return to_float(quantize(c, f, sat), f)
+
+
+def stored_coefficients(precision: str):
+    """``coefficients(inverse) -> inverse`` for :func:`.seeks.run_seeks`: the inverse's
+    ``num`` and ``den``, recomputed in float64 between seeks, stored in ``precision`` (float32,
+    or a word with one binary point per vector); the filter of eq. (8) runs on them.  None:
+    float64 as computed."""
+    if precision == "float64":
+        return None
+    if precision == "float32":
+
+        def store(c):
+            return np.asarray(c, np.float32).astype(float)
+
+    elif precision in WORDS:
+
+        def store(c):
+            return _in_words(c, WORDS[precision])
+
+    else:
+        raise ValueError(f"precision must be one of {PRECISIONS}, got {precision!r}")
+
+    def coefficients(inverse):
+        num, den = store(inverse.num), store(inverse.den)
+        return replace(inverse, num=num, den=den, dc_gain=float(num.sum() / den.sum()))
+
+    return coefficients
 
 
 def regressor_rls(rls: dict, regressor: str) -> dict:
@@ -280,36 +323,91 @@ def regressor_rls(rls: dict, regressor: str) -> dict:
 
 def run_summary(run, startup_seeks: int) -> dict:
     """A run's steady state and start-up means, censored seeks, and its lost estimates (a
-    non-finite ``theta_hat`` or one that could not be inverted)."""
-    import numpy as np
-
+    non-finite ``theta_hat`` or one that could not be inverted); in fixed point also the
+    values saturated and the updates lost (denominator not positive)."""
     ts = run.settling
     lost = ~np.isfinite(run.theta).all(axis=1) | np.asarray(run.inverse_failed, bool)
+    arithmetic = run.meta.get("arithmetic", {})
     return {
         "steady_mean": float(ts[startup_seeks:].mean()),
         "startup_mean": float(ts[:startup_seeks].mean()),
         "censored": int(np.sum(run.censored)),
         "lost": int(lost.sum()),
+        "saturations": arithmetic.get("saturations", np.nan),
+        "lost_updates": arithmetic.get("lost_updates", np.nan),
     }
 
 
-def precision_table(run_cfg: dict, loop_file, model, seeds, startup_seeks: int) -> list[dict]:
+class _Recording:
+    """``run_seeks(rls=...)`` factory of :class:`.estimators.RangeRLS` that keeps its last
+    estimator: the float64 run whose ranges scale the fixed-point words."""
+
+    def __init__(self, hold: bool):
+        self.hold, self.name, self.last = hold, "reference (ranges recorded)", None
+
+    def __call__(self, n, m, **kw):
+        from .estimators import RangeRLS
+
+        self.last = RangeRLS(n, m, hold=self.hold, **kw)
+        return self.last
+
+
+def _mean_row(runs, stopped, seeds) -> dict:
+    keys = ("steady_mean", "startup_mean", "censored", "lost", "saturations", "lost_updates")
+    ok = runs and not stopped
+    return {
+        **{k: float(np.mean([r[k] for r in runs])) if ok else np.nan for k in keys},
+        "steady_spread": float(np.ptp([r["steady_mean"] for r in runs])) if ok else np.nan,
+        "seeds": len(seeds),
+        "runs_stopped": len(stopped),
+        "first_stop": stopped[0].split(": ", 1)[-1] if stopped else "",
+    }
+
+
+def precision_table(
+    run_cfg: dict, loop_file, model, seeds, startup_seeks: int, regressors=REGRESSORS
+) -> list[dict]:
     """Form x precision x regressor: the variant of ``run_cfg`` (its rule's seek params) on
     ``seeds``, means over the seeds, and the steady state against float64 square-root with the
-    same regressors.  A run whose estimate becomes non-finite stops (``RunError``): it is
-    counted in ``runs_stopped`` with the first message, and the row's means are NaN."""
-    import numpy as np
+    same regressors.  The RLS runs in the precision and the inverse's coefficients are stored in
+    it (:func:`stored_coefficients`).
 
+    Fixed point (:mod:`.fixed_point`): the forms of :data:`FIXED_POINT_FORMS`, each quantity's
+    binary point from the float64 run of the same form on ``seeds[0]`` (its ranges recorded);
+    the fixed covariance on every seed, the covariance form (its ``P`` update simulated sample by
+    sample in integers, ~8 s a run) on ``seeds[0]`` only.  A run whose estimate becomes
+    non-finite stops (``RunError``): it is counted in ``runs_stopped`` with the first message,
+    and the row's means are NaN."""
+    from .estimators import FixedPointRLS
     from .seeks import RunError, run_seeks, run_setup_from_config
 
     rows = []
-    for regressor in REGRESSORS:
+    for regressor in regressors:
         cfg = {**run_cfg, "rls": regressor_rls(run_cfg["rls"], regressor)}
         plant, settings, variant = run_setup_from_config(cfg, loop_file)
         for form, rls in DSP_FORMS.items():
+            recording = _Recording(hold=form == "fixed_covariance")
+            ranges = condition = None
             for precision in PRECISIONS:
+                extra = {"format": precision, "binary_points": "", "p_condition_log2": np.nan}
+                run_seeds = seeds
+                if precision in WORDS:
+                    if form not in FIXED_POINT_FORMS:
+                        continue
+                    word = WORDS[precision]
+                    frac = scaling(ranges, word)
+                    factory = partial(FixedPointRLS, word=word, frac=frac, hold=recording.hold)
+                    factory.name = f"{form} in {precision}"
+                    run_seeds = seeds if recording.hold else seeds[:1]
+                    extra = {
+                        "format": word.describe(),
+                        "binary_points": " ".join(f"{k}:{v}" for k, v in frac.items()),
+                        "p_condition_log2": condition,
+                    }
                 runs, stopped = [], []
-                for seed in seeds:
+                for j, seed in enumerate(run_seeds):
+                    record = precision == "float64" and form in FIXED_POINT_FORMS and j == 0
+                    engine = recording if record else rls if precision in FLOATS else factory
                     try:
                         with np.errstate(all="ignore"):  # float32 may overflow: it is measured
                             run = run_seeks(
@@ -318,33 +416,28 @@ def precision_table(run_cfg: dict, loop_file, model, seeds, startup_seeks: int) 
                                 settings,
                                 seed=int(seed),
                                 model=model,
-                                rls=rls,
-                                rls_dtype=np.dtype(precision),
+                                rls=engine,
+                                rls_dtype=np.dtype(precision if precision in FLOATS else "f8"),
+                                coefficients=stored_coefficients(precision),
                             )
                     except RunError as exc:  # a non-finite estimate stops the run: it is lost
                         stopped.append(str(exc))
                         continue
                     runs.append(run_summary(run, startup_seeks))
-                keys = ("steady_mean", "startup_mean", "censored", "lost")
-                mean = {
-                    k: float(np.mean([r[k] for r in runs])) if runs and not stopped else np.nan
-                    for k in keys
-                }
+                    if record:
+                        ranges = recording.last.ranges
+                        eig = np.linalg.eigvalsh(recording.last.state)
+                        condition = (
+                            float(np.log2(eig.max() / eig.min())) if eig.min() > 0 else np.inf
+                        )
                 rows.append(
                     {
                         "form": form,
                         "precision": precision,
                         "regressor": regressor,
                         "p0": cfg["rls"]["p0"],
-                        **mean,
-                        "steady_spread": (
-                            float(np.ptp([r["steady_mean"] for r in runs]))
-                            if runs and not stopped
-                            else np.nan
-                        ),
-                        "seeds": len(seeds),
-                        "runs_stopped": len(stopped),
-                        "first_stop": stopped[0].split(": ", 1)[-1] if stopped else "",
+                        **_mean_row(runs, stopped, run_seeds),
+                        **extra,
                     }
                 )
     ref = {

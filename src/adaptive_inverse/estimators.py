@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .fixed_point import FixedPointKernel, RangeRecordingRLS, quantize, to_float
 from .model import theta_to_polys
 from .rls import (
     covariance_trace,
@@ -202,6 +203,95 @@ class UDRLS(_SingleDriveRLS):
 
     def traces(self) -> np.ndarray:
         return np.array(self._traces, float)
+
+
+class RangeRLS(ReferenceRLS):
+    """Eq. (14)-(16) in float64 in :class:`ReferenceRLS`'s arithmetic (``hold``: ``P`` held
+    after the reset seek, :class:`FixedCovarianceRLS`'s), recording the largest magnitude of
+    every quantity the fixed-point update stores (``ranges``; with ``hold``, over the seeks
+    that hold ``P``): the simulation a fixed-point scaling is chosen from."""
+
+    def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None, **kw):
+        self.hold = bool(kw.pop("hold", False))
+        if self.hold and reset_seek is None:
+            raise ValueError("a fixed covariance needs the seek whose P it holds (reset_seek)")
+        super().__init__(n, m, p0, theta0, forgetting, reset_seek, **kw)
+        self.recorder = RangeRecordingRLS()
+
+    def _update(self, Phi, Y):
+        if self.hold and self._reset_state is None:  # up to the reset seek: not recorded
+            super()._update(Phi, Y)
+            return
+        self.theta, self.state = self.recorder.block(
+            self.theta, self.state, Phi, Y, self.forgetting, self.hold
+        )
+        self._traces.append(float(np.trace(self.state)))
+
+    @property
+    def ranges(self) -> dict:
+        return {**self.recorder.ranges, "P_diag_min": self.recorder.p_diag_min}
+
+
+class FixedPointRLS(ReferenceRLS):
+    """Eq. (14)-(16) on a fixed-point DSP's words (:class:`.fixed_point.FixedPointKernel`,
+    binary points ``frac``): the cached prefiltered regressors are stored in the words, and
+    ``theta_hat`` handed to the inverse's recomputation is the value its words stand for.
+
+    ``hold``: the fixed covariance -- eq. (14)-(16) in float64 up to the covariance-reset seek
+    (the stored matrix is computed once, between seeks), then ``P(reset_seek, k_f)`` stored in
+    the words and eq. (14)-(15) only, in fixed point."""
+
+    def __init__(
+        self,
+        n,
+        m,
+        p0: float,
+        theta0=None,
+        forgetting=1.0,
+        reset_seek=None,
+        *,
+        word,
+        frac: dict,
+        hold: bool = False,
+        leak: float = 0.0,
+        **kw,
+    ):
+        if leak:
+            raise ValueError("leakage is not implemented in fixed point")
+        if hold and reset_seek is None:
+            raise ValueError("a fixed covariance needs the seek whose P it holds (reset_seek)")
+        kw.pop("dtype", None)
+        super().__init__(n, m, p0, theta0, forgetting, reset_seek, dtype=np.float64, **kw)
+        self.hold = bool(hold)
+        self.kernel = FixedPointKernel(word, frac, forgetting)
+        self._held = None  # the held P in words
+        if not self.hold:  # everything in the words from P0 on
+            f, sat = self.kernel.f, self.kernel.sat
+            self.state = quantize(self.state, f["P"], sat)
+            self._theta_q = quantize(self.theta, f["theta"], sat)
+            self.theta = to_float(self._theta_q, f["theta"])
+
+    def _update(self, Phi, Y):
+        f, sat = self.kernel.f, self.kernel.sat
+        if self.hold and self._reset_state is None:  # up to the reset seek: float64
+            super()._update(Phi, Y)
+            return
+        phi_q, y_q = quantize(Phi, f["phi"], sat), quantize(Y, f["phi"], sat)
+        if self.hold:
+            if self._held is None:
+                self._held = quantize(self._reset_state, f["P"], sat)
+                self._theta_q = quantize(self.theta, f["theta"], sat)
+            self._theta_q = self.kernel.held_block(self._theta_q, self._held, phi_q, y_q)
+            P = self._held
+        else:
+            self._theta_q, self.state = self.kernel.block(self._theta_q, self.state, phi_q, y_q)
+            P = self.state
+        self.theta = to_float(self._theta_q, f["theta"])
+        self._traces.append(float(np.trace(to_float(P, f["P"]))))
+
+    def stats(self) -> dict:
+        """Values saturated and updates lost (denominator not positive) over the run."""
+        return {"saturations": self.kernel.sat.count, "lost_updates": self.kernel.lost}
 
 
 #: ``run_seeks(rls=...)``: the RLS form of the adaptive variants.

@@ -137,8 +137,10 @@ TABLES = {
     ),
     "dsp_precision": (
         "Table D2",
-        "On a drive's DSP: LPF + reset with its RLS in float64 and float32, in the square-root "
-        "and the covariance form, with absolute and seek-relative regressors.",
+        "On a drive's DSP: LPF + reset with its RLS and the inverse's coefficients in float64, "
+        "float32 and fixed point (16-, 24- and 32-bit words), in the square-root, covariance, UD "
+        "and fixed-covariance forms, with absolute and seek-relative regressors (the paper's "
+        "Tables D2 and D3).",
     ),
     "loop_suite": (
         "Table L2",

@@ -304,8 +304,10 @@ class SeekCommand:
     inverse's DC gain) is carried into the next ``tail_seeks - 1`` seeks.
     """
 
-    def __init__(self, settings: SeekSettings):
+    def __init__(self, settings: SeekSettings, coefficients=None):
         self.N = settings.kf + 1
+        #: how the inverse's coefficients are stored (None: float64 as computed)
+        self.coefficients = coefficients
         self.taylor_order = settings.taylor_order
         self.method = settings.inverse_method
         self.K = self.N * settings.tail_seeks
@@ -316,7 +318,9 @@ class SeekCommand:
     def hold(self, inverse: Inverse) -> None:
         """Use ``inverse`` from the next seek on: its response to ``y_d``
         (``lfilter(num, den, y_d)``, computed as :func:`.filtering.step_contributions`
-        does for the batched drives)."""
+        does for the batched drives), its coefficients stored as ``coefficients`` says."""
+        if self.coefficients is not None:
+            inverse = self.coefficients(inverse)
         self.inverse = inverse
         self._contrib = step_contributions(
             inverse.num[None], inverse.den[None], self._steps, self.K
@@ -378,8 +382,8 @@ def _estimator(variant: Variant, settings: SeekSettings, model, theta0, rls, rls
             raise ValueError("the nonadaptive run needs a model for its fixed inverse")
         B, A = tf_polys(model) if hasattr(model, "num") else model
         return FixedModel(B, A)
-    if rls not in RLS_FORMS:
-        raise ValueError(f"rls must be one of {tuple(RLS_FORMS)}, got {rls!r}")
+    if not callable(rls) and rls not in RLS_FORMS:
+        raise ValueError(f"rls must be one of {tuple(RLS_FORMS)} or a factory, got {rls!r}")
     kwargs = dict(
         p0=variant.p0,
         theta0=theta0,
@@ -390,7 +394,8 @@ def _estimator(variant: Variant, settings: SeekSettings, model, theta0, rls, rls
         leak_start=variant.leak_start,
     )
     kwargs["dtype"] = rls_dtype
-    return RLS_FORMS[rls](settings.n, settings.m, **kwargs)
+    factory = rls if callable(rls) else RLS_FORMS[rls]
+    return factory(settings.n, settings.m, **kwargs)
 
 
 def _prefilter(variant: Variant, settings: SeekSettings, dt: float):
@@ -412,8 +417,9 @@ def run_seeks(
     seed: int = 0,
     model=None,
     theta0=None,
-    rls: str | None = None,
+    rls=None,
     rls_dtype=np.float64,
+    coefficients=None,
 ) -> SeekRun:
     """Run consecutive single-track seeks on the synthetic STW.
 
@@ -432,13 +438,19 @@ def run_seeks(
         fixed inverse ``adaptive_safe`` starts from and falls back to (required there).
     theta0 : array_like, optional
         Initial estimate (adaptive); default unity gain.
-    rls : {"fast", "reference", "fixed"}, optional
-        Per-seek square-root least-squares form, per-sample eq. (14)-(16), or eq. (14)-(16)
-        with ``P`` held after the covariance-reset seek (the paper's fixed covariance);
-        default the variant's ``rls_form`` (``square_root`` is ``fast``).
+    rls : {"fast", "reference", "fixed", "ud"} or callable, optional
+        Per-seek square-root least-squares form, per-sample eq. (14)-(16), eq. (14)-(16)
+        with ``P`` held after the covariance-reset seek (the paper's fixed covariance), or
+        Bierman's UD form (:data:`.estimators.RLS_FORMS`); or a factory
+        ``rls(n, m, p0=, theta0=, forgetting=, reset_seek=, leak=, leak_seeks=, leak_start=,
+        dtype=)`` of an estimator (e.g. :class:`.estimators.FixedPointRLS`); default the
+        variant's ``rls_form`` (``square_root`` is ``fast``).
     rls_dtype : numpy dtype
         Arithmetic of the RLS: the reference form in any (``np.longdouble`` for 80-bit), the
         square-root form in ``np.float64`` or ``np.float32``.
+    coefficients : callable, optional
+        ``coefficients(inverse) -> inverse``: how each inverse's coefficients are stored
+        (e.g. rounded to a DSP's words, :func:`.dsp.stored_coefficients`); default float64.
 
     Returns
     -------
@@ -455,7 +467,7 @@ def run_seeks(
     noise = plant.noise(np.random.default_rng(seed), S * N).reshape(S, N)
     tracks = s.first_track + np.arange(S)
     gains = plant.seek_gain(tracks)
-    command = SeekCommand(s)
+    command = SeekCommand(s, coefficients)
     initial = fixed if supervisor is not None else estimator.model()
     command.invert(*initial)
     initial_inverse = command.inverse
@@ -564,13 +576,14 @@ def run_seeks(
         fixed_held=(held < 0) if supervisor is not None else np.zeros(S, bool),
         meta=dict(
             seed=seed,
-            rls=rls,
+            rls=rls if isinstance(rls, str) else getattr(rls, "name", type(rls).__name__),
             n=s.n,
             m=s.m,
             guard=variant.guard,
             n_plants=len(loop.maps),
             structure_reference=monitor.reference is not None,
             acceptance=None if variant.acceptance is None else variant.acceptance.rule,
+            **({"arithmetic": estimator.stats()} if hasattr(estimator, "stats") else {}),
         ),
     )
 

@@ -1,18 +1,41 @@
 # On a drive's DSP: the adaptive inverse's arithmetic counted per sample and per seek
-# (adaptive_inverse.dsp), and its RLS in float64 and float32, in both forms and both
-# regressor units (the paper's final scheme, adaptive_lpf_reset).
+# (adaptive_inverse.dsp), and its RLS and stored inverse in float64, float32 and fixed point,
+# in every form and both regressor units (the paper's final scheme, adaptive_lpf_reset).
 
 DSP_TABLES = ["results/tables/dsp_cost.csv", "results/tables/dsp_precision.csv"]
 # the main seed and the sweeps' seeds
 DSP_SEEDS = [MAIN_SEED, *(s for s in SWEEP_SEEDS if s != MAIN_SEED)]
+DSP_REGRESSORS = ["absolute", "relative"]
+
+
+rule dsp_precision:
+    """Form x precision for one regressor unit (one job per unit: the runs are independent)."""
+    input:
+        src("dsp", "fixed_point", "seeks", "plant", "rls", "estimators", "io"),
+        loop=LOOP_FILE,
+        model=model_file(),
+    output:
+        "results/dsp/precision_{regressor}.csv",
+    log:
+        "results/logs/dsp_precision_{regressor}.log",
+    benchmark:
+        "results/benchmarks/dsp_precision_{regressor}.tsv"
+    wildcard_constraints:
+        regressor="|".join(DSP_REGRESSORS),
+    params:
+        cfg=seek_params("adaptive_lpf_reset"),
+        seeds=DSP_SEEDS,
+        startup_seeks=config["sweeps"]["startup_seeks"],
+    script:
+        "../scripts/dsp_precision.py"
 
 
 rule dsp:
-    """The DSP cost table and the precision table (form x precision x regressor)."""
+    """The DSP cost table, and the precision table of both regressor units."""
     input:
-        src("dsp", "seeks", "plant", "rls", "estimators", "io"),
-        loop=LOOP_FILE,
+        src("dsp", "inversion", "io"),
         model=model_file(),
+        precision=expand(rules.dsp_precision.output, regressor=DSP_REGRESSORS),
     output:
         cost=DSP_TABLES[0],
         precision=DSP_TABLES[1],
@@ -22,7 +45,5 @@ rule dsp:
         "results/benchmarks/dsp.tsv"
     params:
         cfg=seek_params("adaptive_lpf_reset"),
-        seeds=DSP_SEEDS,
-        startup_seeks=config["sweeps"]["startup_seeks"],
     script:
         "../scripts/dsp.py"

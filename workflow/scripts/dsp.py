@@ -1,13 +1,12 @@
-"""Rule dsp: the adaptive inverse's cost per sample and per seek, and its RLS precision."""
+"""Rule dsp: the adaptive inverse's cost per sample and per seek, and the precision table."""
 
 import pandas as pd
 
-from adaptive_inverse.dsp import budget, cost_table, precision_table
+from adaptive_inverse.dsp import budget, cost_table
 from adaptive_inverse.inversion import split_zeros
 from adaptive_inverse.io import load_json, load_model, log_to, save_csv
 
-p = snakemake.params
-cfg = p.cfg
+cfg = snakemake.params.cfg
 with log_to(snakemake.log[0]) as log:
     B, A = load_model(snakemake.input.model)
     dt = float(load_json(snakemake.input.model)["dt"])
@@ -26,7 +25,5 @@ with log_to(snakemake.log[0]) as log:
     cost = pd.DataFrame(budget(pieces, dt, kf))
     log.info("\n%s", cost.drop(columns="note").to_string())
     save_csv(snakemake.output.cost, cost)
-    rows = precision_table(cfg, snakemake.input.loop, (B, A), p.seeds, int(p.startup_seeks))
-    precision = pd.DataFrame(rows)
-    log.info("\n%s", precision.to_string())
+    precision = pd.concat([pd.read_csv(f) for f in snakemake.input.precision], ignore_index=True)
     save_csv(snakemake.output.precision, precision)
