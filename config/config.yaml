@@ -89,6 +89,10 @@ prefilter:                      # Section V-B
 covariance_reset:               # Section V-C
   seek: 2
 
+online_d:                       # not in the paper ([14]): adaptive_online_d's choice of d
+  d_values: [2, 3, 4, 5, 6]
+  from_seek: 3
+
 acceptance:                     # not in the paper: adaptive_safe's supervisor
   rule: supervised              # or always (= adaptive_lpf_reset, a check)
   prediction: true              # a candidate must explain the last seeks (output error)
@@ -128,7 +132,7 @@ population:                     # drives beyond the paper's one machine
   n_drives: 300
   seed: 11
   noise_seed: 1000
-  variants: [nonadaptive, adaptive_lpf_reset]
+  variants: [nonadaptive, adaptive_lpf_reset, adaptive_fixed_covariance, adaptive_online_d]
   chunk_drives: 150
   tracks_per_surface: 500000    # "over 500,000 single-track seeks per disk drive"
   spread:                       # relative std (normal, clipped at 3 sigma)

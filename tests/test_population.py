@@ -71,7 +71,16 @@ def _same_as_single(batch_run, plants, seeds, variant, settings, model=None):
         np.testing.assert_array_equal(single.theta, batch_run.theta[d])
 
 
-@pytest.mark.parametrize("name", ["nonadaptive", "adaptive_baseline", "adaptive_lpf_reset"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "nonadaptive",
+        "adaptive_baseline",
+        "adaptive_lpf_reset",
+        "adaptive_fixed_covariance",
+        "adaptive_online_d",
+    ],
+)
 def test_batched_drives_equal_run_seeks_on_each_drive_alone(drives, name):
     _, plants = drives
     settings = SeekSettings(n_seeks=150)

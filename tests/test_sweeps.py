@@ -40,16 +40,20 @@ def test_override_sets_one_key_and_leaves_the_config_alone():
 
 def test_a_key_concerns_the_variants_that_read_its_section():
     assert swept_variants("trajectory.d", VARIANTS) == list(VARIANTS)
+    extensions = ["adaptive_fixed_covariance", "adaptive_online_d"]
     assert swept_variants("prefilter.corner_hz", VARIANTS) == [
         "adaptive_lpf",
         "adaptive_lpf_reset",
         "adaptive_safe",
+        *extensions,
     ]
     assert swept_variants("covariance_reset.seek", VARIANTS) == [
         "adaptive_lpf_reset",
         "adaptive_safe",
+        *extensions,
     ]
     assert swept_variants("acceptance.window", VARIANTS) == ["adaptive_safe"]
+    assert swept_variants("online_d.d_values", VARIANTS) == ["adaptive_online_d"]
     assert swept_variants("rls.forgetting", VARIANTS) == list(VARIANTS[1:])
 
 

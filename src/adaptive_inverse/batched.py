@@ -43,14 +43,16 @@ import numpy as np
 
 from .errors import StudyError
 from .estimators import _RLS, FixedModel
-from .filtering import convolve_rows, step_contributions
+from .filtering import convolve_rows, step_contributions, trajectory_steps
 from .inversion import InversionError
 from .model import theta_to_polys
 from .nmp_inverses import nmp_inverse
+from .online_d import choose_d
 from .prefilter import ButterworthPrefilter, NoPrefilter
-from .rls import stacked_regressors, unity_gain_theta
+from .rls import fixed_gain_block, rls_reference, stacked_regressors, unity_gain_theta
 from .seeks import MAX_INVERSE_FAILURES, RunError, SeekCommand, SeekSettings, Variant
 from .settling import settling_time
+from .trajectory import desired_trajectory
 
 #: Inverse methods :func:`batched_inverse` implements (all of :data:`.nmp_inverses.METHODS`).
 BATCHED_METHODS = ("taylor", "zpetc", "zmetc", "npz_ignore")
@@ -173,6 +175,8 @@ class BatchedCommand(SeekCommand):
 
     def __init__(self, settings: SeekSettings, n_drives: int):
         super().__init__(settings)
+        self.settings_d = settings.d
+        self.d = np.full(n_drives, settings.d)
         self._tail = np.zeros((n_drives, self.K))
         self._contrib = np.zeros((n_drives, self.K))
         self._dc = np.zeros(n_drives)
@@ -180,8 +184,16 @@ class BatchedCommand(SeekCommand):
 
     def hold(self, num, den, dc_gain, n_nmp, which=None) -> None:
         """Hold the inverses ``num/den`` (D', L) from the next seek on, for the drives
-        ``which`` (a boolean mask, default all)."""
-        contrib = step_contributions(num, den, self._steps, self.K)
+        ``which`` (a boolean mask, default all), each on its own trajectory (:meth:`use_d`)."""
+        ds = self.d if which is None else self.d[which]
+        if np.all(ds == self.settings_d):
+            contrib = step_contributions(num, den, self._steps, self.K)
+        else:  # the drives grouped by their d: the same computation row by row
+            contrib = np.empty((num.shape[0], self.K))
+            for d in np.unique(ds):
+                rows = ds == d
+                steps = trajectory_steps(desired_trajectory(int(d), self.K))
+                contrib[rows] = step_contributions(num[rows], den[rows], steps, self.K)
         if which is None:
             self._contrib, self._dc, self.n_nmp = contrib, np.asarray(dc_gain, float), n_nmp
         else:
@@ -218,6 +230,35 @@ class BatchedRLS(_RLS):
         T = np.linalg.qr(M, mode="r")
         self.state = T[:, :q, :q]
         self.theta = np.linalg.solve(self.state, T[:, :q, q, None])[:, :, 0]
+
+
+class BatchedFixedCovarianceRLS(_RLS):
+    """:class:`.estimators.FixedCovarianceRLS` for ``D`` drives: up to the covariance-reset
+    seek each drive's eq. (14)-(16) as that class runs it (:func:`.rls.rls_reference`, drive by
+    drive), then ``P(reset_seek, k_f)`` held and eq. (14)-(15) for all drives at once
+    (:func:`.rls.fixed_gain_block` on the stack: the same sums as for one drive)."""
+
+    def __init__(self, n, m, n_drives, p0, theta0=None, forgetting=1.0, reset_seek=None, **leak):
+        if reset_seek is None:
+            raise ValueError("a fixed covariance needs the seek whose P it holds (reset_seek)")
+        super().__init__(n, m, theta0, forgetting, reset_seek, **leak)
+        q = n + m + 1
+        self.theta = np.broadcast_to(self.theta, (n_drives, q)).copy()
+        self.state = np.broadcast_to(p0 * np.eye(q), (n_drives, q, q)).copy()
+
+    def _update(self, Phi, Y) -> None:
+        if self._reset_state is None:  # up to the reset seek: eq. (14)-(16), drive by drive
+            for k in range(Phi.shape[0]):  # fresh copies, as the single drive's (BLAS's
+                # dot products may depend on where a row lies in memory)
+                self.theta[k], self.state[k] = rls_reference(
+                    self.theta[k], self.state[k], Phi[k].copy(), Y[k].copy(), self.forgetting
+                )
+            return
+        self.theta = fixed_gain_block(self.theta, self.state, Phi, Y, self.forgetting)
+
+
+#: ``rls.form`` -> the batched estimator.
+BATCHED_FORMS = {"square_root": BatchedRLS, "fixed_covariance": BatchedFixedCovarianceRLS}
 
 
 def _zeros(B: np.ndarray) -> np.ndarray:
@@ -409,10 +450,10 @@ def run_batched(
             f"{variant.name}: rls.guard {variant.guard!r} is not implemented for batched "
             f"drives; allowed: {', '.join(BATCHED_GUARDS)}"
         )
-    if variant.adaptive and variant.rls_form != "square_root":
+    if variant.adaptive and variant.rls_form not in BATCHED_FORMS:
         raise BatchError(
             f"{variant.name}: rls.form {variant.rls_form!r} is not implemented for batched "
-            "drives; allowed: square_root"
+            f"drives; allowed: {', '.join(BATCHED_FORMS)}"
         )
     if s.inverse_method not in BATCHED_METHODS:
         raise BatchError(f"inverse.method {s.inverse_method!r}: allowed {BATCHED_METHODS}")
@@ -425,7 +466,7 @@ def run_batched(
     L = inverse_length(s.inverse_method, s.n, s.m, s.taylor_order)
     command = BatchedCommand(s, D)
     if variant.adaptive:
-        estimator = BatchedRLS(
+        estimator = BATCHED_FORMS[variant.rls_form](
             s.n,
             s.m,
             D,
@@ -502,6 +543,12 @@ def run_batched(
         if i + 1 < S:
             inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
             failed[:, i + 1] = ~inv.ok
+            if variant.online_d and i + 2 >= variant.online_d_from and inv.ok.any():
+                w = inv.ok  # seek i + 2's d, where the estimate was inverted (as one drive)
+                A = np.concatenate((np.ones((int(w.sum()), 1)), theta[w, : s.n]), axis=1)
+                command.d[w] = choose_d(
+                    theta[w, s.n :], A, inv.num[w], inv.den[w], variant.online_d, N, s.window
+                )
             if inv.ok.all():
                 command.hold(inv.num, inv.den, inv.dc_gain, inv.n_nmp)
             elif inv.ok.any():

@@ -208,6 +208,28 @@ def inverse_update_cost(n: int, m: int, m_n: int, taylor_order: int) -> Piece:
     )
 
 
+def online_d_cost(n: int, m: int, kf: int, n_d: int, m_n: int = 0, taylor_order: int = 0) -> Piece:
+    """The on-line choice of ``d`` (:mod:`adaptive_inverse.online_d`) per seek: for each of
+    ``n_d`` candidates the estimate times its inverse run as one direct-form filter over the
+    seek (numerator ``B (A alpha)``: ``m + n + m_T + 1`` taps; denominator ``A B_m``:
+    ``n + m - m_n`` taps past its leading 1) on that ``d``'s ``y_d``, and the settling check
+    (one comparison per sample); the cascade's coefficients once (two polynomial products)."""
+    N = kf + 1
+    ln = (m + 1) + (n + taylor_order + 1) - 1  # B (delayed) * (A alpha)
+    ld = (n + 1) + (m - m_n + 1) - 1  # A * B_m
+    per_candidate = N * (ln + ld - 1) + N
+    cascade = (m + 1) * (n + taylor_order + 1) + (n + 1) * (m - m_n + 1)
+    return Piece(
+        "on-line choice of d (adaptive_online_d)",
+        PARTS[1],
+        macs=n_d * per_candidate + cascade,
+        divisions=0,
+        square_roots=0,
+        words=ln + ld + 2 * N,
+        note=f"{n_d} candidate d x {N} samples of a {ln}/{ld}-tap filter and the band check",
+    )
+
+
 def cost_table(
     n: int,
     m: int,
@@ -216,9 +238,11 @@ def cost_table(
     m_n: int,
     taylor_order: int = 0,
     forgetting: bool = False,
+    n_d: int = 0,
 ) -> list[Piece]:
     """Every piece of one adaptive seek with ``n`` poles, ``m`` zeros (``m_n`` NMP), a seek of
-    ``k_f + 1`` samples and RLS over samples ``n..k_f`` (Section IV), in both RLS forms."""
+    ``k_f + 1`` samples and RLS over samples ``n..k_f`` (Section IV), in every RLS form; with
+    ``n_d`` candidates the on-line choice of ``d`` as well."""
     p = n + m + 1
     rows = kf + 1 - n
     return [
@@ -230,6 +254,7 @@ def cost_table(
         fixed_covariance_cost(p, rows),
         square_root_rls_cost(p, rows),
         inverse_update_cost(n, m, m_n, taylor_order if m_n else 0),
+        *([online_d_cost(n, m, kf, n_d, m_n, taylor_order if m_n else 0)] if n_d else []),
     ]
 
 
@@ -447,4 +472,87 @@ def precision_table(
     }
     for r in rows:
         r["steady_vs_float64_square_root"] = r["steady_mean"] - ref[r["regressor"]]
+    return rows
+
+
+# --- the paper's two extensions as variants: fixed covariance and the on-line choice of d
+
+#: The variants of Table D4: the paper's final scheme and its two extensions.
+EXTENSION_VARIANTS = ("adaptive_lpf_reset", "adaptive_fixed_covariance", "adaptive_online_d")
+
+
+def extension_pieces(cfg: dict, model) -> list[Piece]:
+    """The per-seek pieces of a variant from its rule's seek params: its RLS form (the fixed
+    covariance's eq. (14)-(15) for ``adaptive_fixed_covariance``; the seeks up to the reset
+    run eq. (14)-(16) once), the inverse's recomputation and, for ``adaptive_online_d``, the
+    choice of ``d``."""
+    from .inversion import split_zeros
+
+    n, m = int(cfg["fit"]["n_poles"]), int(cfg["fit"]["n_zeros"])
+    kf = int(cfg["seeks"]["kf"])
+    m_n = int(split_zeros(model[0])[3].size)
+    mt = int(cfg["inverse"]["taylor_order"]) if m_n else 0
+    p, rows = n + m + 1, kf + 1 - n
+    forgetting = float(cfg["rls"]["forgetting"]) != 1.0
+    if cfg["variant"] == "adaptive_fixed_covariance":
+        rls = fixed_covariance_cost(p, rows)
+    elif cfg["rls"]["form"] == "covariance":
+        rls = covariance_rls_cost(p, rows, forgetting)
+    else:
+        rls = square_root_rls_cost(p, rows)
+    pieces = [rls, inverse_update_cost(n, m, m_n, mt)]
+    if cfg["variant"] == "adaptive_online_d":
+        pieces.append(online_d_cost(n, m, kf, len(cfg["online_d"]["d_values"]), m_n, mt))
+    return pieces
+
+
+def extension_row(runs, startup_seeks: int, ideal_at) -> dict:
+    """One variant's row over its runs (one per seed): steady state and start-up means, the
+    99th percentile of the steady state, censored seeks, the ``d`` the seeks used (modal
+    ``d``, its share of the steady state, every ``d`` with its count) and the ideal settling
+    time of the fitted model at the modal ``d`` (``ideal_at(d)``: no run can beat it)."""
+    ts = np.stack([r.settling for r in runs])
+    d = np.stack([r.trajectory_d for r in runs])
+    steady_d = d[:, startup_seeks:].ravel()
+    values, counts = np.unique(d, return_counts=True)
+    modal = int(np.bincount(steady_d).argmax())
+    return {
+        "seeds": len(runs),
+        "steady_mean": float(ts[:, startup_seeks:].mean()),
+        "startup_mean": float(ts[:, :startup_seeks].mean()),
+        "steady_p99": float(np.percentile(ts[:, startup_seeks:], 99)),
+        "censored": float(np.mean([r.censored.sum() for r in runs])),
+        "modal_d": modal,
+        "modal_d_share": float(np.mean(steady_d == modal)),
+        "d_counts": " ".join(f"{int(v)}:{int(c)}" for v, c in zip(values, counts, strict=True)),
+        "ideal_at_modal_d": int(ideal_at(modal)),
+    }
+
+
+def extension_table(cfgs: dict, loop_file, model, seeds, startup_seeks: int, cycles: dict):
+    """Table D4: each variant of ``cfgs`` (name -> its rule's seek params) on ``seeds`` of the
+    loop, with its per-seek RLS (and on-line ``d``) cycles from ``cycles`` (variant -> cycles)
+    and its steady state against the first variant's."""
+    from dataclasses import replace as _replace
+
+    from .seeks import ideal_settling_time, run_seeks, run_setup_from_config
+
+    rows = []
+    for name, cfg in cfgs.items():
+        plant, settings, variant = run_setup_from_config(cfg, loop_file)
+        runs = [run_seeks(plant, variant, settings, seed=int(s), model=model) for s in seeds]
+
+        def ideal_at(d, settings=settings):
+            return ideal_settling_time(*model, _replace(settings, d=int(d)))
+
+        rows.append(
+            {
+                "variant": name,
+                **extension_row(runs, startup_seeks, ideal_at),
+                "cycles_per_seek": int(cycles[name]),
+            }
+        )
+    ref = rows[0]["steady_mean"]
+    for r in rows:
+        r["steady_vs_first"] = r["steady_mean"] - ref
     return rows

@@ -230,7 +230,7 @@ class RangeRecordingRLS:
 
     def block(self, theta, P, Phi, Y, forgetting=1.0, hold=False):
         """RLS over one seek's rows; ``hold``: ``P`` is not updated (eq. 14-15 only)."""
-        from .rls import rls_step
+        from .rls import fixed_gain_step, rls_step
 
         theta, P = np.array(theta, float), np.array(P, float)
         self._note(phi=Phi, theta=theta, P=P)
@@ -241,7 +241,7 @@ class RangeRecordingRLS:
             e = y - phi @ theta
             self._note(Pphi=Pphi, den=den, rec=1.0 / den, k=Pphi / den, e=e)
             if hold:  # fixed_gain_block's arithmetic
-                theta = theta + Pphi * ((y - phi @ theta) / (forgetting + phi @ Pphi))
+                theta = fixed_gain_step(theta, P, phi, y, forgetting)
             else:
                 theta, P = rls_step(theta, P, phi, y, forgetting)
                 self._note(P=P)

@@ -142,6 +142,12 @@ TABLES = {
         "and fixed-covariance forms, with absolute and seek-relative regressors (the paper's "
         "Tables D2 and D3).",
     ),
+    "dsp_extensions": (
+        "Table D4",
+        "On a drive's DSP: the paper's final scheme and its two extensions (a fixed covariance; "
+        "the trajectory's d chosen on-line from the estimate) on the loop: settling, the d the "
+        "seeks used, the ideal settling at that d and the cycles per seek.",
+    ),
     "loop_suite": (
         "Table L2",
         "The loop suite: per loop, STW setting and variant, the start-up and steady-state mean "

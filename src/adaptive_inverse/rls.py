@@ -128,16 +128,26 @@ def rls_reference(theta, P, Phi, Y, forgetting: float = 1.0):
     return theta, P
 
 
+def fixed_gain_step(theta, P, phi, y, forgetting: float = 1.0):
+    """Eq. (14)-(15) with ``P`` held, one sample, on the trailing axes (a stack of drives
+    (D, q), (D, q, q), (D, q), (D,) or one drive): the gain ``P phi / (lambda + phi^T P phi)``
+    and ``theta + gain (y - phi^T theta)``, every product summed over the last axis (the same
+    sums for one drive and for a stack)."""
+    Pphi = np.sum(P * phi[..., None, :], axis=-1)
+    e = y - np.sum(phi * theta, axis=-1)
+    return theta + Pphi * (e / (forgetting + np.sum(phi * Pphi, axis=-1)))[..., None]
+
+
 def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
     """Eq. (14)-(15) over a block with ``P`` held (the paper's "fixed covariance matrices",
-    Section VI): the gain ``P phi / (lambda + phi^T P phi)`` from the stored ``P``, no eq. (16)
-    -- the per-sample cost drops from ``~1.5 p^2`` to ``p^2`` MAC (``adaptive_inverse.dsp``)."""
+    Section VI): :func:`fixed_gain_step` per row, no eq. (16) -- the per-sample cost drops from
+    ``~1.5 p^2`` to ``p^2`` MAC (``adaptive_inverse.dsp``).  ``Phi`` (N, q) or (D, N, q)."""
     P = np.asarray(P)
     dtype = _float_dtype(P)
     theta = np.array(theta, dtype)
-    for phi, y in zip(np.asarray(Phi, dtype), np.asarray(Y, dtype), strict=True):
-        Pphi = P @ phi
-        theta = theta + Pphi * ((y - phi @ theta) / (forgetting + phi @ Pphi))
+    Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
+    for j in range(Phi.shape[-2]):
+        theta = fixed_gain_step(theta, P, Phi[..., j, :], Y[..., j], forgetting)
     return theta
 
 

@@ -55,6 +55,7 @@ from .guards import GUARDS, structural_problem
 from .inversion import Inverse, InversionError
 from .model import tf_polys
 from .nmp_inverses import METHODS, nmp_inverse
+from .online_d import choose_d
 from .plant import Plant
 from .prefilter import ButterworthPrefilter, NoPrefilter
 from .rls import stacked_regressors
@@ -117,6 +118,12 @@ class Variant:
     acceptance : AcceptanceRule or None
         ``adaptive_safe`` (not in the paper): which estimates the seeks hold
         (:mod:`.acceptance`); None re-inverts every estimate, as the paper does.
+    online_d : tuple of int
+        ``adaptive_online_d`` (the paper's [14]): the trajectory's ``d`` values the next seek
+        may use, chosen after every seek from ``online_d_from - 1`` on from the estimate
+        (:func:`.online_d.choose_d`); empty: ``d`` fixed (``SeekSettings.d``).
+    online_d_from : int
+        The first seek whose ``d`` is chosen.
     """
 
     name: str
@@ -139,6 +146,8 @@ class Variant:
     leak_start: int = _D["rls"]["leak_start"]
     rls_form: str = _D["rls"]["form"]
     acceptance: AcceptanceRule | None = None
+    online_d: tuple = ()
+    online_d_from: int = _D["online_d"]["from_seek"]
 
     def __post_init__(self):
         if not (0 <= self.leak < 1 and self.leak_seeks >= 1 and self.leak_start >= 1):
@@ -167,6 +176,11 @@ class Variant:
             )
         if self.prefilter_order > 0 and not self.prefilter_corner_hz > 0:
             raise ValueError(f"prefilter_corner_hz must be > 0, got {self.prefilter_corner_hz}")
+        if any(int(d) < 1 for d in self.online_d) or self.online_d_from < 2:
+            raise ValueError(
+                f"online_d values must be >= 1 and online_d_from >= 2, got {self.online_d}, "
+                f"{self.online_d_from}"
+            )
 
     def rejects(self, B, A) -> str | None:
         """Why the guard keeps the held inverse instead of inverting ``B/A`` (None: invert)."""
@@ -194,7 +208,7 @@ class Variant:
 
 
 def paper_variant(name: str, **overrides) -> Variant:
-    """The four runs of the paper, by name (:data:`VARIANTS`)."""
+    """The runs of the paper and this study's, by name (:data:`VARIANTS`)."""
     lpf = dict(prefilter_order=_D["prefilter"]["order"])
     base = {
         "nonadaptive": dict(adaptive=False),
@@ -204,6 +218,14 @@ def paper_variant(name: str, **overrides) -> Variant:
     }
     base["adaptive_safe"] = dict(
         base["adaptive_lpf_reset"], acceptance=AcceptanceRule(**_D["acceptance"])
+    )
+    base["adaptive_fixed_covariance"] = dict(
+        base["adaptive_lpf_reset"], rls_form="fixed_covariance"
+    )
+    base["adaptive_online_d"] = dict(
+        base["adaptive_lpf_reset"],
+        online_d=tuple(_D["online_d"]["d_values"]),
+        online_d_from=_D["online_d"]["from_seek"],
     )
     if name not in base:
         raise ValueError(f"unknown variant {name!r}; choose from {VARIANTS}")
@@ -273,6 +295,7 @@ class SeekRun:
         estimate after the seek (-1 nonadaptive), the held model's structure differs from
         the identified model's (all False without one: ``meta["structure_reference"]``)
     fixed_held : (S,) bool -- ``adaptive_safe``: the seek held the fixed inverse
+    trajectory_d : (S,) int -- the ``d`` of eq. (1) each seek was commanded with
     meta : dict -- seed, RLS form, orders, number of distinct seek maps
     """
 
@@ -293,6 +316,7 @@ class SeekRun:
     estimate_nmp: np.ndarray
     structure_changed: np.ndarray
     fixed_held: np.ndarray
+    trajectory_d: np.ndarray
     meta: dict = field(default_factory=dict)
 
 
@@ -311,9 +335,19 @@ class SeekCommand:
         self.taylor_order = settings.taylor_order
         self.method = settings.inverse_method
         self.K = self.N * settings.tail_seeks
+        self.d = settings.d
         self._steps = trajectory_steps(desired_trajectory(settings.d, self.K))
         self._tail = np.zeros(self.K)
         self.inverse: Inverse | None = None
+
+    def use_d(self, d: int) -> None:
+        """The trajectory of eq. (1) with ``d`` from the next seek on (the held inverse's
+        response to it recomputed); the seeks already commanded keep theirs in the tail."""
+        if d != self.d:
+            self.d = int(d)
+            self._steps = trajectory_steps(desired_trajectory(self.d, self.K))
+            if self.inverse is not None:
+                self.hold(self.inverse)
 
     def hold(self, inverse: Inverse) -> None:
         """Use ``inverse`` from the next seek on: its response to ``y_d``
@@ -372,8 +406,9 @@ class PlantLoop:
         return y
 
 
-#: ``rls.form`` -> the estimator of :data:`.estimators.RLS_FORMS`.
-RLS_FORM_NAMES = {"square_root": "fast", "covariance": "reference"}
+#: ``rls.form`` -> the estimator of :data:`.estimators.RLS_FORMS` (``fixed_covariance``: the
+#: form of ``adaptive_fixed_covariance``, which sets it).
+RLS_FORM_NAMES = {"square_root": "fast", "covariance": "reference", "fixed_covariance": "fixed"}
 
 
 def _estimator(variant: Variant, settings: SeekSettings, model, theta0, rls, rls_dtype):
@@ -483,7 +518,9 @@ def run_seeks(
     failed = np.zeros(S, bool)
     rejected = np.zeros(S, bool)
     thetas = np.full((S, s.n + s.m + 1), np.nan)
+    d_rec = np.empty(S, int)
     for i in range(S):
+        d_rec[i] = command.d
         n_nmp[i] = command.inverse.n_nmp
         k_p[i] = command.inverse.delay
         held[i] = current
@@ -542,6 +579,10 @@ def run_seeks(
                 if supervisor is not None:
                     accepted_at = i
                     supervisor.accept(*model)
+                if variant.online_d and i + 2 >= variant.online_d_from:  # seek i + 2's d
+                    inv = command.inverse
+                    d = choose_d(*model, inv.num, inv.den, variant.online_d, N, s.window)
+                    command.use_d(int(d[0]))
             except InversionError:
                 failed[i + 1] = True
                 if supervisor is not None:
@@ -574,6 +615,7 @@ def run_seeks(
         estimate_nmp=monitor.estimate_nmp,
         structure_changed=monitor.structure_changed,
         fixed_held=(held < 0) if supervisor is not None else np.zeros(S, bool),
+        trajectory_d=d_rec,
         meta=dict(
             seed=seed,
             rls=rls if isinstance(rls, str) else getattr(rls, "name", type(rls).__name__),
@@ -583,6 +625,7 @@ def run_seeks(
             n_plants=len(loop.maps),
             structure_reference=monitor.reference is not None,
             acceptance=None if variant.acceptance is None else variant.acceptance.rule,
+            **({"online_d": list(variant.online_d)} if variant.online_d else {}),
             **({"arithmetic": estimator.stats()} if hasattr(estimator, "stats") else {}),
         ),
     )
@@ -658,9 +701,11 @@ def variant_from_config(
     prefilter: dict | None = None,
     covariance_reset: dict | None = None,
     acceptance: dict | None = None,
+    online_d: dict | None = None,
 ) -> Variant:
-    """The named paper variant configured by the config sections that concern it
-    (pass ``None`` for a section it does not use; see ``VARIANT_SECTIONS``)."""
+    """The named variant configured by the config sections that concern it (pass ``None``
+    for a section it does not use; see ``VARIANT_SECTIONS``).  ``adaptive_fixed_covariance``
+    keeps its own RLS form whatever ``rls.form`` says."""
     overrides = {}
     if rls is not None:
         overrides.update(
@@ -678,6 +723,8 @@ def variant_from_config(
             leak_start=int(rls["leak_start"]),
             rls_form=rls.get("form", _D["rls"]["form"]),
         )
+        if name == "adaptive_fixed_covariance":
+            overrides["rls_form"] = "fixed_covariance"
     if prefilter is not None:
         overrides.update(
             prefilter_order=int(prefilter["order"]),
@@ -700,6 +747,11 @@ def variant_from_config(
                 min_fixed_seeks=int(acceptance["min_fixed_seeks"]),
                 band_margin=float(acceptance["band_margin"]),
             )
+        )
+    if online_d is not None:
+        overrides.update(
+            online_d=tuple(int(d) for d in online_d["d_values"]),
+            online_d_from=int(online_d["from_seek"]),
         )
     return paper_variant(name, **overrides)
 
@@ -728,6 +780,7 @@ def seek_table(run: SeekRun):
             else {}
         ),
         **({"fixed_inverse_held": run.fixed_held} if run.meta.get("acceptance") else {}),
+        **({"trajectory_d": run.trajectory_d} if run.meta.get("online_d") else {}),
         "inverse_failed": run.inverse_failed,
         **(
             {"estimate_rejected": run.estimate_rejected}

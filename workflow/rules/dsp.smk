@@ -2,10 +2,16 @@
 # (adaptive_inverse.dsp), and its RLS and stored inverse in float64, float32 and fixed point,
 # in every form and both regressor units (the paper's final scheme, adaptive_lpf_reset).
 
-DSP_TABLES = ["results/tables/dsp_cost.csv", "results/tables/dsp_precision.csv"]
+DSP_TABLES = [
+    "results/tables/dsp_cost.csv",
+    "results/tables/dsp_precision.csv",
+    "results/tables/dsp_extensions.csv",
+]
 # the main seed and the sweeps' seeds
 DSP_SEEDS = [MAIN_SEED, *(s for s in SWEEP_SEEDS if s != MAIN_SEED)]
 DSP_REGRESSORS = ["absolute", "relative"]
+# Table D4's variants (adaptive_inverse.dsp.EXTENSION_VARIANTS)
+DSP_EXTENSIONS = ["adaptive_lpf_reset", "adaptive_fixed_covariance", "adaptive_online_d"]
 
 
 rule dsp_precision:
@@ -44,6 +50,27 @@ rule dsp:
     benchmark:
         "results/benchmarks/dsp.tsv"
     params:
-        cfg=seek_params("adaptive_lpf_reset"),
+        cfg=seek_params("adaptive_online_d"),
     script:
         "../scripts/dsp.py"
+
+
+rule dsp_extensions:
+    """Table D4: the paper's final scheme and its two extensions (fixed covariance, on-line d)
+    on the loop, with their per-seek cycles."""
+    input:
+        src("dsp", "seeks", "inversion", "io"),
+        loop=LOOP_FILE,
+        model=model_file(),
+    output:
+        "results/tables/dsp_extensions.csv",
+    log:
+        "results/logs/dsp_extensions.log",
+    benchmark:
+        "results/benchmarks/dsp_extensions.tsv"
+    params:
+        cfgs={v: seek_params(v) for v in DSP_EXTENSIONS},
+        seeds=DSP_SEEDS,
+        startup_seeks=config["sweeps"]["startup_seeks"],
+    script:
+        "../scripts/dsp_extensions.py"

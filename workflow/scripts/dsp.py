@@ -21,6 +21,7 @@ with log_to(snakemake.log[0]) as log:
         m_n,
         int(cfg["inverse"]["taylor_order"]),
         forgetting=float(cfg["rls"]["forgetting"]) != 1.0,
+        n_d=len(cfg["online_d"]["d_values"]),
     )
     cost = pd.DataFrame(budget(pieces, dt, kf))
     log.info("\n%s", cost.drop(columns="note").to_string())

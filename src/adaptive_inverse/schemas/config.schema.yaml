@@ -488,6 +488,25 @@ properties:
     default: {}
     properties:
       seek: {type: integer, minimum: 1, default: 2, description: "P at the start of every later seek is preloaded to P at the end of this seek."}
+  online_d:
+    description: >
+      Not in the paper (its reference [14]): the variant adaptive_online_d, adaptive_lpf_reset
+      whose trajectory d (eq. 1) is chosen after every seek from the estimate: each candidate
+      d is tried on the estimate and its own inverse (the ideal response, eq. 9), and the
+      next seek uses the smallest d whose predicted settling is shortest
+      (adaptive_inverse.online_d).  A small d asks for a fast move and a large r.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      d_values:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1, maximum: 24}
+        default: [2, 3, 4, 5, 6]
+        description: "The d values a seek may use (samples; the sweep of trajectory.d covers the same)."
+      from_seek: {type: integer, minimum: 2, default: 3, description: "The first seek whose d is chosen (the seeks before it use trajectory.d; the default starts after the covariance-reset seek)."}
   acceptance:
     description: >
       Not in the paper: the rule of the variant adaptive_safe (adaptive_lpf_reset whose
@@ -680,11 +699,11 @@ properties:
           The runs of every drive: nonadaptive (the reference of the time saved)
           and at least one adaptive variant.
         type: array
-        items: {enum: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset]}
+        items: {enum: [nonadaptive, adaptive_baseline, adaptive_lpf, adaptive_lpf_reset, adaptive_fixed_covariance, adaptive_online_d]}
         minItems: 2
         uniqueItems: true
         contains: {const: nonadaptive}
-        default: [nonadaptive, adaptive_lpf_reset]
+        default: [nonadaptive, adaptive_lpf_reset, adaptive_fixed_covariance, adaptive_online_d]
       chunk_drives:
         description: >
           Drives per job (results/population/{variant}/chunk{k}.npz): the unit of
