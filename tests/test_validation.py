@@ -138,6 +138,10 @@ def test_non_finite_inside_lists_is_found():
             {"trajectory": {"d": 24}, "seeks": {"kf": 49}},
             "seeks.kf = 49: must be >= 2 trajectory.d",
         ),
+        (
+            {"online_d": {"d_values": [2, 20]}},
+            "online_d.d_values = [2, 20]: the largest needs seeks.kf >= 54",
+        ),
         ({"figures": {"example_seeks": [400, 4000]}}, "seek(s) [4000] beyond seeks.n_seeks = 1000"),
         (
             {"plant": {"encoder_gain_offset": 0.4, "encoder_gain_variation": 0.45}},
@@ -244,11 +248,12 @@ def test_fuzz_cross_keys_either_refused_by_name_or_consistent(n, m, kf, d, n_see
         }
     )
     lines = schema_problems(cfg, schema()) or cross_problems(cfg, LOOP)
-    consistent = m < n and kf >= 2 * d + 2 * n and reset < n_seeks and kf > n
+    d_max = max(cfg["online_d"]["d_values"])  # adaptive_online_d's longest trajectory
+    consistent = m < n and kf >= 2 * max(d, d_max) + 2 * n and reset < n_seeks and kf > n
     if consistent:
         assert not [line for line in lines if "GiB" not in line], lines
     else:
-        named = ("fit.n_zeros", "seeks.kf", "covariance_reset.seek")
+        named = ("fit.n_zeros", "seeks.kf", "covariance_reset.seek", "online_d.d_values")
         assert any(line.startswith(named) for line in lines), lines
 
 

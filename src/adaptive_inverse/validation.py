@@ -168,7 +168,12 @@ def load_loop(config: dict, *roots):
 
 
 #: The variants that reset the covariance at ``covariance_reset.seek``.
-RESETTING = ("adaptive_lpf_reset", "adaptive_safe")
+RESETTING = (
+    "adaptive_lpf_reset",
+    "adaptive_safe",
+    "adaptive_fixed_covariance",
+    "adaptive_online_d",
+)
 
 
 def variant_problems(config: dict, variants) -> list[str]:
@@ -303,6 +308,13 @@ def cross_problems(config: dict, loop=None) -> list[str]:
             f"seeks.kf = {seeks['kf']}: must be >= 2 trajectory.d + fit.n_poles + "
             f"inverse.taylor_order + fit.n_poles = {need}: the seek ends before a response to "
             "its y_d can settle, and every seek would be censored"
+        )
+    od = config["online_d"]
+    need_od = 2 * max(od["d_values"]) + n + m_t + n
+    if not seeks["kf"] >= need_od:
+        lines.append(
+            f"online_d.d_values = {od['d_values']}: the largest needs seeks.kf >= {need_od} "
+            f"(as trajectory.d does), got {seeks['kf']}: its seeks could not settle"
         )
     if loop is None:
         return lines
