@@ -241,29 +241,17 @@ class FixedPointRLS(ReferenceRLS):
     (the stored matrix is computed once, between seeks), then ``P(reset_seek, k_f)`` stored in
     the words and eq. (14)-(15) only, in fixed point."""
 
-    def __init__(
-        self,
-        n,
-        m,
-        p0: float,
-        theta0=None,
-        forgetting=1.0,
-        reset_seek=None,
-        *,
-        word,
-        frac: dict,
-        hold: bool = False,
-        leak: float = 0.0,
-        **kw,
-    ):
+    def __init__(self, n, m, p0: float, *, word, frac: dict, hold=False, leak=0.0, **kw):
+        """``kw``: :class:`ReferenceRLS`'s (``theta0``, ``forgetting``, ``reset_seek``,
+        leakage's others); ``dtype`` is float64 (the float part), whatever is passed."""
         if leak:
             raise ValueError("leakage is not implemented in fixed point")
-        if hold and reset_seek is None:
+        if hold and kw.get("reset_seek") is None:
             raise ValueError("a fixed covariance needs the seek whose P it holds (reset_seek)")
-        kw.pop("dtype", None)
-        super().__init__(n, m, p0, theta0, forgetting, reset_seek, dtype=np.float64, **kw)
+        kw["dtype"] = np.float64
+        super().__init__(n, m, p0, **kw)
         self.hold = bool(hold)
-        self.kernel = FixedPointKernel(word, frac, forgetting)
+        self.kernel = FixedPointKernel(word, frac, self.forgetting)
         self._held = None  # the held P in words
         if not self.hold:  # everything in the words from P0 on
             f, sat = self.kernel.f, self.kernel.sat
