@@ -22,6 +22,13 @@ pytestmark = pytest.mark.slow
 
 #: the rules that write seek runs (main and fidelity)
 SEEK_RULES = {"seek_runs", "seek_run_nonadaptive", "fidelity_runs_nonadaptive"}
+# the population's variants (.test keeps the default's)
+POP_VARIANTS = [
+    "nonadaptive",
+    "adaptive_lpf_reset",
+    "adaptive_fixed_covariance",
+    "adaptive_online_d",
+]
 
 
 def planned_jobs(workdir: Path, *extra_configs) -> list[tuple[str, str]]:
@@ -192,7 +199,7 @@ def test_population_outputs(study):
     table = pd.read_csv(tables / "population.csv")
     # .test: 6 drives in chunks of 4, the default variants
     assert list(table.drive) == list(range(6))
-    for v in ("nonadaptive", "adaptive_lpf_reset"):
+    for v in POP_VARIANTS:
         for stat in ("mean", "p90", "worst", "steady_mean", "steady_worst", "inverse_failures"):
             assert table[f"{v}_{stat}"].notna().all(), (v, stat)
         assert sorted(p.name for p in (study / "results" / "population" / v).iterdir()) == [
@@ -203,7 +210,7 @@ def test_population_outputs(study):
     gain = table.nonadaptive_mean - table.adaptive_lpf_reset_mean
     pd.testing.assert_series_equal(saved, gain * 500_000 * 68e-6, check_names=False)
     summary = pd.read_csv(tables / "population_summary.csv")
-    assert set(summary.variant) == {"nonadaptive", "adaptive_lpf_reset"}
+    assert set(summary.variant) == set(POP_VARIANTS)
     assert (summary.drives == 6).all()
     assert (study / "results" / "figures" / "figS9_population.png").exists()
     html = (study / "results" / "paper" / "paper.html").read_text()
@@ -213,10 +220,7 @@ def test_population_outputs(study):
 def test_more_drives_rerun_only_the_changed_chunk_and_the_summaries(study, tmp_path):
     jobs = _with_config(study, tmp_path, "population:\n  n_drives: 8\n")
     chunks = {out for rule, out in jobs if rule == "population_chunk"}
-    assert chunks == {
-        "results/population/nonadaptive/chunk1.npz",
-        "results/population/adaptive_lpf_reset/chunk1.npz",
-    }
+    assert chunks == {f"results/population/{v}/chunk1.npz" for v in POP_VARIANTS}
     rules = {rule for rule, _ in jobs}
     assert rules == {
         "population_chunk",
@@ -473,19 +477,35 @@ def test_paper_builds_without_system_pandoc_or_tex(study, tmp_path):
 
 
 def test_dsp_tables(study):
-    """Tables D1 and D2: every piece within its budget on eq. (10); sixteen combinations of form,
-    precision and regressor, float64 square-root the reference of its regressor."""
+    """Tables D1-D4: every piece within its budget on eq. (10); sixteen floating-point
+    combinations of form, precision and regressor and twelve fixed-point ones (the forms with P
+    updated and held, three words), float64 square-root the reference of its regressor; the
+    final scheme and its two extensions on the loop."""
     cost = pd.read_csv(study / "results" / "tables" / "dsp_cost.csv")
     assert {"piece", "part", "macs", "cycles", "budget_percent"} <= set(cost.columns)
     assert (cost.budget_percent < 100).all() and (cost.macs >= 0).all()
+    assert "on-line choice of d (adaptive_online_d)" in set(cost.piece)
     prec = pd.read_csv(study / "results" / "tables" / "dsp_precision.csv")
-    assert len(prec) == 16 and {"form", "precision", "regressor", "steady_mean"} <= set(
+    assert len(prec) == 28 and {"form", "precision", "regressor", "steady_mean"} <= set(
         prec.columns
     )
     assert set(prec.form) == {"square_root", "covariance", "ud", "fixed_covariance"}
     ref = prec[(prec.form == "square_root") & (prec.precision == "float64")]
     assert (ref.steady_vs_float64_square_root == 0).all()
-    assert set(prec.precision) == {"float64", "float32"}
+    assert set(prec.precision) == {"float64", "float32", "q15", "q23", "q31"}
+    fixed = prec[prec.precision.str.startswith("q")]
+    assert set(fixed.form) == {"covariance", "fixed_covariance"} and len(fixed) == 12
+    assert fixed.binary_points.str.contains("phi:").all() and (fixed.saturations >= 0).all()
+    ext = pd.read_csv(study / "results" / "tables" / "dsp_extensions.csv")
+    assert list(ext.variant) == [
+        "adaptive_lpf_reset",
+        "adaptive_fixed_covariance",
+        "adaptive_online_d",
+    ]
+    assert ext.steady_vs_first.iloc[0] == 0 and (ext.cycles_per_seek > 0).all()
+    od = ext.set_index("variant").loc["adaptive_online_d"]
+    used = {int(pair.split(":")[0]) for pair in od.d_counts.split()}
+    assert used <= {2, 3, 4, 5, 6} and od.modal_d in used
 
 
 def test_the_paper_writes_its_ledger_of_claims(study):
