@@ -11,11 +11,11 @@ from adaptive_inverse.seeks import SeekSettings, paper_variant, run_seeks
 from adaptive_inverse.sweeps import (
     override,
     point_rows,
-    sweep_problems,
     sweep_summary,
     swept_variants,
     value_label,
 )
+from adaptive_inverse.validation import sweep_problems
 from adaptive_inverse.variants import VARIANTS
 
 

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from .defaults import schema
+from .schema_text import _allowed
 
 HEADER = """\
 # Configuration
@@ -39,43 +40,6 @@ This file is generated from the schema
 def _text(value) -> str:
     """One table cell: folded to one line, pipes escaped."""
     return " ".join(str(value).split()).replace("|", "\\|")
-
-
-def _allowed(node: dict) -> str:
-    """The allowed values of a key, as the validation messages state them."""
-    from .validation import _range
-
-    if "enum" in node:
-        return "one of " + ", ".join(f"`{v}`" for v in node["enum"])
-    if "const" in node:
-        return f"`{node['const']}`"
-    if "anyOf" in node:
-        return " or ".join(_allowed(alt) for alt in node["anyOf"])
-    kinds = node.get("type")
-    kinds = kinds if isinstance(kinds, list) else [kinds] if kinds else []
-    parts = [" or ".join(k for k in kinds if k)] if kinds else []
-    span = _range(node)
-    if span:
-        parts.append(span)
-    if node.get("type") == "array":
-        items = node.get("items", {})
-        inner = _allowed(items) if items else ""
-        size = []
-        if "minItems" in node:
-            size.append(f"at least {node['minItems']}")
-        if node.get("uniqueItems"):
-            size.append("distinct")
-        parts = [
-            "list"
-            + (f" ({', '.join(size)})" if size else "")
-            + (f" of {inner}" if inner and items.get("type") != "object" else "")
-        ]
-        if items.get("type") == "object":
-            keys = ", ".join(f"`{k}`" for k in items["properties"])
-            parts.append(f"of mappings with keys {keys}")
-    if node.get("type") == "string" and node.get("minLength"):
-        parts.append("non-empty")
-    return ", ".join(p for p in parts if p) or "any"
 
 
 def _default(node: dict) -> str:

@@ -151,13 +151,26 @@ COMPARED = (
 OMEGA = np.linspace(1e-3, np.pi, 512)
 
 
+def ideal_response(B, A, settings) -> np.ndarray:
+    """Noise-free response of the model ``B/A`` to its own inverse (eq. 9), N samples:
+    ``settings`` a :class:`.seeks.SeekSettings` (its ``kf``, ``d``, ``inverse_method``,
+    ``taylor_order``)."""
+    from .trajectory import desired_trajectory
+
+    N = settings.kf + 1
+    inv = nmp_inverse(B, A, settings.inverse_method, settings.taylor_order)
+    from scipy import signal
+
+    r = signal.lfilter(inv.num, inv.den, desired_trajectory(settings.d, N))
+    Bp = np.concatenate((np.zeros(len(A) - len(B)), B))
+    return signal.lfilter(Bp, A, r)
+
+
 def compared(B, A, settings):
     """Each :data:`COMPARED` method on the noise-free model ``B/A``, with ``settings``'
     trajectory and seek length: ``(method, order, label, inverse, ideal response y,
     lagless T on OMEGA)``."""
     from dataclasses import replace
-
-    from .seeks import ideal_response
 
     for method, order, label in COMPARED:
         inv = nmp_inverse(B, A, method, order)

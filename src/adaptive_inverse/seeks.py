@@ -55,6 +55,7 @@ from .guards import GUARDS, structural_problem
 from .inversion import Inverse, InversionError
 from .model import tf_polys
 from .nmp_inverses import METHODS, nmp_inverse
+from .nmp_inverses import ideal_response as _ideal_response
 from .online_d import choose_d
 from .plant import Plant
 from .prefilter import ButterworthPrefilter, NoPrefilter
@@ -842,11 +843,6 @@ def ideal_settling_time(B, A, settings: SeekSettings = SeekSettings()) -> int:
 
 
 def ideal_response(B, A, settings: SeekSettings = SeekSettings()) -> np.ndarray:
-    """Noise-free response of the model ``B/A`` to its own inverse (eq. 9), N samples."""
-    N = settings.kf + 1
-    inv = nmp_inverse(B, A, settings.inverse_method, settings.taylor_order)
-    from scipy import signal
-
-    r = signal.lfilter(inv.num, inv.den, desired_trajectory(settings.d, N))
-    Bp = np.concatenate((np.zeros(len(A) - len(B)), B))
-    return signal.lfilter(Bp, A, r)
+    """Noise-free response of the model ``B/A`` to its own inverse (eq. 9), N samples
+    (:func:`.nmp_inverses.ideal_response` with the default settings)."""
+    return _ideal_response(B, A, settings)

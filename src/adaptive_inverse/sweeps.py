@@ -84,51 +84,6 @@ MAX_LABEL = 64
 NAME = re.compile(r"[a-z][a-z0-9_]*")
 
 
-def sweep_problems(config: dict, loop=None) -> list[str]:
-    """Every sweep checked: its key, and each value as the config itself is checked."""
-    from .validation import config_problems
-
-    sweeps = config.get("sweeps", {})
-    lines, names = [], set()
-    n_seeks = int(config["seeks"]["n_seeks"])
-    if int(sweeps.get("startup_seeks", 0)) >= n_seeks:
-        lines.append(
-            f"sweeps.startup_seeks = {sweeps['startup_seeks']}: must be < seeks.n_seeks = "
-            f"{n_seeks}, or no seek is left for the steady state"
-        )
-    for k, study in enumerate(sweeps.get("studies", [])):
-        where = f"sweeps.studies[{k}] ({study.get('name', '?')})"
-        if not NAME.fullmatch(str(study["name"])):  # the schema's pattern, matched whole
-            lines.append(
-                f"sweeps.studies[{k}].name = {study['name']!r}: a sweep's name is a path "
-                "segment, lowercase letters, digits and '_' starting with a letter (no line "
-                "break)"
-            )
-        if study["name"] in names:
-            lines.append(f"{where}: the name {study['name']} is used twice")
-        names.add(study["name"])
-        problems = key_problems(config, where, study["key"])
-        if problems:
-            lines += problems
-            continue
-        labels = [value_label(v) for v in study["values"]]
-        long = [label for label in labels if len(label) > MAX_LABEL]
-        if long:
-            lines.append(
-                f"{where}.values: {long[0][:40]}... has {len(long[0])} characters; a value "
-                f"names its files and columns, at most {MAX_LABEL}"
-            )
-        if len(set(labels)) != len(labels):
-            lines.append(f"{where}.values: {study['values']} repeats a value")
-        quiet = {**config, "sweeps": {**sweeps, "studies": []}}
-        for value in study["values"]:
-            merged = override(quiet, study["key"], value)
-            lines += [
-                f"{where}, value {value_label(value)}: {p}" for p in config_problems(merged, loop)
-            ]
-    return lines
-
-
 def point_rows(runs) -> list[dict]:
     """Per-seek rows of a sweep point's runs (``variant``, ``seed``, ``seek``, t_s, ...)."""
     rows = []

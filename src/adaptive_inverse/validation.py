@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import jsonschema
 import yaml
 
+from .schema_text import _allowed, _range
+
 _RULES = {
     "enum": lambda v: "one of " + ", ".join(map(str, v)),
     "type": lambda v: f"of type {v}",
@@ -24,17 +26,6 @@ _RULES = {
 
 class ConfigError(ValueError):
     """The configuration is invalid; the message lists every problem."""
-
-
-def _range(node: dict) -> str | None:
-    """The allowed interval of a numeric schema node, e.g. ``(0, 1]``."""
-    lo = node.get("exclusiveMinimum", node.get("minimum"))
-    hi = node.get("exclusiveMaximum", node.get("maximum"))
-    if lo is None and hi is None:
-        return None
-    left = "(" if "exclusiveMinimum" in node or lo is None else "["
-    right = ")" if "exclusiveMaximum" in node or hi is None else "]"
-    return f"{left}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{right}"
 
 
 def _where(path) -> str:
@@ -74,8 +65,6 @@ def schema_problems(config: dict, schema: dict) -> list[str]:
                 f"{_range(err.schema)}"
             )
         elif err.validator == "anyOf":
-            from .config_docs import _allowed
-
             lines.append(f"{_where(err.path)} = {err.instance!r}: must be {_allowed(err.schema)}")
         elif err.validator in _RULES:
             lines.append(
@@ -665,8 +654,6 @@ def check_consistency(config: dict, loop=None) -> None:
     sensitivity scenarios' merged configs included."""
     problems = cross_problems(config, loop)
     if not problems:
-        from .sweeps import sweep_problems
-
         problems = (
             scenario_problems(config, loop)
             + sweep_problems(config, loop)
@@ -752,3 +739,49 @@ def main(argv=None) -> int:
 
 if __name__ == "__main__":
     raise SystemExit(main())
+
+
+def sweep_problems(config: dict, loop=None) -> list[str]:
+    """Every sweep checked: its key, and each value as the config itself is checked
+    (:mod:`.sweeps` names the keys and labels the values)."""
+    from .sweeps import MAX_LABEL, NAME, key_problems, override, value_label
+
+    sweeps = config.get("sweeps", {})
+    lines, names = [], set()
+    n_seeks = int(config["seeks"]["n_seeks"])
+    if int(sweeps.get("startup_seeks", 0)) >= n_seeks:
+        lines.append(
+            f"sweeps.startup_seeks = {sweeps['startup_seeks']}: must be < seeks.n_seeks = "
+            f"{n_seeks}, or no seek is left for the steady state"
+        )
+    for k, study in enumerate(sweeps.get("studies", [])):
+        where = f"sweeps.studies[{k}] ({study.get('name', '?')})"
+        if not NAME.fullmatch(str(study["name"])):  # the schema's pattern, matched whole
+            lines.append(
+                f"sweeps.studies[{k}].name = {study['name']!r}: a sweep's name is a path "
+                "segment, lowercase letters, digits and '_' starting with a letter (no line "
+                "break)"
+            )
+        if study["name"] in names:
+            lines.append(f"{where}: the name {study['name']} is used twice")
+        names.add(study["name"])
+        problems = key_problems(config, where, study["key"])
+        if problems:
+            lines += problems
+            continue
+        labels = [value_label(v) for v in study["values"]]
+        long = [label for label in labels if len(label) > MAX_LABEL]
+        if long:
+            lines.append(
+                f"{where}.values: {long[0][:40]}... has {len(long[0])} characters; a value "
+                f"names its files and columns, at most {MAX_LABEL}"
+            )
+        if len(set(labels)) != len(labels):
+            lines.append(f"{where}.values: {study['values']} repeats a value")
+        quiet = {**config, "sweeps": {**sweeps, "studies": []}}
+        for value in study["values"]:
+            merged = override(quiet, study["key"], value)
+            lines += [
+                f"{where}, value {value_label(value)}: {p}" for p in config_problems(merged, loop)
+            ]
+    return lines
