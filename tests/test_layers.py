@@ -48,3 +48,27 @@ def test_the_cycle_finder_finds_a_cycle_and_only_one():
     assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == ["a", "b", "c", "a"]
     assert _cycle({"a": {"b"}, "b": set(), "c": {"a"}, "d": {"d"}}) == ["d", "d"]
     assert _cycle({"a": {"b", "c"}, "b": {"c"}, "c": set()}) is None
+
+
+def test_every_exception_is_a_study_error_defined_in_errors():
+    """One place for the package's exceptions, all under ``StudyError`` (a job logs their
+    message and exits instead of printing a traceback); the modules re-export them by name."""
+    import importlib
+    import inspect
+
+    from adaptive_inverse.errors import StudyError
+
+    found = {}
+    for m in MODULES:
+        if m in ("__init__", "__main__"):  # __main__ runs the CLI on import
+            continue
+        module = importlib.import_module(f"adaptive_inverse.{m}")
+        for name, obj in vars(module).items():
+            if inspect.isclass(obj) and issubclass(obj, BaseException):
+                if obj.__module__.startswith("adaptive_inverse"):
+                    found[f"{m}.{name}"] = obj
+    assert found, "no exception found: the walk is broken"
+    for where, cls in found.items():
+        assert cls.__module__ == "adaptive_inverse.errors", (where, cls.__module__)
+        assert issubclass(cls, StudyError), where
+    assert "inversion.InversionError" in found and "validation.ConfigError" in found

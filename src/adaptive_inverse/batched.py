@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import StudyError
+from .errors import BatchError
 from .estimators import _RLS, FixedModel
 from .filtering import convolve_rows, step_contributions, trajectory_steps
 from .inversion import InversionError
@@ -58,10 +58,6 @@ from .trajectory import desired_trajectory
 BATCHED_METHODS = ("taylor", "zpetc", "zmetc", "npz_ignore")
 #: Estimator guards the batched loop implements.
 BATCHED_GUARDS = ("none",)
-
-
-class BatchError(StudyError, ValueError):
-    """The drives cannot be simulated together (different structure or settings)."""
 
 
 @dataclass

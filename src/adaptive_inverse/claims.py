@@ -23,6 +23,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from .errors import ClaimFailed
+
 #: Environment variable naming the file the paper build wants the ledger in
 #: (:func:`adaptive_inverse.paper.execute_notebook` sets it).
 LEDGER_ENV = "PAPER_CLAIMS"
@@ -41,18 +43,6 @@ class Claim:
     holds: bool
     printed: str
     evidence: str
-
-
-class ClaimFailed(AssertionError):
-    """An asserted claim of the paper is false on the results it is built from."""
-
-    def __init__(self, claim: Claim):
-        self.claim = claim
-        super().__init__(
-            f"claim {claim.claim!r} does not hold on these results ({claim.evidence}); "
-            f"the paper would say: {claim.printed!r}. Change the sentence or find out why "
-            "the result moved"
-        )
 
 
 def _number(value) -> str:

@@ -45,17 +45,13 @@ import numpy as np
 from scipy.linalg import null_space
 
 from .defaults import DEFAULTS
-from .errors import StudyError
+from .errors import FitError
 from .model import bandwidth_hz, dc_gain, freqresp, tf_polys
 
 _F = DEFAULTS["fit"]
 
 if TYPE_CHECKING:  # python-control only where a TransferFunction is made
     import control
-
-
-class FitError(StudyError, RuntimeError):
-    """The frequency-domain fit failed (diverged or did not converge)."""
 
 
 @dataclass(frozen=True)

@@ -30,11 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import StudyError
-
-
-class FixedPointError(StudyError, ValueError):
-    """A fixed-point format or scaling that cannot represent what it is asked to."""
+from .errors import FixedPointError
 
 
 @dataclass(frozen=True)

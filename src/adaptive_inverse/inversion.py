@@ -33,12 +33,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lapack
 
+from .errors import InversionError
 from .filtering import convolve_rows
 from .model import trim_leading_zeros
-
-
-class InversionError(ValueError):
-    """The model cannot be inverted by eq. (7)-(8)."""
 
 
 @dataclass(frozen=True)

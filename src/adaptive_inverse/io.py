@@ -22,16 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import StudyError
+from .errors import CorruptFileError, StudyError
 
 FIXED_ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 
 #: Members of an identification result (``results/identification/seed*/frf.npz``).
 FRF_MEMBERS = ("tracks", "freqs_hz", "H", "variance", "dt")
-
-
-class CorruptFileError(StudyError, ValueError):
-    """An input file cannot be read; the message names it and says how to rebuild it."""
 
 
 def corrupt_file(path, problem: str) -> CorruptFileError:

@@ -35,11 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import StudyError
-
-
-class LoopFileError(StudyError, ValueError):
-    """The closed-loop file cannot be used; the message names the file and the problem."""
+from .errors import LoopFileError
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import StudyError
+from .errors import SuiteError
 
 #: ``loop_suite.stw_effects`` values and how the files and tables name them.
 STW_NAMES = {False: "stw_off", True: "stw_on"}
@@ -42,10 +42,6 @@ FIT_KEYS = {"max_iterations", "tolerance"}
 #: The STW's structural mode steps aside on a loop whose Nyquist frequency it is not below
 #: this fraction of (its zero as well): it cannot be placed on that sampler.
 MODE_NYQUIST_FRACTION = 0.95
-
-
-class SuiteError(StudyError, ValueError):
-    """The loop-suite file is unusable."""
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,8 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+from .errors import PaperBuildError
+
 #: Lua filter, typst header, page metadata and HTML style sheet of the build.
 ASSETS = Path(__file__).resolve().parents[2] / "paper" / "build"
 #: pandoc's reader of the exported notebook: no raw HTML, TeX or typst -- what the notebook
@@ -55,10 +57,6 @@ def results_dir(start=None) -> Path:
         f"no results/{CONFIG_USED} in {here} or above it: run the pipeline first "
         "(bash run.sh, or snakemake --cores all), or set PAPER_RESULTS to a results folder"
     )
-
-
-class PaperBuildError(RuntimeError):
-    """A step of the paper build failed (message says which and why)."""
 
 
 def execute_notebook(source, results_dir, timeout: int = 600, claims_out=None):

@@ -48,7 +48,7 @@ import numpy as np
 
 from .acceptance import HISTORY_SEEKS, AcceptanceRule, SeekPredictor, Supervisor
 from .defaults import DEFAULTS
-from .errors import StudyError
+from .errors import RunError
 from .estimators import RLS_FORMS, FixedModel
 from .filtering import step_contributions, trajectory_steps
 from .guards import GUARDS, structural_problem
@@ -70,10 +70,6 @@ _D = DEFAULTS
 #: A run fails when more than this fraction of its seeks could not re-invert
 #: their estimate: its numbers would describe the held inverses, not the method.
 MAX_INVERSE_FAILURES = 0.05
-
-
-class RunError(StudyError, FloatingPointError):
-    """A seek run went numerically wrong; its numbers would not describe the method."""
 
 
 @dataclass(frozen=True)

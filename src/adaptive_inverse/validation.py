@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import jsonschema
 import yaml
 
+from .errors import ConfigError
 from .schema_text import _allowed, _range
 
 _RULES = {
@@ -22,10 +23,6 @@ _RULES = {
     "uniqueItems": lambda v: "without repeated items",
     "contains": lambda v: f"a list that includes {v.get('const', v)}",
 }
-
-
-class ConfigError(ValueError):
-    """The configuration is invalid; the message lists every problem."""
 
 
 def _where(path) -> str:
