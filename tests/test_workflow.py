@@ -144,6 +144,22 @@ def _with_config(study, tmp_path, text):
     return planned_jobs(study, str(extra))
 
 
+def test_the_figure_captions_follow_the_config(study, tmp_path):
+    """A caption that states a config value (Fig. 10's corner, Fig. 3's encoder period) is
+    made from the config: changing the value changes that figure's params, which hold nothing
+    else that reads it.  (Fig. 4's d is in its params anyway, through the settings.)"""
+    for text, stem in [
+        ("prefilter:\n  corner_hz: 80.0\n", "fig10_trajectories_adaptive_lpf"),
+        ("plant:\n  encoder_period: 50\n", "fig03_magnitude_vs_track"),
+    ]:
+        extra = tmp_path / "extra.yaml"
+        extra.write_text(text)
+        _, out = snakemake(
+            study, "--list-changes", "params", "--configfile", TEST_CONFIG, str(extra)
+        )
+        assert f"results/figures/{stem}.pdf" in out, (text, out[-2000:])
+
+
 def test_lpf_corner_change_reruns_only_the_lpf_runs(study, tmp_path):
     jobs = _with_config(study, tmp_path, "prefilter:\n  corner_hz: 80.0\n")
     runs = seek_runs(jobs)

@@ -41,7 +41,7 @@ SEEK_FIGURES = {
         "settling",
         "nonadaptive",
         "Fig. 4. Settling time over the single-track seeks with the fixed inverse of the fitted "
-        "model (d = 3): synthetic STW and ideal simulation (8 samples).",
+        f"model (d = {config['trajectory']['d']}): synthetic STW and ideal simulation.",
     ),
     "fig05_trajectories_nonadaptive": (
         "trajectories",
@@ -62,7 +62,8 @@ SEEK_FIGURES = {
     "fig10_trajectories_adaptive_lpf": (
         "trajectories",
         "adaptive_lpf",
-        "Fig. 10. Output trajectories with the adaptive inverse and low-pass prefilters (100 Hz).",
+        "Fig. 10. Output trajectories with the adaptive inverse and low-pass prefilters "
+        f"({config['prefilter']['corner_hz']:g} Hz).",
     ),
     "fig11_settling_adaptive_lpf": (
         "settling",
@@ -156,7 +157,7 @@ rule figure_frf:
 
 
 rule figure_magnitude_vs_track:
-    """Fig. 3: |H| at 100, 1000, 3000 Hz versus track, mean removed."""
+    """Fig. 3: |H| at the figure's frequencies versus track, mean removed."""
     input:
         src("figures", "identification", "io"),
         frf=frf_file(),
@@ -169,7 +170,8 @@ rule figure_magnitude_vs_track:
         "results/benchmarks/figures/fig03_magnitude_vs_track.tsv"
     params:
         caption="Fig. 3. Closed-loop frequency magnitude, mean removed, at 100, 1000 and 3000 Hz "
-        "over the identified tracks: the 56-track encoder period, largest near 1 kHz.",
+        "over the identified tracks: the encoder's "
+        f"{config['plant']['encoder_period']:g}-track period.",
     script:
         "../scripts/figure_magnitude_vs_track.py"
 
