@@ -43,7 +43,7 @@ import numpy as np
 
 from .errors import BatchError
 from .estimators import _RLS, FixedModel
-from .filtering import convolve_rows, step_contributions, trajectory_steps
+from .filtering import command_steps, convolve_rows, step_contributions
 from .inversion import InversionError
 from .model import theta_to_polys
 from .nmp_inverses import nmp_inverse
@@ -52,7 +52,6 @@ from .prefilter import ButterworthPrefilter, NoPrefilter
 from .rls import fixed_gain_block, rls_reference, stacked_regressors, unity_gain_theta
 from .seeks import MAX_INVERSE_FAILURES, RunError, SeekCommand, SeekSettings, Variant
 from .settling import settling_time
-from .trajectory import desired_trajectory
 
 #: Inverse methods :func:`batched_inverse` implements (all of :data:`.nmp_inverses.METHODS`).
 BATCHED_METHODS = ("taylor", "zpetc", "zmetc", "npz_ignore")
@@ -188,8 +187,9 @@ class BatchedCommand(SeekCommand):
             contrib = np.empty((num.shape[0], self.K))
             for d in np.unique(ds):
                 rows = ds == d
-                steps = trajectory_steps(desired_trajectory(int(d), self.K))
-                contrib[rows] = step_contributions(num[rows], den[rows], steps, self.K)
+                contrib[rows] = step_contributions(
+                    num[rows], den[rows], command_steps(d, self.K), self.K
+                )
         if which is None:
             self._contrib, self._dc, self.n_nmp = contrib, np.asarray(dc_gain, float), n_nmp
         else:

@@ -533,8 +533,6 @@ def extension_table(cfgs: dict, loop_file, model, seeds, startup_seeks: int, cyc
     """Table D4: each variant of ``cfgs`` (name -> its rule's seek params) on ``seeds`` of the
     loop, with its per-seek RLS (and on-line ``d``) cycles from ``cycles`` (variant -> cycles)
     and its steady state against the first variant's."""
-    from dataclasses import replace as _replace
-
     from .seeks import ideal_settling_time, run_seeks, run_setup_from_config
 
     rows = []
@@ -543,7 +541,7 @@ def extension_table(cfgs: dict, loop_file, model, seeds, startup_seeks: int, cyc
         runs = [run_seeks(plant, variant, settings, seed=int(s), model=model) for s in seeds]
 
         def ideal_at(d, settings=settings):
-            return ideal_settling_time(*model, _replace(settings, d=int(d)))
+            return ideal_settling_time(*model, replace(settings, d=int(d)))
 
         rows.append(
             {

@@ -93,6 +93,15 @@ def trajectory_steps(yd) -> list[tuple[int, float]]:
     return [(int(k), float(dyd[k])) for k in np.flatnonzero(dyd)]
 
 
+@lru_cache(maxsize=64)
+def command_steps(d: int, K: int) -> tuple[tuple[int, float], ...]:
+    """:func:`trajectory_steps` of eq. (1)'s ``y_d`` with ``d`` over ``K`` samples, computed
+    once per ``(d, K)``: the seek loops ask for it at every seek that changes ``d``."""
+    from .trajectory import desired_trajectory
+
+    return tuple(trajectory_steps(desired_trajectory(int(d), K)))
+
+
 def step_contributions(num: np.ndarray, den: np.ndarray, steps, K: int) -> np.ndarray:
     """The responses (D, K) of the filters ``num/den`` (D, L) to the command whose
     increments are ``steps`` (:func:`trajectory_steps`): its impulse responses

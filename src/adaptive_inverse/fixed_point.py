@@ -116,11 +116,6 @@ def shift_int(v: int, s: int) -> int:
     return (v + (1 << (s - 1))) >> s if s > 0 else v << -s
 
 
-def saturate(q, word: WordFormat):
-    """``q`` clipped to ``word``'s range (uncounted)."""
-    return Saturation(word)(q)
-
-
 def quantize(x, f: int, sat: Saturation):
     """Float ``x`` to the word with ``f`` fractional bits: round to nearest (ties up), saturate."""
     w = sat.word

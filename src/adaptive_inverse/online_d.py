@@ -15,18 +15,10 @@ on how many are simulated with it (:mod:`.filtering`).
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
 
-from .filtering import convolve_rows, step_contributions, trajectory_steps
+from .filtering import command_steps, convolve_rows, step_contributions
 from .settling import settling_time
-from .trajectory import desired_trajectory
-
-
-@lru_cache(maxsize=32)
-def _steps(d: int, N: int):
-    return tuple(trajectory_steps(desired_trajectory(d, N)))
 
 
 def model_in_delay_form(B, A):
@@ -62,7 +54,7 @@ def predicted_settling(B, A, num, den, d_values, N: int, window: float) -> np.nd
         cn = np.pad(cn, ((0, 0), (0, L - cn.shape[1])))
         cd = np.pad(cd, ((0, 0), (0, L - cd.shape[1])))
         for j, d in enumerate(d_values):
-            y = step_contributions(cn, cd, _steps(int(d), N), N)
+            y = step_contributions(cn, cd, command_steps(int(d), N), N)
             st = settling_time(y, 1.0, window)
             out[rows, j] = np.where(st.censored, N, st.samples)
     return out

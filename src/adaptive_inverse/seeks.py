@@ -50,7 +50,7 @@ from .acceptance import HISTORY_SEEKS, AcceptanceRule, SeekPredictor, Supervisor
 from .defaults import DEFAULTS
 from .errors import RunError
 from .estimators import RLS_FORMS, FixedModel
-from .filtering import step_contributions, trajectory_steps
+from .filtering import command_steps, step_contributions
 from .guards import GUARDS, structural_problem
 from .inversion import Inverse, InversionError
 from .model import tf_polys
@@ -62,7 +62,6 @@ from .prefilter import ButterworthPrefilter, NoPrefilter
 from .rls import stacked_regressors
 from .settling import settling_time
 from .structure import Structure, monitor_run
-from .trajectory import desired_trajectory
 from .variants import VARIANTS
 
 _D = DEFAULTS
@@ -333,7 +332,7 @@ class SeekCommand:
         self.method = settings.inverse_method
         self.K = self.N * settings.tail_seeks
         self.d = settings.d
-        self._steps = trajectory_steps(desired_trajectory(settings.d, self.K))
+        self._steps = command_steps(settings.d, self.K)
         self._tail = np.zeros(self.K)
         self.inverse: Inverse | None = None
 
@@ -342,7 +341,7 @@ class SeekCommand:
         response to it recomputed); the seeks already commanded keep theirs in the tail."""
         if d != self.d:
             self.d = int(d)
-            self._steps = trajectory_steps(desired_trajectory(self.d, self.K))
+            self._steps = command_steps(self.d, self.K)
             if self.inverse is not None:
                 self.hold(self.inverse)
 
