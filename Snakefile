@@ -23,10 +23,10 @@ if not (ROOT / "src" / "adaptive_inverse").is_dir():
 # before any installed copy) for every job's script
 SRC = str(ROOT / "src")
 sys.path.insert(0, SRC)
-from adaptive_inverse.workflow_env import use_workflow_src  # noqa: E402
+from adaptive_inverse.config.workflow_env import use_workflow_src  # noqa: E402
 
 use_workflow_src(SRC)
-from adaptive_inverse.validation import (  # noqa: E402
+from adaptive_inverse.pipeline.validation import (  # noqa: E402
     check_configfiles,
     check_consistency,
     check_results,
@@ -34,8 +34,8 @@ from adaptive_inverse.validation import (  # noqa: E402
     load_loop,
     remember_truth_verdicts,
 )
-from adaptive_inverse.scope import resolve  # noqa: E402
-from adaptive_inverse.defaults import canonical_order  # noqa: E402
+from adaptive_inverse.pipeline.scope import resolve  # noqa: E402
+from adaptive_inverse.config.defaults import canonical_order  # noqa: E402
 
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 

@@ -6,6 +6,6 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 bash scripts/setup_env.sh
 # a missing or malformed --configfile gets one line naming the file (and the YAML line)
-PYTHONPATH=src .venv/bin/python -m adaptive_inverse.validation "$@"
+PYTHONPATH=src .venv/bin/python -m adaptive_inverse.pipeline.validation "$@"
 .venv/bin/snakemake --cores all "$@"
 .venv/bin/snakemake --report results/report.html "$@"

@@ -39,7 +39,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
-from adaptive_inverse.defaults import schema_keys  # noqa: E402
+from adaptive_inverse.config.defaults import schema_keys  # noqa: E402
 
 COPY = ["Snakefile", "workflow", "config", "src", "data", "paper", ".test"]
 

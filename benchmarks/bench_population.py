@@ -7,9 +7,9 @@ Run on demand (not a test)::
 Draws the default population (``population.spread`` of the schema), then times, in one
 run on this machine:
 
-* SINGLE: :func:`adaptive_inverse.seeks.run_seeks` on one drive (``adaptive_lpf_reset``,
+* SINGLE: :func:`adaptive_inverse.stw.seeks.run_seeks` on one drive (``adaptive_lpf_reset``,
   best of 3), in seeks per second;
-* BATCHED, one process: :func:`adaptive_inverse.batched.run_batched` on all drives at once;
+* BATCHED, one process: :func:`adaptive_inverse.stw.batched.run_batched` on all drives at once;
 * BATCHED, ``--workers`` processes: the drives split into that many chunks run side by
   side, as the workflow's ``population_chunk`` jobs run them (the machine's cores).
 
@@ -27,11 +27,11 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from adaptive_inverse.batched import DriveBatch, run_batched
-from adaptive_inverse.defaults import DEFAULTS
-from adaptive_inverse.plant import Plant
-from adaptive_inverse.population import PopulationSpread, draw_drives, drive_plants
-from adaptive_inverse.seeks import SeekSettings, paper_variant, run_seeks
+from adaptive_inverse.config.defaults import DEFAULTS
+from adaptive_inverse.studies.population import PopulationSpread, draw_drives, drive_plants
+from adaptive_inverse.stw.batched import DriveBatch, run_batched
+from adaptive_inverse.stw.plant import Plant
+from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
 
 VARIANT = "adaptive_lpf_reset"
 

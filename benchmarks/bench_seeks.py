@@ -18,8 +18,8 @@ import time
 
 import numpy as np
 
-from adaptive_inverse.plant import Plant
-from adaptive_inverse.seeks import SeekSettings, paper_variant, run_seeks
+from adaptive_inverse.stw.plant import Plant
+from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
 
 
 def best_time(fn, repeat: int) -> float:

@@ -5,8 +5,8 @@
 # body, a first-order power-amplifier/coil pole), a lead compensator (zero at w_c/lead_ratio,
 # pole at lead_ratio*w_c, optionally an integrator with its zero at w_c/integrator_ratio),
 # both discretised with ZOH, a computation delay of delay_samples samples, the gain set for
-# the crossover, unity feedback (adaptive_inverse.loop_suite.build_loop, as
-# adaptive_inverse.hdd_loop).  The orders, relative degree and NMP zeros follow from the
+# the crossover, unity feedback (adaptive_inverse.pipeline.loop_suite.build_loop, as
+# adaptive_inverse.stw.hdd_loop).  The orders, relative degree and NMP zeros follow from the
 # physics; "expect" records them and the test checks the built loop against it.
 #
 # A user's loop joins the suite as an entry with model_file (like eq. 10's).
@@ -28,7 +28,7 @@ loops:
     lead_ratio: 4.0
     delay_samples: 0
     why: >
-      The README's example (python -m adaptive_inverse.hdd_loop): a drive's track-following
+      The README's example (python -m adaptive_inverse.stw.hdd_loop): a drive's track-following
       loop, whose integrator makes a slow pole-zero dipole near z = 1.
     expect: {poles: 9, zeros: 8, relative_degree: 1, nmp_zeros: 1}
   - name: rigid_100us

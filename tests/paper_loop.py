@@ -1,6 +1,7 @@
 """The paper's loop, eq. (10), as the tests use it: orders and sample time read from data/."""
 
-from adaptive_inverse.model import paper_model, tf_polys
+from adaptive_inverse.method.polynomials import tf_polys
+from adaptive_inverse.stw.model import paper_model
 
 H = paper_model(normalise_dc=True)
 B, A = tf_polys(H)

@@ -1,12 +1,13 @@
-"""The paper's claims as checks (``adaptive_inverse.claims``): an asserted claim that the results
+"""The paper's claims as checks (``adaptive_inverse.pipeline.claims``): an asserted claim that the
+results
 do not bear out stops the build naming it; a generated one is worded by the results; every claim
 lands in the ledger with its numbers."""
 
 import pandas as pd
 import pytest
 
-from adaptive_inverse.claims import LEDGER_ENV, ClaimFailed, Claims, evidence_text
-from adaptive_inverse.paper import PaperBuildError, execute_notebook
+from adaptive_inverse.pipeline.claims import LEDGER_ENV, ClaimFailed, Claims, evidence_text
+from adaptive_inverse.pipeline.paper import PaperBuildError, execute_notebook
 
 
 def test_an_asserted_claim_prints_its_text_when_it_holds():
@@ -67,7 +68,7 @@ def test_the_ledger_is_written_where_the_build_asks(tmp_path, monkeypatch):
 
 
 NOTEBOOK = """```python
-from adaptive_inverse.claims import Claims
+from adaptive_inverse.pipeline.claims import Claims
 
 claims = Claims()
 print(claims.check("the_mean_falls", {holds}, "the mean falls", mean=(10.6, 8.1)))

@@ -5,11 +5,11 @@ from dataclasses import fields
 
 import yaml
 
-from adaptive_inverse.defaults import DEFAULTS, with_defaults
-from adaptive_inverse.fitting import fit_frf
-from adaptive_inverse.identification import identify_tracks, multisine
-from adaptive_inverse.plant import LOOP_KEYS, PlantParams
-from adaptive_inverse.seeks import SeekSettings, Variant, paper_variant
+from adaptive_inverse.config.defaults import DEFAULTS, with_defaults
+from adaptive_inverse.stw.fitting import fit_frf
+from adaptive_inverse.stw.identification import identify_tracks, multisine
+from adaptive_inverse.stw.plant import LOOP_KEYS, PlantParams
+from adaptive_inverse.stw.seeks import SeekSettings, Variant, paper_variant
 
 
 def test_config_file_states_the_defaults(root):
@@ -66,7 +66,7 @@ def test_library_defaults_are_the_schemas():
 
 
 def test_every_section_and_key_of_the_schema_is_described():
-    from adaptive_inverse.defaults import schema, schema_keys
+    from adaptive_inverse.config.defaults import schema, schema_keys
 
     bare = [".".join(p) for p, node in schema_keys() if not node.get("description")]
     bare += [s for s, node in schema()["properties"].items() if not node.get("description")]
@@ -74,17 +74,17 @@ def test_every_section_and_key_of_the_schema_is_described():
 
 
 def test_config_readme_is_generated_from_the_current_schema(root):
-    from adaptive_inverse.config_docs import render
-    from adaptive_inverse.defaults import schema_keys
+    from adaptive_inverse.config.config_docs import render
+    from adaptive_inverse.config.defaults import schema_keys
 
     text = (root / "config" / "README.md").read_text()
-    assert text == render(), "run: python -m adaptive_inverse.config_docs config/README.md"
+    assert text == render(), "run: python -m adaptive_inverse.config.config_docs config/README.md"
     for path, _ in schema_keys():  # every key has its row
         assert f"| `{'.'.join(path)}` |" in text
 
 
 def test_config_readme_check_fails_on_a_stale_file(tmp_path):
-    from adaptive_inverse.config_docs import main
+    from adaptive_inverse.config.config_docs import main
 
     stale = tmp_path / "README.md"
     stale.write_text("# Configuration\n")
@@ -122,7 +122,7 @@ def test_the_notebook_lock_has_the_pipelines_pins_plus_jupyterlab(root):
 
 
 def test_canonical_order_is_the_schema_s_whatever_order_the_files_give():
-    from adaptive_inverse.defaults import DEFAULTS, canonical_order, merge, with_defaults
+    from adaptive_inverse.config.defaults import DEFAULTS, canonical_order, merge, with_defaults
 
     restated = merge(with_defaults({}), {"plant": {"sensor_noise": 0.0075}})
     moved = {"plant": {"sensor_noise": 0.0075}, **with_defaults({})}

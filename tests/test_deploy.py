@@ -39,7 +39,7 @@ def _run(cmd, cwd, check=True, **kw):
 
 
 def _tag():
-    from adaptive_inverse.version import package_version
+    from adaptive_inverse.config.version import package_version
 
     return f"v{package_version()}"
 

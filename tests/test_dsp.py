@@ -1,4 +1,4 @@
-"""The DSP cost counts (``adaptive_inverse.dsp``) against instrumented implementations: each
+"""The DSP cost counts (``adaptive_inverse.studies.dsp``) against instrumented implementations: each
 counts its own multiply-accumulates, divisions and square roots while computing the same numbers
 as the library code it stands for."""
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from adaptive_inverse import dsp
-from adaptive_inverse.rls import rls_reference
+from adaptive_inverse.method.rls import rls_reference
+from adaptive_inverse.studies import dsp
 
 
 class Ops:
@@ -160,7 +160,7 @@ def test_counts_grow_with_the_orders_as_their_formulas_say():
 
 
 def test_square_root_rls_in_float32_is_float32_and_close_on_a_well_conditioned_block():
-    from adaptive_inverse.rls import rls_seek_update
+    from adaptive_inverse.method.rls import rls_seek_update
 
     rng = np.random.default_rng(3)
     q, N = 5, 30
@@ -196,7 +196,7 @@ def fixed_gain_step(theta, P, phi, y, ops):
 
 
 def test_fixed_covariance_count_and_arithmetic():
-    from adaptive_inverse.rls import fixed_gain_block
+    from adaptive_inverse.method.rls import fixed_gain_block
 
     rng = np.random.default_rng(4)
     p, rows = 5, 8
@@ -214,7 +214,7 @@ def test_fixed_covariance_count_and_arithmetic():
 
 
 def test_fixed_covariance_estimator_is_the_covariance_form_until_the_reset_then_holds_p():
-    from adaptive_inverse.estimators import FixedCovarianceRLS, ReferenceRLS
+    from adaptive_inverse.method.estimators import FixedCovarianceRLS, ReferenceRLS
 
     rng = np.random.default_rng(5)
     n, m = 2, 1
@@ -293,7 +293,7 @@ def ud_step_counted(U, D, theta, phi, y, ops):
 
 
 def test_ud_count_and_arithmetic_match_eq_14_to_16():
-    from adaptive_inverse.rls import rls_step, ud_step
+    from adaptive_inverse.method.rls import rls_step, ud_step
 
     rng = np.random.default_rng(7)
     p, rows = 5, 7
@@ -315,7 +315,7 @@ def test_ud_count_and_arithmetic_match_eq_14_to_16():
 
 
 def test_ud_with_forgetting_is_eq_14_to_16_with_forgetting():
-    from adaptive_inverse.rls import rls_reference, rls_ud
+    from adaptive_inverse.method.rls import rls_reference, rls_ud
 
     rng = np.random.default_rng(8)
     p = 4

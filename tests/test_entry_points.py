@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 from pipeline import ROOT, install_wheel
 
-from adaptive_inverse.version import package_version
+from adaptive_inverse.config.version import package_version
 
 PACKAGE = ROOT / "src" / "adaptive_inverse"
 ENV = dict(os.environ, PYTHONPATH=str(ROOT / "src"), MPLBACKEND="Agg")
@@ -28,7 +28,9 @@ def _has_main_block(path: Path) -> bool:
 
 #: python -m adaptive_inverse.<module>, and the package itself (__main__.py)
 MODULES = ["adaptive_inverse"] + [
-    f"adaptive_inverse.{p.stem}" for p in sorted(PACKAGE.glob("*.py")) if _has_main_block(p)
+    "adaptive_inverse." + p.relative_to(PACKAGE).with_suffix("").as_posix().replace("/", ".")
+    for p in sorted(PACKAGE.rglob("*.py"))
+    if _has_main_block(p)
 ]
 #: the repository's scripts and benchmarks
 SCRIPTS = [
@@ -49,10 +51,10 @@ def _help(cmd, cwd):
 
 def test_every_command_is_found():
     assert {
-        "adaptive_inverse.cli",
-        "adaptive_inverse.config_docs",
-        "adaptive_inverse.hdd_loop",
-        "adaptive_inverse.validation",
+        "adaptive_inverse.pipeline.cli",
+        "adaptive_inverse.config.config_docs",
+        "adaptive_inverse.stw.hdd_loop",
+        "adaptive_inverse.pipeline.validation",
     } <= set(MODULES)
     assert {"scripts/slurm_local.py", "scripts/deploy_module.py"} <= set(SCRIPTS)
 
@@ -88,7 +90,7 @@ def test_version_option(tmp_path):
 
 
 def test_config_docs_still_writes_and_checks(tmp_path):
-    from adaptive_inverse.config_docs import main, render
+    from adaptive_inverse.config.config_docs import main, render
 
     out = tmp_path / "README.md"
     assert main([str(out), "--check"]) == 1  # missing
@@ -98,7 +100,7 @@ def test_config_docs_still_writes_and_checks(tmp_path):
 
 def test_the_console_script_is_declared():
     scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
-    assert scripts == {"adaptive-inverse": "adaptive_inverse.cli:main"}
+    assert scripts == {"adaptive-inverse": "adaptive_inverse.pipeline.cli:main"}
 
 
 @pytest.mark.slow
@@ -139,20 +141,31 @@ def test_the_rules_code_inputs_scan_finds_every_import_ast_finds():
     from pathlib import Path
 
     import adaptive_inverse
-    from adaptive_inverse.workflow_env import module_imports
+    from adaptive_inverse.config.workflow_env import module_file, module_imports, package_modules
 
     package = Path(adaptive_inverse.__file__).parent
-    for path in sorted(package.glob("*.py")):
+    checked = 0
+    for mod in package_modules(package):
+        here = mod.split(".")[:-1]
         found = set()
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.ImportFrom) and node.level == 1:
-                if node.module:
-                    found.add(node.module.split(".")[0])
-                else:
-                    found.update(alias.name for alias in node.names)
-            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith(
-                "adaptive_inverse."
-            ):
-                found.add(node.module.split(".")[1])
-        found = {m for m in found if (package / f"{m}.py").is_file()}
-        assert found <= module_imports(package, path.stem), path.name
+        for node in ast.walk(ast.parse(module_file(package, mod).read_text())):
+            if not isinstance(node, ast.ImportFrom):
+                continue
+            if node.level:
+                base = here[: len(here) - (node.level - 1)]
+            elif (node.module or "").startswith("adaptive_inverse"):
+                base = []
+            else:
+                continue
+            parts = [*base, *[p for p in (node.module or "").split(".") if p]]
+            if not node.level:
+                parts = parts[1:]  # drop "adaptive_inverse"
+            target = ".".join(parts)
+            if target and module_file(package, target).is_file():
+                found.add(target)
+            else:
+                found.update(".".join([*parts, a.name]) for a in node.names)
+        found = {m for m in found if module_file(package, m).is_file()}
+        assert found <= module_imports(package, mod), mod
+        checked += bool(found)
+    assert checked > 30  # the walk saw the package's imports

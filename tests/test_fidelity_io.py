@@ -4,7 +4,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from adaptive_inverse.fidelity import (
+from adaptive_inverse.io import load_npz, save_figure, save_npz
+from adaptive_inverse.method.polynomials import tf_polys
+from adaptive_inverse.pipeline.validation import ConfigError, check_consistency
+from adaptive_inverse.studies.fidelity import (
     PAPER_EXAMPLE_SEEKS,
     fidelity_table,
     ideal_metrics,
@@ -13,11 +16,9 @@ from adaptive_inverse.fidelity import (
     run_metrics,
     theta_periodic_amplitude,
 )
-from adaptive_inverse.io import load_npz, save_figure, save_npz
-from adaptive_inverse.model import paper_model, tf_polys
-from adaptive_inverse.plant import Plant
-from adaptive_inverse.seeks import SeekSettings, ideal_response, paper_variant, run_seeks
-from adaptive_inverse.validation import ConfigError, check_consistency
+from adaptive_inverse.stw.model import paper_model
+from adaptive_inverse.stw.plant import Plant
+from adaptive_inverse.stw.seeks import SeekSettings, ideal_response, paper_variant, run_seeks
 
 
 def test_theta_periodic_amplitude_recovers_a_56_seek_sinusoid():
@@ -82,7 +83,7 @@ def test_npz_and_figures_are_byte_reproducible(tmp_path):
     assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
     np.testing.assert_array_equal(load_npz(tmp_path / "a.npz")["H"], a["H"])
     assert not list(tmp_path.glob("*.part"))
-    from adaptive_inverse.figures import fig1_block_diagram
+    from adaptive_inverse.plots.figures import fig1_block_diagram
 
     for name in ("f1", "f2"):
         save_figure(fig1_block_diagram(), [tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"])
@@ -91,7 +92,7 @@ def test_npz_and_figures_are_byte_reproducible(tmp_path):
 
 
 def test_cross_key_checks_name_both_keys():
-    from adaptive_inverse.defaults import with_defaults
+    from adaptive_inverse.config.defaults import with_defaults
 
     cfg = with_defaults(
         {
@@ -123,7 +124,7 @@ def test_atomic_writes_leave_nothing_behind_on_failure(tmp_path):
 
 def test_loaders_name_the_file_and_the_remedy(tmp_path):
     from adaptive_inverse.io import CorruptFileError, load_json, load_model, load_npz
-    from adaptive_inverse.seeks import load_run, save_run
+    from adaptive_inverse.stw.seeks import load_run, save_run
 
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"PK\x03\x04 not a zip")
@@ -221,7 +222,7 @@ def test_fidelity_bands_change_only_with_their_source(root):
 
 
 def test_start_up_and_shape_metrics():
-    from adaptive_inverse.fidelity import MetricContext, convergence_seek
+    from adaptive_inverse.studies.fidelity import MetricContext, convergence_seek
 
     assert convergence_seek([25, 20, 15] + [8] * 30, 8) == 1  # a median of 10 seeks
     assert convergence_seek([25] * 12 + [8] * 30, 8) == 9  # 6 of seeks 9-18 at 8

@@ -6,8 +6,10 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from adaptive_inverse.defaults import DEFAULTS
-from adaptive_inverse.fitting import (
+from adaptive_inverse.config.defaults import DEFAULTS
+from adaptive_inverse.method.polynomials import dc_gain, freqresp, tf_polys
+from adaptive_inverse.method.settling import settling_time
+from adaptive_inverse.stw.fitting import (
     FitError,
     average_frf,
     compile_tracks,
@@ -15,11 +17,10 @@ from adaptive_inverse.fitting import (
     fit_frf,
     fit_report,
 )
-from adaptive_inverse.identification import band_hz, identify_tracks, multisine
-from adaptive_inverse.model import dc_gain, freqresp, load_paper_model_data, paper_model, tf_polys
-from adaptive_inverse.plant import Plant
-from adaptive_inverse.seeks import ideal_response
-from adaptive_inverse.settling import settling_time
+from adaptive_inverse.stw.identification import band_hz, identify_tracks, multisine
+from adaptive_inverse.stw.model import load_paper_model_data, paper_model
+from adaptive_inverse.stw.plant import Plant
+from adaptive_inverse.stw.seeks import ideal_response
 
 TRACKS = np.arange(1, 101)
 PAPER_NMP = -1.1946 + 0.3838j

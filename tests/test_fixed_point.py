@@ -1,4 +1,5 @@
-"""Fixed-point arithmetic (``adaptive_inverse.fixed_point``) against exact rational arithmetic:
+"""Fixed-point arithmetic (``adaptive_inverse.method.fixed_point``) against exact rational
+arithmetic:
 every stored value must be the word nearest (ties up, then saturated) to the exact value of its
 expression in the stored inputs, and the RLS on words must be the same algorithm as the float
 one it is scaled from."""
@@ -10,11 +11,11 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from adaptive_inverse import dsp
-from adaptive_inverse import fixed_point as fp
-from adaptive_inverse.estimators import FixedPointRLS, RangeRLS
-from adaptive_inverse.inversion import taylor_inverse
-from adaptive_inverse.rls import fixed_gain_block, rls_reference
+from adaptive_inverse.method import fixed_point as fp
+from adaptive_inverse.method.estimators import FixedPointRLS, RangeRLS
+from adaptive_inverse.method.inversion import taylor_inverse
+from adaptive_inverse.method.rls import fixed_gain_block, rls_reference
+from adaptive_inverse.studies import dsp
 
 Q31 = fp.WORDS["q31"]
 Q15 = fp.WORDS["q15"]
@@ -265,8 +266,8 @@ def test_a_factory_runs_as_the_seek_loops_estimator_with_its_words():
     """``run_seeks(rls=factory, coefficients=...)``: the estimator the factory builds runs the
     seeks with the run's prior and resetting; the meta reports its arithmetic; the held
     inverses are the stored ones."""
-    from adaptive_inverse.plant import Plant
-    from adaptive_inverse.seeks import SeekSettings, paper_variant, run_seeks
+    from adaptive_inverse.stw.plant import Plant
+    from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
 
     variant = paper_variant("adaptive_lpf_reset", regressor="relative", p0=4e6)
     s = SeekSettings(n_seeks=6)

@@ -7,8 +7,10 @@ from hypothesis import strategies as st
 from paper_loop import DT
 from scipy import signal
 
-from adaptive_inverse.defaults import DEFAULTS
-from adaptive_inverse.identification import (
+from adaptive_inverse.config.defaults import DEFAULTS
+from adaptive_inverse.method.polynomials import freqresp
+from adaptive_inverse.method.settling import periodic_amplitude, periodicity_peak_ratio
+from adaptive_inverse.stw.identification import (
     band_hz,
     estimate_frf,
     excited_lines,
@@ -17,9 +19,7 @@ from adaptive_inverse.identification import (
     multisine,
     nearest_lines,
 )
-from adaptive_inverse.model import freqresp
-from adaptive_inverse.plant import Plant
-from adaptive_inverse.settling import periodic_amplitude, periodicity_peak_ratio
+from adaptive_inverse.stw.plant import Plant
 
 ID = DEFAULTS["identification"]
 

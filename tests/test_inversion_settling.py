@@ -4,16 +4,17 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy import signal
 
-from adaptive_inverse.inversion import (
+from adaptive_inverse.method.inversion import (
     InversionError,
     split_zeros,
     taylor_coefficients,
     taylor_inverse,
 )
-from adaptive_inverse.model import paper_model, tf_polys
-from adaptive_inverse.seeks import ideal_response
-from adaptive_inverse.settling import periodicity_peak_ratio, settling_time
-from adaptive_inverse.trajectory import desired_trajectory
+from adaptive_inverse.method.polynomials import tf_polys
+from adaptive_inverse.method.settling import periodicity_peak_ratio, settling_time
+from adaptive_inverse.method.trajectory import desired_trajectory
+from adaptive_inverse.stw.model import paper_model
+from adaptive_inverse.stw.seeks import ideal_response
 
 IDEAL = [0, 0, 0, 0.011194, 0.071518, 0.225334, 0.467873, 0.723263, 0.902781, 0.982381]
 
@@ -196,7 +197,7 @@ def test_periodicity_peak_ratio_detects_56():
 
 
 def test_nan_is_outside_the_band_and_empty_input_is_refused():
-    from adaptive_inverse.settling import summarise
+    from adaptive_inverse.method.settling import summarise
 
     st = settling_time(np.full((1, 10), np.nan), 1.0, 0.05)
     assert st.samples[0] == 9 and st.censored[0]  # all NaN: never settled
@@ -210,7 +211,7 @@ def test_nan_is_outside_the_band_and_empty_input_is_refused():
 
 
 def test_non_finite_models_are_refused():
-    from adaptive_inverse.inversion import InversionError, taylor_inverse
+    from adaptive_inverse.method.inversion import InversionError, taylor_inverse
 
     with pytest.raises(InversionError, match="non-finite"):
         taylor_inverse([1.0, np.nan], [1.0, -0.5, 0.1])

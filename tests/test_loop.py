@@ -6,11 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from adaptive_inverse.defaults import DEFAULTS
-from adaptive_inverse.hdd_loop import hdd_closed_loop
-from adaptive_inverse.loop import LoopFileError, load_closed_loop, write_closed_loop
-from adaptive_inverse.model import DEFAULT_MODEL_FILE, paper_model, tf_polys
-from adaptive_inverse.plant import Plant, PlantParams, plant_from_config
+from adaptive_inverse.config.defaults import DEFAULTS
+from adaptive_inverse.method.polynomials import tf_polys
+from adaptive_inverse.stw.hdd_loop import hdd_closed_loop
+from adaptive_inverse.stw.loop import LoopFileError, load_closed_loop, write_closed_loop
+from adaptive_inverse.stw.model import DEFAULT_MODEL_FILE, paper_model
+from adaptive_inverse.stw.plant import Plant, PlantParams, plant_from_config
 
 
 def _write(tmp_path, data, name="loop.json"):

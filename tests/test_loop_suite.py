@@ -1,4 +1,5 @@
-"""The loop suite (adaptive_inverse.loop_suite, data/loop_suite.yaml): the file's checks, the
+"""The loop suite (adaptive_inverse.pipeline.loop_suite, data/loop_suite.yaml): the file's checks,
+the
 built loops against what the file expects of them, one suite run's config, the table and
 adaptive_safe's check; and the plant on a fast-sampled loop (the seek maps' Ac^N)."""
 
@@ -6,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from adaptive_inverse.loop_suite import (
+from adaptive_inverse.pipeline.loop_suite import (
     STW_NAMES,
     SuiteError,
     build_loop,
@@ -26,7 +27,7 @@ def loops(root):
 
 
 def test_the_suite_spans_the_orders_sample_times_and_structures_it_claims(loops, root):
-    from adaptive_inverse.loop import load_closed_loop
+    from adaptive_inverse.stw.loop import load_closed_loop
 
     seen = []
     for lp in loops:
@@ -50,7 +51,7 @@ def test_the_suite_spans_the_orders_sample_times_and_structures_it_claims(loops,
 
 
 def test_the_hdd_entry_is_the_readme_s_loop(loops):
-    from adaptive_inverse.hdd_loop import hdd_closed_loop
+    from adaptive_inverse.stw.hdd_loop import hdd_closed_loop
 
     entry = next(lp for lp in loops if lp.name == "hdd_37us")
     num, den, _ = build_loop(entry)
@@ -90,8 +91,8 @@ def test_a_bad_suite_file_names_the_entry_and_the_key(tmp_path):
 
 
 def test_a_suite_run_is_the_study_on_that_loop(loops, root, tmp_path):
-    from adaptive_inverse.defaults import defaults
-    from adaptive_inverse.loop import load_closed_loop, write_closed_loop
+    from adaptive_inverse.config.defaults import defaults
+    from adaptive_inverse.stw.loop import load_closed_loop, write_closed_loop
 
     entry = next(lp for lp in loops if lp.name == "rigid_100us")  # Nyquist 5 kHz
     num, den, dt = build_loop(entry)
@@ -115,11 +116,11 @@ def test_the_auto_corner_is_a_fraction_of_each_loop_s_bandwidth(loops, root, tmp
     """prefilter.corner_hz auto: auto_fraction of the loop's -3 dB bandwidth, resolved with
     a scope note; the study's corner kept otherwise; a sweep value auto refused; a loop
     without a -3 dB crossing a ConfigError naming the key."""
-    from adaptive_inverse.defaults import defaults
-    from adaptive_inverse.loop import load_closed_loop, write_closed_loop
-    from adaptive_inverse.model import bandwidth_hz
-    from adaptive_inverse.scope import resolve
-    from adaptive_inverse.validation import ConfigError, cross_problems
+    from adaptive_inverse.config.defaults import defaults
+    from adaptive_inverse.method.polynomials import bandwidth_hz
+    from adaptive_inverse.pipeline.scope import resolve
+    from adaptive_inverse.pipeline.validation import ConfigError, cross_problems
+    from adaptive_inverse.stw.loop import load_closed_loop, write_closed_loop
 
     base = defaults()
     eq10 = load_closed_loop(root / "data" / "paper_model.json")
@@ -179,7 +180,7 @@ def _rows():
 
 
 def test_the_table_averages_the_seeds_and_the_check_applies_the_slack():
-    from adaptive_inverse.loop_suite import SuiteLoop
+    from adaptive_inverse.pipeline.loop_suite import SuiteLoop
 
     loops = [SuiteLoop(name=n, description=n.upper(), why="", expect={}) for n in "abc"]
     structures = {
@@ -201,8 +202,8 @@ def test_the_table_averages_the_seeds_and_the_check_applies_the_slack():
 def test_seek_maps_on_a_fast_loop_equal_the_state_recursion(loops):
     """A 20 us loop with the paper's pivot friction: the seek maps (Ac^N by products) give
     the sample-by-sample recursion's response (squaring Ac gave a divergent Ac^N)."""
-    from adaptive_inverse.loop import ClosedLoop
-    from adaptive_inverse.plant import Plant
+    from adaptive_inverse.stw.loop import ClosedLoop
+    from adaptive_inverse.stw.plant import Plant
 
     entry = next(lp for lp in loops if lp.name == "mode_20us")
     num, den, dt = build_loop(entry)
@@ -236,7 +237,7 @@ def test_seek_maps_on_a_fast_loop_equal_the_state_recursion(loops):
 
 def test_a_suite_run_file_is_read_whole_or_refused_with_its_path(tmp_path):
     from adaptive_inverse.io import CorruptFileError
-    from adaptive_inverse.loop_suite import read_suite_run
+    from adaptive_inverse.pipeline.loop_suite import read_suite_run
 
     rows = pd.DataFrame([{**r, "corner": "study"} for r in _rows() if r["loop"] == "a"])
     path = tmp_path / "study.csv"

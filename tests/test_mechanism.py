@@ -1,10 +1,16 @@
 import numpy as np
 import pytest
 
-from adaptive_inverse.mechanism import error_table, loop_ratio, noise_free_period, pivot_summary
-from adaptive_inverse.model import paper_model, tf_polys
-from adaptive_inverse.plant import SEEK_AMPLITUDE, Plant, PlantParams
-from adaptive_inverse.seeks import SeekSettings, ideal_settling_time
+from adaptive_inverse.method.polynomials import tf_polys
+from adaptive_inverse.studies.mechanism import (
+    error_table,
+    loop_ratio,
+    noise_free_period,
+    pivot_summary,
+)
+from adaptive_inverse.stw.model import paper_model
+from adaptive_inverse.stw.plant import SEEK_AMPLITUDE, Plant, PlantParams
+from adaptive_inverse.stw.seeks import SeekSettings, ideal_settling_time
 
 
 def test_loop_ratio_is_one_without_friction_or_at_the_seek_amplitude():

@@ -5,16 +5,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import signal
 
-from adaptive_inverse.model import (
+from adaptive_inverse.method.polynomials import (
     bandwidth_hz,
     dc_gain,
-    paper_model,
     polys_to_theta,
     tf_polys,
     theta_to_polys,
     trim_leading_zeros,
 )
-from adaptive_inverse.trajectory import desired_trajectory
+from adaptive_inverse.method.trajectory import desired_trajectory
+from adaptive_inverse.stw.model import paper_model
 
 
 def test_printed_model_dc_gain_is_not_unity():

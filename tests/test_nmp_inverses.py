@@ -5,9 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from adaptive_inverse.inversion import InversionError, split_zeros, taylor_inverse
-from adaptive_inverse.model import paper_model, tf_polys
-from adaptive_inverse.nmp_inverses import (
+from adaptive_inverse.method.inversion import InversionError, split_zeros, taylor_inverse
+from adaptive_inverse.method.nmp_inverses import (
     METHODS,
     comparison_table,
     lagless_response,
@@ -18,7 +17,9 @@ from adaptive_inverse.nmp_inverses import (
     zmetc_inverse,
     zpetc_inverse,
 )
-from adaptive_inverse.seeks import SeekSettings, ideal_response
+from adaptive_inverse.method.polynomials import tf_polys
+from adaptive_inverse.stw.model import paper_model
+from adaptive_inverse.stw.seeks import SeekSettings, ideal_response
 
 B10, A10 = tf_polys(paper_model(normalise_dc=True))
 OMEGA = np.linspace(1e-3, np.pi, 400)
@@ -138,8 +139,8 @@ def test_noise_free_comparison_on_eq_10():
 def test_nmp_tracking_counts_and_distances_seek_by_seek():
     from types import SimpleNamespace
 
-    from adaptive_inverse.fidelity import nmp_tracking, nmp_tracking_summary
-    from adaptive_inverse.model import polys_to_theta
+    from adaptive_inverse.method.polynomials import polys_to_theta
+    from adaptive_inverse.studies.fidelity import nmp_tracking, nmp_tracking_summary
 
     A = np.real(np.poly([0.9, 0.5, 0.2]))
     B_true = 0.3 * np.real(np.poly([1.6, 0.5]))  # one NMP zero

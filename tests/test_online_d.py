@@ -1,4 +1,5 @@
-"""The on-line choice of d (``adaptive_inverse.online_d``, the paper's [14]): its prediction is
+"""The on-line choice of d (``adaptive_inverse.method.online_d``, the paper's [14]): its
+prediction is
 the estimate's response to its own inverse (eq. 9), the choice is the smallest d with the
 shortest prediction, one drive and a batch agree, and the variant commands each seek with the
 d chosen after the one before."""
@@ -7,14 +8,15 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from adaptive_inverse import dsp
-from adaptive_inverse.inversion import taylor_inverse
-from adaptive_inverse.model import paper_model, tf_polys
-from adaptive_inverse.online_d import choose_d, model_in_delay_form, predicted_settling
-from adaptive_inverse.plant import Plant
-from adaptive_inverse.seeks import SeekSettings, ideal_settling_time, paper_variant, run_seeks
-from adaptive_inverse.settling import settling_time
-from adaptive_inverse.trajectory import desired_trajectory
+from adaptive_inverse.method.inversion import taylor_inverse
+from adaptive_inverse.method.online_d import choose_d, model_in_delay_form, predicted_settling
+from adaptive_inverse.method.polynomials import tf_polys
+from adaptive_inverse.method.settling import settling_time
+from adaptive_inverse.method.trajectory import desired_trajectory
+from adaptive_inverse.studies import dsp
+from adaptive_inverse.stw.model import paper_model
+from adaptive_inverse.stw.plant import Plant
+from adaptive_inverse.stw.seeks import SeekSettings, ideal_settling_time, paper_variant, run_seeks
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,7 @@ Three loops that differ from eq. (10) and from each other in order, sample time,
 degree and NMP zeros:
 
 * the README's HDD-like loop (9 poles, 8 zeros, relative degree 1, one NMP sampling zero,
-  T = 37.9 us), made by ``python -m adaptive_inverse.hdd_loop`` exactly as the README does;
+  T = 37.9 us), made by ``python -m adaptive_inverse.stw.hdd_loop`` exactly as the README does;
 * a 4th-order loop (poles at 800 Hz / zeta 0.7 and 2.5 kHz / zeta 0.4, zeros -1.6 and 0.3,
   relative degree 2, one NMP zero, T = 50 us);
 * a 6th-order loop (poles at 1, 3 and 6 kHz, zeros -1.3 +- 0.4j and 0.5, relative degree 3,
@@ -139,8 +139,8 @@ def test_the_study_the_paper_and_the_report_finish(own_loop):
 
 
 def test_the_study_uses_the_loop_s_orders_and_its_ideal_response(own_loop):
-    from adaptive_inverse.settling import settling_time
-    from adaptive_inverse.trajectory import desired_trajectory
+    from adaptive_inverse.method.settling import settling_time
+    from adaptive_inverse.method.trajectory import desired_trajectory
 
     work, num, den, dt = own_loop
     res = work / "results"

@@ -3,8 +3,9 @@ import pytest
 from paper_loop import DT
 from scipy import signal
 
-from adaptive_inverse.model import freqresp, paper_model, tf_polys
-from adaptive_inverse.plant import Plant, PlantParams, encoder_gain, narrowband_disturbance
+from adaptive_inverse.method.polynomials import freqresp, tf_polys
+from adaptive_inverse.stw.model import paper_model
+from adaptive_inverse.stw.plant import Plant, PlantParams, encoder_gain, narrowband_disturbance
 
 
 def test_closed_loop_formula_without_mode():
@@ -115,7 +116,7 @@ def test_loop_gain_drift_acts_on_seeks_only():
 def test_structural_mode_is_python_controls_prewarped_tustin_bit_for_bit():
     import control
 
-    from adaptive_inverse.plant import structural_mode
+    from adaptive_inverse.stw.plant import structural_mode
 
     p = PlantParams()
     wp, wz, z = 2 * np.pi * p.mode_freq_hz, 2 * np.pi * p.mode_zero_freq_hz, p.mode_damping
@@ -148,7 +149,7 @@ def _dahl_fundamental(a, n_cycles=4, n=20000):
 
 
 def test_dahl_describing_function_matches_the_ode_and_its_limits():
-    from adaptive_inverse.plant import dahl_describing_function
+    from adaptive_inverse.stw.plant import dahl_describing_function
 
     a = np.array([0.05, 0.3, 1.0, 3.0])
     g, eta = dahl_describing_function(a)
@@ -163,7 +164,7 @@ def test_dahl_describing_function_matches_the_ode_and_its_limits():
     gb, etab = dahl_describing_function(big)
     assert gb[0] * etab[0] == pytest.approx(4 / (np.pi * big), rel=0.01)  # Coulomb friction
     # the small-motion series joins the quadrature, and holds where the quadrature cancels
-    from adaptive_inverse.plant import SMALL_AMPLITUDE
+    from adaptive_inverse.stw.plant import SMALL_AMPLITUDE
 
     g2, eta2 = dahl_describing_function([SMALL_AMPLITUDE * 0.999, SMALL_AMPLITUDE])
     assert g2[0] == pytest.approx(g2[1], abs=1e-9) and eta2[0] == pytest.approx(eta2[1], rel=2e-3)
@@ -173,7 +174,7 @@ def test_dahl_describing_function_matches_the_ode_and_its_limits():
 
 
 def test_pivot_friction_leaves_the_reference_loop_and_softens_the_seeks():
-    from adaptive_inverse.plant import (
+    from adaptive_inverse.stw.plant import (
         SEEK_AMPLITUDE,
         identification_amplitude,
         pivot_factor,
@@ -209,8 +210,8 @@ def test_pivot_friction_leaves_the_reference_loop_and_softens_the_seeks():
 def test_identifying_at_the_seek_amplitude_removes_the_misidentification():
     """The mechanism: the fixed inverse degrades because the low-level identification
     sees a stiffer pivot than the seeks.  Identified at the seeks' motion, it does not."""
-    from adaptive_inverse.plant import SEEK_AMPLITUDE
-    from adaptive_inverse.study import run_study
+    from adaptive_inverse.pipeline.study import run_study
+    from adaptive_inverse.stw.plant import SEEK_AMPLITUDE
 
     small = {"seeks": {"n_seeks": 300}, "figures": {"example_seeks": [1, 2]}}
     paper = run_study(small, variants=["nonadaptive"]).runs["nonadaptive"].settling

@@ -6,19 +6,11 @@ import pandas as pd
 import pytest
 from scipy import signal
 
-from adaptive_inverse.batched import (
-    BatchError,
-    DriveBatch,
-    batched_inverse,
-    run_batched,
-)
-from adaptive_inverse.filtering import convolve_rows, impulse_responses, step_contributions
-from adaptive_inverse.inversion import InversionError
-from adaptive_inverse.loop import ClosedLoop
-from adaptive_inverse.model import theta_to_polys
-from adaptive_inverse.nmp_inverses import METHODS, nmp_inverse
-from adaptive_inverse.plant import Plant
-from adaptive_inverse.population import (
+from adaptive_inverse.method.filtering import convolve_rows, impulse_responses, step_contributions
+from adaptive_inverse.method.inversion import InversionError
+from adaptive_inverse.method.nmp_inverses import METHODS, nmp_inverse
+from adaptive_inverse.method.polynomials import theta_to_polys
+from adaptive_inverse.studies.population import (
     CLIP_SIGMA,
     PopulationSpread,
     chunk_bounds,
@@ -32,7 +24,15 @@ from adaptive_inverse.population import (
     population_table,
     spread_problems,
 )
-from adaptive_inverse.seeks import SeekSettings, paper_variant, run_seeks
+from adaptive_inverse.stw.batched import (
+    BatchError,
+    DriveBatch,
+    batched_inverse,
+    run_batched,
+)
+from adaptive_inverse.stw.loop import ClosedLoop
+from adaptive_inverse.stw.plant import Plant
+from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
 
 SPREAD = PopulationSpread(
     n_drives=4,
@@ -183,8 +183,8 @@ def test_batched_inverse_marks_what_cannot_be_inverted():
 
 
 def test_the_command_filtering_equals_lfilter_and_convolve():
-    from adaptive_inverse.filtering import trajectory_steps
-    from adaptive_inverse.trajectory import desired_trajectory
+    from adaptive_inverse.method.filtering import trajectory_steps
+    from adaptive_inverse.method.trajectory import desired_trajectory
 
     rng = np.random.default_rng(1)
     num = rng.standard_normal((3, 8))
@@ -311,8 +311,8 @@ def test_spreads_that_make_impossible_drives_are_refused(base, change, key):
 
 
 def test_a_chunk_too_large_for_memory_is_refused():
-    from adaptive_inverse.defaults import with_defaults
-    from adaptive_inverse.validation import population_problems
+    from adaptive_inverse.config.defaults import with_defaults
+    from adaptive_inverse.pipeline.validation import population_problems
 
     config = with_defaults({"population": {"chunk_drives": 20000}})
     problems = population_problems(config)

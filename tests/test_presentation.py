@@ -9,9 +9,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from adaptive_inverse import paper, version
-from adaptive_inverse.defaults import with_defaults
-from adaptive_inverse.report import (
+from adaptive_inverse.config import version
+from adaptive_inverse.config.defaults import with_defaults
+from adaptive_inverse.pipeline import paper
+from adaptive_inverse.pipeline.report import (
     MISSING,
     ZERO_ABSOLUTE,
     column_scale,
@@ -289,7 +290,7 @@ def test_a_user_string_reaches_the_paper_as_its_own_text(name):
     emphasis, math, list or heading."""
     import html
 
-    from adaptive_inverse.report import markdown_text
+    from adaptive_inverse.pipeline.report import markdown_text
 
     out = _pandoc_html(markdown_text(name))
     assert out == f"<p>{html.escape(name, quote=False)}</p>"
@@ -299,7 +300,7 @@ def test_a_user_string_reaches_the_paper_as_its_own_text(name):
 def test_markdown_text_is_text_for_any_string(name):
     import html
 
-    from adaptive_inverse.report import markdown_text
+    from adaptive_inverse.pipeline.report import markdown_text
 
     text = markdown_text(name)
     words = " ".join(text.split())
@@ -312,7 +313,7 @@ def test_markdown_text_is_text_for_any_string(name):
 
 
 def test_the_report_s_scope_notes_are_text():
-    from adaptive_inverse.report import scope_as_text
+    from adaptive_inverse.pipeline.report import scope_as_text
 
     scope = {
         "loop_name": "a `b <javascript:x>`_",
@@ -330,7 +331,7 @@ def test_a_user_string_reaches_the_pdf_source_as_text(name):
     """The PDF's typst source: every character typst reads as code or markup (``#`` starts
     code, ``$`` maths, ``<``/``@`` labels and references, ``*``/``_`` emphasis, brackets
     content) is escaped, so ``#read("secret.txt")`` is printed, never run."""
-    from adaptive_inverse.report import markdown_text
+    from adaptive_inverse.pipeline.report import markdown_text
 
     out = _pandoc(markdown_text(name), "typst")
     i = 0

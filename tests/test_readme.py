@@ -58,8 +58,9 @@ def test_starts_with_title_and_the_two_commands():
 
 def test_every_module_is_in_the_module_table():
     table = section("Modules", level=3)
-    listed = set(re.findall(r"^\| `([\w.]+\.py)` \|", table, re.M))
-    modules = {p.name for p in (ROOT / "src" / "adaptive_inverse").glob("*.py")}
+    listed = set(re.findall(r"^\| `([\w./]+\.py)` \|", table, re.M))
+    package = ROOT / "src" / "adaptive_inverse"
+    modules = {p.relative_to(package).as_posix() for p in package.rglob("*.py")}
     assert modules - listed == set(), "modules missing from the README's module table"
     assert listed - modules == set(), "the README's module table lists modules that do not exist"
 
@@ -80,7 +81,9 @@ def test_own_loop_blocks():
     assert headings.index("Your own loop") <= 2, "Your own loop should come early"
     recipe = marked_block("own-loop-recipe")
     full = marked_block("own-loop-full")
-    assert recipe.splitlines()[0] == ".venv/bin/python -m adaptive_inverse.hdd_loop hdd_loop.json"
+    assert (
+        recipe.splitlines()[0] == ".venv/bin/python -m adaptive_inverse.stw.hdd_loop hdd_loop.json"
+    )
     assert full.strip() == ".venv/bin/snakemake --cores all --configfile mine.yaml"
     # the recipe's config sets only the loop file and the fit orders
     printf = next(line for line in recipe.splitlines() if line.startswith("printf "))
@@ -158,7 +161,7 @@ def test_every_assumption_is_listed_and_measured_by_the_default_study():
     schema, and its measurement a scenario or sweep value the default config runs."""
     import pandas as pd
 
-    from adaptive_inverse.defaults import schema
+    from adaptive_inverse.config.defaults import schema
 
     props = schema()["properties"]
     cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -182,7 +185,7 @@ def test_every_assumption_is_listed_and_measured_by_the_default_study():
 
 def test_the_loop_suite_is_the_size_the_readme_says():
     """The README's "eq. (10) and seven loops built from physical parameters": the suite file."""
-    from adaptive_inverse.loop_suite import load_suite
+    from adaptive_inverse.pipeline.loop_suite import load_suite
 
     words = ["one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten"]
     shown = re.search(r"on eq\. \(10\) and\s+(\w+) loops built from physical parameters", README)

@@ -5,8 +5,8 @@ from hypothesis import strategies as st
 from paper_loop import M, N, Q
 from scipy import signal
 
-from adaptive_inverse.model import paper_model, polys_to_theta, tf_polys
-from adaptive_inverse.rls import (
+from adaptive_inverse.method.polynomials import polys_to_theta, tf_polys
+from adaptive_inverse.method.rls import (
     covariance,
     regressors,
     rls_reference,
@@ -14,6 +14,7 @@ from adaptive_inverse.rls import (
     sqrt_information,
     unity_gain_theta,
 )
+from adaptive_inverse.stw.model import paper_model
 
 TRUE_B, TRUE_A = tf_polys(paper_model(normalise_dc=True))
 TRUE_THETA = polys_to_theta(TRUE_B, TRUE_A, N, M)
@@ -110,7 +111,7 @@ def test_covariance_trace_from_sqrt_information():
     rng = np.random.default_rng(4)
     G = rng.standard_normal((13, 13))
     P = G @ G.T + np.eye(Q)
-    from adaptive_inverse.rls import covariance_trace
+    from adaptive_inverse.method.rls import covariance_trace
 
     assert covariance_trace(sqrt_information(P)) == pytest.approx(np.trace(P), rel=1e-10)
 
@@ -123,7 +124,7 @@ def test_the_prefilter_is_the_butterworth_design_at_every_order(order, corner_hz
     (b, a) polynomial the order-8 filter at 25 Hz has poles outside the unit circle."""
     from scipy import signal
 
-    from adaptive_inverse.prefilter import ButterworthPrefilter
+    from adaptive_inverse.method.prefilter import ButterworthPrefilter
 
     dt, N = 68e-6, 50
     f = ButterworthPrefilter(order, corner_hz, dt, N, rest=0.0)

@@ -1,5 +1,5 @@
-"""The study on another loop (adaptive_inverse.scope): what adapts, what steps aside, and why;
-fit failures that say what to change."""
+"""The study on another loop (adaptive_inverse.pipeline.scope): what adapts, what steps aside, and
+why; fit failures that say what to change."""
 
 from pathlib import Path
 
@@ -7,14 +7,19 @@ import numpy as np
 import pytest
 import yaml
 
-from adaptive_inverse.defaults import with_defaults
-from adaptive_inverse.fitting import FitError, fit_frf, fit_from_config
-from adaptive_inverse.hdd_loop import hdd_closed_loop
-from adaptive_inverse.loop import PACKAGE_DATA, ClosedLoop, load_closed_loop
-from adaptive_inverse.model import freqresp
-from adaptive_inverse.population import PopulationSpread, spread_problems
-from adaptive_inverse.scope import CALIBRATED_PLANT_KEYS, StudyScope, is_paper_loop, resolve
-from adaptive_inverse.validation import config_problems
+from adaptive_inverse.config.defaults import with_defaults
+from adaptive_inverse.method.polynomials import freqresp
+from adaptive_inverse.pipeline.scope import (
+    CALIBRATED_PLANT_KEYS,
+    StudyScope,
+    is_paper_loop,
+    resolve,
+)
+from adaptive_inverse.pipeline.validation import config_problems
+from adaptive_inverse.studies.population import PopulationSpread, spread_problems
+from adaptive_inverse.stw.fitting import FitError, fit_frf, fit_from_config
+from adaptive_inverse.stw.hdd_loop import hdd_closed_loop
+from adaptive_inverse.stw.loop import PACKAGE_DATA, ClosedLoop, load_closed_loop
 
 PAPER = load_closed_loop(PACKAGE_DATA / "paper_model.json")
 CONFIG = yaml.safe_load((Path(__file__).parents[1] / "config" / "config.yaml").read_text())

@@ -2,10 +2,9 @@ import numpy as np
 import pytest
 from paper_loop import M, N, Q
 
-from adaptive_inverse.defaults import DEFAULTS
-from adaptive_inverse.model import paper_model, tf_polys
-from adaptive_inverse.plant import Plant, PlantParams
-from adaptive_inverse.rls import (
+from adaptive_inverse.config.defaults import DEFAULTS
+from adaptive_inverse.method.polynomials import tf_polys
+from adaptive_inverse.method.rls import (
     covariance,
     regressors,
     rls_reference,
@@ -13,7 +12,15 @@ from adaptive_inverse.rls import (
     sqrt_information,
     unity_gain_theta,
 )
-from adaptive_inverse.seeks import SeekSettings, Variant, ideal_response, paper_variant, run_seeks
+from adaptive_inverse.stw.model import paper_model
+from adaptive_inverse.stw.plant import Plant, PlantParams
+from adaptive_inverse.stw.seeks import (
+    SeekSettings,
+    Variant,
+    ideal_response,
+    paper_variant,
+    run_seeks,
+)
 
 H = paper_model(normalise_dc=True)
 B, A = tf_polys(H)
@@ -104,7 +111,7 @@ def test_adaptive_runs_fast_and_reference_agree_at_first_seeks():
 def test_rls_form_selects_the_estimator_from_the_config():
     """``rls.form: covariance`` runs eq. (14)-(16) (the ``reference`` estimator), exactly as
     ``rls="reference"`` does; ``square_root`` is the default ``fast`` form."""
-    from adaptive_inverse.seeks import variant_from_config
+    from adaptive_inverse.stw.seeks import variant_from_config
 
     rls = {**DEFAULTS["rls"], "form": "covariance"}
     variant = variant_from_config("adaptive_lpf", rls=rls, prefilter=DEFAULTS["prefilter"])
@@ -171,7 +178,7 @@ def test_model_dc_error_offsets_only_the_seek_that_uses_it():
 
 
 def test_structural_guard_accepts_the_true_loop_and_names_what_it_rejects():
-    from adaptive_inverse.guards import structural_problem
+    from adaptive_inverse.method.guards import structural_problem
 
     limits = dict(pole_radius=0.995, zero_margin=0.005, cancellation=1e-3)
     assert structural_problem(B, A, **limits) is None
@@ -185,8 +192,8 @@ def test_structural_guard_accepts_the_true_loop_and_names_what_it_rejects():
 
 
 def test_a_guard_that_rejects_everything_holds_the_first_inverse():
-    from adaptive_inverse.model import theta_to_polys
-    from adaptive_inverse.rls import unity_gain_theta
+    from adaptive_inverse.method.polynomials import theta_to_polys
+    from adaptive_inverse.method.rls import unity_gain_theta
 
     plant = Plant()
     s = SeekSettings(n_seeks=25)
@@ -218,7 +225,7 @@ def test_guard_off_is_the_paper_algorithm():
 def test_run_records_round_trip_with_every_field(tmp_path):
     from dataclasses import fields
 
-    from adaptive_inverse.seeks import SeekRun, load_run, save_run
+    from adaptive_inverse.stw.seeks import SeekRun, load_run, save_run
 
     run = run_seeks(
         Plant(), paper_variant("adaptive_lpf", guard="structural"), SeekSettings(n_seeks=5), seed=1
@@ -235,7 +242,7 @@ def test_run_records_round_trip_with_every_field(tmp_path):
 
 
 def test_leakage_off_is_the_paper_algorithm_and_on_pulls_theta_to_its_average():
-    from adaptive_inverse.estimators import FastRLS
+    from adaptive_inverse.method.estimators import FastRLS
 
     plant, s = Plant(), SeekSettings(n_seeks=30)
     a = run_seeks(plant, paper_variant("adaptive_lpf_reset"), s, seed=5)
@@ -258,7 +265,7 @@ def test_leakage_off_is_the_paper_algorithm_and_on_pulls_theta_to_its_average():
 
 
 def test_block_summary_of_a_run():
-    from adaptive_inverse.fidelity import block_summary
+    from adaptive_inverse.studies.fidelity import block_summary
 
     run = run_seeks(Plant(), paper_variant("adaptive_lpf"), SeekSettings(n_seeks=40), seed=1)
     rows = block_summary(run, 10, 8, 56.0)

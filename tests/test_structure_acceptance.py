@@ -1,5 +1,5 @@
-"""The structure monitor (adaptive_inverse.structure) and adaptive_safe's supervisor
-(adaptive_inverse.acceptance): constructed estimates, the rule's defining properties, and the
+"""The structure monitor (adaptive_inverse.method.structure) and adaptive_safe's supervisor
+(adaptive_inverse.method.acceptance): constructed estimates, the rule's defining properties, and the
 always-accept rule against adaptive_lpf_reset."""
 
 from dataclasses import replace
@@ -10,12 +10,12 @@ from paper_loop import A as A_TRUE
 from paper_loop import B as B_TRUE
 from paper_loop import M, N
 
-from adaptive_inverse.acceptance import AcceptanceRule, SeekPredictor, Supervisor
-from adaptive_inverse.inversion import _roots
-from adaptive_inverse.model import polys_to_theta
-from adaptive_inverse.plant import Plant
-from adaptive_inverse.seeks import SeekSettings, paper_variant, run_seeks
-from adaptive_inverse.structure import Structure, monitor_run, stacked_roots
+from adaptive_inverse.method.acceptance import AcceptanceRule, SeekPredictor, Supervisor
+from adaptive_inverse.method.inversion import _roots
+from adaptive_inverse.method.polynomials import polys_to_theta
+from adaptive_inverse.method.structure import Structure, monitor_run, stacked_roots
+from adaptive_inverse.stw.plant import Plant
+from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
 
 
 def _with_zeros(zeros, A=A_TRUE, dc=1.0):
@@ -102,7 +102,7 @@ def test_the_prediction_gate_accepts_a_model_that_explains_the_data():
     ideal t_s (8 samples for eq. 10, d = 3); a model with a wrong gain explains nothing."""
     from scipy import signal
 
-    from adaptive_inverse.trajectory import desired_trajectory
+    from adaptive_inverse.method.trajectory import desired_trajectory
 
     Nk = 50
     predictor = SeekPredictor(Nk, 3, "taylor", 0, 0.05)
@@ -118,7 +118,7 @@ def test_the_band_margin_refuses_a_prediction_that_ends_at_the_band_edge():
     (t_s as the true model's own), outside the band narrowed by band_margin 0.3 (censored)."""
     from scipy import signal
 
-    from adaptive_inverse.trajectory import desired_trajectory
+    from adaptive_inverse.method.trajectory import desired_trajectory
 
     Nk, w = 50, 0.05
     r = np.concatenate([desired_trajectory(3, Nk) + k for k in range(4)])
@@ -182,9 +182,9 @@ def test_safe_never_loses_to_the_fixed_inverse_on_a_loop_where_adaptation_fails(
     """The HDD-like loop (9 poles, 8 zeros, one NMP zero) without the paper's pivot friction:
     the prefiltered estimates gain NMP zeros and LPF + reset settles several times slower;
     the supervisor keeps the fixed inverse."""
-    from adaptive_inverse.hdd_loop import hdd_closed_loop
-    from adaptive_inverse.loop import ClosedLoop
-    from adaptive_inverse.plant import PlantParams
+    from adaptive_inverse.stw.hdd_loop import hdd_closed_loop
+    from adaptive_inverse.stw.loop import ClosedLoop
+    from adaptive_inverse.stw.plant import PlantParams
 
     num, den = hdd_closed_loop()
     loop = ClosedLoop(num=num, den=den, dt=37.9e-6, name="HDD-like", dc_gain_file=1.0)
@@ -221,7 +221,7 @@ def test_projection_keeps_the_adaptive_inverse_where_rls_drifts_off_the_structur
     have lost the loop's NMP zeros; without projection the supervisor holds the fixed inverse
     whenever the last accepted estimate's inverse is not re-probed, with it the adaptive
     inverse stays."""
-    from adaptive_inverse.study import run_study
+    from adaptive_inverse.pipeline.study import run_study
 
     on = run_study({"seeks": {"n_seeks": 4000}}, variants=["nonadaptive", "adaptive_safe"])
     off = run_study(

@@ -1,4 +1,4 @@
-"""The Python API and CLI (adaptive_inverse.study, python -m adaptive_inverse), the
+"""The Python API and CLI (adaptive_inverse.pipeline.study, python -m adaptive_inverse), the
 report's table pages, and how a loop file and a results folder are found."""
 
 import json
@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from adaptive_inverse.cli import main as cli_main
-from adaptive_inverse.loop import PACKAGE_DATA, find_loop_file
-from adaptive_inverse.paper import CONFIG_USED, results_dir
-from adaptive_inverse.report import TABLES, table_html
-from adaptive_inverse.study import load_config, run_study
-from adaptive_inverse.validation import ConfigError
+from adaptive_inverse.pipeline.cli import main as cli_main
+from adaptive_inverse.pipeline.paper import CONFIG_USED, results_dir
+from adaptive_inverse.pipeline.report import TABLES, table_html
+from adaptive_inverse.pipeline.study import load_config, run_study
+from adaptive_inverse.pipeline.validation import ConfigError
+from adaptive_inverse.stw.loop import PACKAGE_DATA, find_loop_file
 
 SMALL = {
     "identification": {"n_tracks": 4, "period_samples": 1024, "n_periods": 3},
@@ -144,8 +144,8 @@ def test_package_data_are_the_repositorys_data(root):
 def test_the_variants_asked_for_are_checked_before_any_work():
     """The covariance reset is checked against the variants a run is asked for, not only
     against seeks.variants; no variant, or a config that is not one, is refused."""
-    from adaptive_inverse.study import run_study
-    from adaptive_inverse.validation import ConfigError
+    from adaptive_inverse.pipeline.study import run_study
+    from adaptive_inverse.pipeline.validation import ConfigError
 
     cfg = {
         "seeks": {"variants": ["nonadaptive"]},

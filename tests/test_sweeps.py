@@ -4,19 +4,19 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from adaptive_inverse.defaults import defaults
-from adaptive_inverse.loop import PACKAGE_DATA, load_closed_loop
-from adaptive_inverse.plant import Plant
-from adaptive_inverse.seeks import SeekSettings, paper_variant, run_seeks
-from adaptive_inverse.sweeps import (
+from adaptive_inverse.config.defaults import defaults
+from adaptive_inverse.config.variants import VARIANTS
+from adaptive_inverse.pipeline.validation import sweep_problems
+from adaptive_inverse.studies.sweeps import (
     override,
     point_rows,
     sweep_summary,
     swept_variants,
     value_label,
 )
-from adaptive_inverse.validation import sweep_problems
-from adaptive_inverse.variants import VARIANTS
+from adaptive_inverse.stw.loop import PACKAGE_DATA, load_closed_loop
+from adaptive_inverse.stw.plant import Plant
+from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
 
 
 def test_value_labels_are_stable_path_parts():
@@ -135,7 +135,7 @@ def test_point_rows_are_the_runs_per_seek_records():
 
 def test_a_sweep_point_is_read_whole_or_refused(tmp_path):
     from adaptive_inverse.io import CorruptFileError
-    from adaptive_inverse.sweeps import read_point
+    from adaptive_inverse.studies.sweeps import read_point
 
     rows = [
         {"variant": v, "seed": s, "seek": k, "settling_time": 8, "censored": False}
@@ -155,7 +155,7 @@ def test_a_sweep_point_is_read_whole_or_refused(tmp_path):
 
 
 def test_a_huge_sweep_value_keeps_a_short_label_and_long_labels_are_refused():
-    from adaptive_inverse.sweeps import value_label
+    from adaptive_inverse.studies.sweeps import value_label
 
     assert value_label(1e300) == "1e+300" and value_label(25.0) == "25"
     cfg = defaults()

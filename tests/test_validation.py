@@ -10,16 +10,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from adaptive_inverse.defaults import schema, schema_keys, with_defaults
-from adaptive_inverse.loop import load_closed_loop
-from adaptive_inverse.model import DEFAULT_MODEL_FILE
-from adaptive_inverse.validation import (
+from adaptive_inverse.config.defaults import schema, schema_keys, with_defaults
+from adaptive_inverse.pipeline.validation import (
     ConfigError,
     check_consistency,
     cross_problems,
     nonfinite_problems,
     schema_problems,
 )
+from adaptive_inverse.stw.loop import load_closed_loop
+from adaptive_inverse.stw.model import DEFAULT_MODEL_FILE
 
 LOOP = load_closed_loop(DEFAULT_MODEL_FILE)
 
@@ -88,7 +88,7 @@ def test_the_forgetting_sweep_and_an_unmodelled_mode_off_are_fine():
 
 
 def test_an_auto_corner_that_passes_nothing_is_refused_by_its_fraction():
-    from adaptive_inverse.scope import resolve
+    from adaptive_inverse.pipeline.scope import resolve
 
     cfg = with_defaults({"prefilter": {"corner_hz": "auto", "auto_fraction": 1e-300}})
     with pytest.raises(ConfigError, match=r"prefilter.auto_fraction = 1e-300: the corner it"):
@@ -258,7 +258,7 @@ def test_fuzz_cross_keys_either_refused_by_name_or_consistent(n, m, kf, d, n_see
 
 
 def test_missing_or_malformed_configfiles_get_one_line_each(tmp_path, capsys):
-    from adaptive_inverse.validation import configfile_problems, main
+    from adaptive_inverse.pipeline.validation import configfile_problems, main
 
     bad = tmp_path / "bad.yaml"
     bad.write_text("plant:\n  sensor_noise: [0.1\n")
@@ -280,7 +280,11 @@ def test_missing_or_malformed_configfiles_get_one_line_each(tmp_path, capsys):
 def test_a_key_given_twice_is_refused_with_both_lines(tmp_path):
     """YAML keeps the last of two equal keys silently (n_seeks 500 became 1000); the
     config files are refused instead, a section given twice too."""
-    from adaptive_inverse.validation import ConfigError, check_configfiles, configfile_problems
+    from adaptive_inverse.pipeline.validation import (
+        ConfigError,
+        check_configfiles,
+        configfile_problems,
+    )
 
     twice = tmp_path / "twice.yaml"
     twice.write_text("seeks:\n  n_seeks: 500\n  n_seeks: 1000\n")
@@ -311,7 +315,7 @@ def test_every_numeric_key_refuses_nan_and_inf(path, node):
 
 
 def test_an_unstable_truth_is_refused_naming_its_keys():
-    from adaptive_inverse.study import load_config
+    from adaptive_inverse.pipeline.study import load_config
 
     with pytest.raises(ConfigError) as err:
         load_config(
@@ -334,7 +338,7 @@ def test_two_scenarios_with_one_name_are_refused():
             }
         }
     )
-    from adaptive_inverse.validation import scenario_problems
+    from adaptive_inverse.pipeline.validation import scenario_problems
 
     lines = [p for p in scenario_problems(cfg, LOOP) if "used twice" in p]
     assert [p.split(":")[0] for p in lines] == [
@@ -351,7 +355,7 @@ def test_each_distinct_plant_is_checked_once(monkeypatch):
 
     import yaml
 
-    from adaptive_inverse import validation
+    from adaptive_inverse.pipeline import validation
 
     text = (Path(__file__).parents[1] / "config" / "config.yaml").read_text()
     cfg = with_defaults(yaml.safe_load(text))
@@ -381,7 +385,7 @@ def test_the_checks_verdicts_persist_between_processes(monkeypatch, tmp_path):
     """What the DAG build remembers in .snakemake/: a second check of the same study neither
     simulates a truth loop nor designs a prefilter; a damaged file is a cold start; another
     source of the package is another key."""
-    from adaptive_inverse import validation
+    from adaptive_inverse.pipeline import validation
 
     cfg = with_defaults({"sensitivity": {"scenarios": []}, "sweeps": {"studies": []}})
     store = tmp_path / "verdicts.json"
@@ -398,7 +402,7 @@ def test_the_checks_verdicts_persist_between_processes(monkeypatch, tmp_path):
         raise AssertionError("recomputed")
 
     monkeypatch.setattr(validation, "_truth_problems", boom)
-    monkeypatch.setattr("adaptive_inverse.prefilter.seek_step", boom)
+    monkeypatch.setattr("adaptive_inverse.method.prefilter.seek_step", boom)
     validation.remember_truth_verdicts(store)
     check_consistency(cfg, LOOP)
     # another package source: nothing is reused
@@ -426,7 +430,7 @@ def test_section_by_section_validation_gives_the_whole_validation_s_errors(overr
     most of the study's); its errors are those of one validation of the whole config."""
     import jsonschema
 
-    from adaptive_inverse.validation import _schema_errors
+    from adaptive_inverse.pipeline.validation import _schema_errors
 
     cfg = with_defaults({})
     for k, v in overrides.items():

@@ -1,4 +1,5 @@
-"""The package's version (one source) and the checkout's commit (adaptive_inverse.version)."""
+"""The package's version (one source) and the checkout's commit
+(adaptive_inverse.config.version)."""
 
 import os
 import subprocess
@@ -9,8 +10,13 @@ import pytest
 from pipeline import ROOT
 
 import adaptive_inverse
-from adaptive_inverse import version
-from adaptive_inverse.version import describe, package_version, pyproject_version, version_info
+from adaptive_inverse.config import version
+from adaptive_inverse.config.version import (
+    describe,
+    package_version,
+    pyproject_version,
+    version_info,
+)
 
 GIT = ["git", "-c", "user.name=t", "-c", "user.email=t@test.invalid", "-c", "commit.gpgsign=false"]
 
@@ -131,8 +137,8 @@ def test_importing_a_submodule_reads_no_version():
     # the pipeline's steps import single submodules: the version (a file read, perhaps
     # importlib.metadata) is computed only when asked for
     code = (
-        "import sys; import adaptive_inverse.settling; "
-        "print('adaptive_inverse.version' in sys.modules)"
+        "import sys; import adaptive_inverse.method.settling; "
+        "print('adaptive_inverse.config.version' in sys.modules)"
     )
     proc = subprocess.run(
         [sys.executable, "-c", code],

@@ -552,7 +552,7 @@ def test_a_result_that_falsifies_a_claim_fails_the_paper_naming_it(study, tmp_pa
     """The flip test: the sensitivity row "identified at half the amplitude" made faster than the
     calibration falsifies the paper's "identified at 0.1 track rms it grows"; the build stops
     with the claim named, and writes no paper."""
-    from adaptive_inverse.paper import PaperBuildError, build_paper
+    from adaptive_inverse.pipeline.paper import PaperBuildError, build_paper
 
     results = tmp_path / "results"
     shutil.copytree(study / "results", results, symlinks=True)
@@ -686,7 +686,7 @@ def _same_bytes(a: Path, b: Path, pattern: str):
 
 
 def test_api_reproduces_the_pipeline_tables_to_the_last_digit(study, tmp_path, monkeypatch):
-    from adaptive_inverse.study import run_study
+    from adaptive_inverse.pipeline.study import run_study
 
     monkeypatch.chdir(study)
     result = run_study(TEST_CONFIG)
@@ -758,7 +758,7 @@ def test_workflow_runs_as_a_module_from_another_directory(study, tmp_path):
     # snakedeploy copies config/; the user then makes it theirs (here: the small study)
     import yaml
 
-    from adaptive_inverse.defaults import merge
+    from adaptive_inverse.config.defaults import merge
 
     configs = [yaml.safe_load((study / p).read_text()) for p in ("config/config.yaml", TEST_CONFIG)]
     (deployed / "config" / "config.yaml").write_text(

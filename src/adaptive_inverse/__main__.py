@@ -1,5 +1,5 @@
-"""``python -m adaptive_inverse``: see :mod:`adaptive_inverse.cli`."""
+"""``python -m adaptive_inverse``: see :mod:`adaptive_inverse.pipeline.cli`."""
 
-from .cli import main
+from .pipeline.cli import main
 
 raise SystemExit(main())

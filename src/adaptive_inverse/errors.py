@@ -3,7 +3,7 @@
 Every exception the package raises on purpose is here, under :class:`StudyError` (a job that
 hits one logs its message and exits; :func:`.io.log_to`), with the builtin it also is, so that
 ``except ValueError`` keeps working where it did.  Each module that raises one imports it from
-here under the same name (``adaptive_inverse.inversion.InversionError`` is this one).
+here under the same name (``adaptive_inverse.method.inversion.InversionError`` is this one).
 """
 
 

@@ -3,17 +3,17 @@
 from functools import lru_cache
 from pathlib import Path
 
-from adaptive_inverse import params as study_params
-from adaptive_inverse.loop import find_loop_file
-from adaptive_inverse.loop_suite import RUN_SECTIONS as SUITE_RUN_SECTIONS
-from adaptive_inverse.loop_suite import STW_NAMES, corner_label, selected_loops
-from adaptive_inverse.population import chunk_bounds
-from adaptive_inverse.report import scope_as_text
-from adaptive_inverse.validation import BASE_SCENARIOS
-from adaptive_inverse.workflow_env import module_imports
-from adaptive_inverse.sweeps import override, swept_variants, value_label
-from adaptive_inverse.variants import VARIANT_SECTIONS
-from adaptive_inverse.version import version_info
+from adaptive_inverse.config import params as study_params
+from adaptive_inverse.stw.loop import find_loop_file
+from adaptive_inverse.pipeline.loop_suite import RUN_SECTIONS as SUITE_RUN_SECTIONS
+from adaptive_inverse.pipeline.loop_suite import STW_NAMES, corner_label, selected_loops
+from adaptive_inverse.studies.population import chunk_bounds
+from adaptive_inverse.pipeline.report import scope_as_text
+from adaptive_inverse.pipeline.validation import BASE_SCENARIOS
+from adaptive_inverse.config.workflow_env import module_file, module_imports
+from adaptive_inverse.studies.sweeps import override, swept_variants, value_label
+from adaptive_inverse.config.variants import VARIANT_SECTIONS
+from adaptive_inverse.config.version import version_info
 
 PACKAGE = ROOT / "src" / "adaptive_inverse"
 VARIANTS = list(config["seeks"]["variants"])
@@ -97,6 +97,9 @@ def src(*mods):
 
 @lru_cache(maxsize=None)
 def _src(mods):
+    unknown = [m for m in mods if not module_file(PACKAGE, m).is_file()]
+    if unknown:
+        raise WorkflowError(f"src(): no module {unknown} in {PACKAGE} (dotted: 'stw.seeks')")
     todo, seen = list(mods) + ["__init__"], set()
     while todo:
         mod = todo.pop()
@@ -104,9 +107,11 @@ def _src(mods):
             continue
         seen.add(mod)
         todo.extend(_module_imports(mod))
+        if "." in mod:  # importing it runs its subpackage's __init__
+            todo.append(mod.rsplit(".", 1)[0] + ".__init__")
     package = PACKAGE.relative_to(ROOT)
-    files = [workflow_file(package / f"{m}.py") for m in seen]
-    if "defaults" in seen:
+    files = [workflow_file(module_file(package, m)) for m in seen]
+    if "config.defaults" in seen:
         files.append(workflow_file(package / "schemas" / "config.schema.yaml"))
     return tuple(sorted(files))
 
@@ -230,7 +235,7 @@ def sensitivity_runs(variant):
 def sensitivity_run_inputs(wildcards):
     # every run reads its scenario's fit: the fixed inverse, the structure monitor's reference
     return {
-        "code": src("seeks", "plant", "io"),
+        "code": src("stw.seeks", "stw.plant", "io"),
         "loop": LOOP_FILE,
         "fits": "results/sensitivity/fits.json",
     }
@@ -376,7 +381,7 @@ def sweep_of(key):
 
 def inverse_comparison_inputs(wildcards):
     """The fitted model and, where configured, the inverse.method and taylor_order sweeps."""
-    inputs = {"code": src("inverse_figures", "io"), "model": model_file()}
+    inputs = {"code": src("plots.inverse_figures", "io"), "model": model_file()}
     for name, key in (("method_sweep", "inverse.method"), ("order_sweep", "inverse.taylor_order")):
         sweep = sweep_of(key)
         if sweep is not None:
@@ -399,7 +404,10 @@ POPULATION_SUMMARY = "results/tables/population_summary.csv"
 
 def population_chunk_inputs(wildcards):
     """The code and the loop; the nominal drive's fitted model for the nonadaptive runs."""
-    inputs = {"code": src("batched", "population", "seeks", "plant", "io"), "loop": LOOP_FILE}
+    inputs = {
+        "code": src("stw.batched", "studies.population", "stw.seeks", "stw.plant", "io"),
+        "loop": LOOP_FILE,
+    }
     if wildcards.popvariant == "nonadaptive":
         inputs["model"] = model_file()
     return inputs
@@ -452,7 +460,7 @@ def suite_loop_params(wildcards):
 
 def suite_run_inputs(wildcards):
     return {
-        "code": src("loop_suite", "study", "io"),
+        "code": src("pipeline.loop_suite", "pipeline.study", "io"),
         "loop": suite_loop_file(wildcards.suite_loop),
     }
 

@@ -1,5 +1,5 @@
 # On a drive's DSP: the adaptive inverse's arithmetic counted per sample and per seek
-# (adaptive_inverse.dsp), and its RLS and stored inverse in float64, float32 and fixed point,
+# (adaptive_inverse.studies.dsp), and its RLS and stored inverse in float64, float32 and fixed point,
 # in every form and both regressor units (the paper's final scheme, adaptive_lpf_reset).
 
 DSP_TABLES = [
@@ -10,14 +10,22 @@ DSP_TABLES = [
 # the main seed and the sweeps' seeds
 DSP_SEEDS = [MAIN_SEED, *(s for s in SWEEP_SEEDS if s != MAIN_SEED)]
 DSP_REGRESSORS = ["absolute", "relative"]
-# Table D4's variants (adaptive_inverse.dsp.EXTENSION_VARIANTS)
+# Table D4's variants (adaptive_inverse.studies.dsp.EXTENSION_VARIANTS)
 DSP_EXTENSIONS = ["adaptive_lpf_reset", "adaptive_fixed_covariance", "adaptive_online_d"]
 
 
 rule dsp_precision:
     """Form x precision for one regressor unit (one job per unit: the runs are independent)."""
     input:
-        src("dsp", "fixed_point", "seeks", "plant", "rls", "estimators", "io"),
+        src(
+            "studies.dsp",
+            "method.fixed_point",
+            "stw.seeks",
+            "stw.plant",
+            "method.rls",
+            "method.estimators",
+            "io",
+        ),
         loop=LOOP_FILE,
         model=model_file(),
     output:
@@ -39,7 +47,7 @@ rule dsp_precision:
 rule dsp:
     """The DSP cost table, and the precision table of both regressor units."""
     input:
-        src("dsp", "inversion", "io"),
+        src("studies.dsp", "method.inversion", "io"),
         model=model_file(),
         precision=expand(rules.dsp_precision.output, regressor=DSP_REGRESSORS),
     output:
@@ -59,7 +67,7 @@ rule dsp_extensions:
     """Table D4: the paper's final scheme and its two extensions (fixed covariance, on-line d)
     on the loop, with their per-seek cycles."""
     input:
-        src("dsp", "seeks", "inversion", "io"),
+        src("studies.dsp", "stw.seeks", "method.inversion", "io"),
         loop=LOOP_FILE,
         model=model_file(),
     output:

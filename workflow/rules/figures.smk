@@ -118,7 +118,7 @@ wildcard_constraints:
 rule block_diagram:
     """Fig. 1, Fig. 6 and Fig. 7, drawn from code (Fig. 7 with the model order and k_f)."""
     input:
-        src("figures", "io"),
+        src("plots.figures", "io"),
     output:
         pdf="results/figures/{diagram}.pdf",
         png=figure_report("results/figures/{diagram}.png"),
@@ -136,7 +136,7 @@ rule block_diagram:
 rule figure_frf:
     """Fig. 2: FRFs of all tracks with the fitted model (and eq. 10)."""
     input:
-        src("figures", "identification", "loop", "io"),
+        src("plots.figures", "stw.identification", "stw.loop", "io"),
         frf=frf_file(),
         model=model_file(),
         loop=LOOP_FILE,
@@ -159,7 +159,7 @@ rule figure_frf:
 rule figure_magnitude_vs_track:
     """Fig. 3: |H| at the figure's frequencies versus track, mean removed."""
     input:
-        src("figures", "identification", "io"),
+        src("plots.figures", "stw.identification", "io"),
         frf=frf_file(),
     output:
         pdf="results/figures/fig03_magnitude_vs_track.pdf",
@@ -179,7 +179,7 @@ rule figure_magnitude_vs_track:
 rule seek_figure:
     """Settling time, trajectories or parameter estimates of one variant's run."""
     input:
-        src("figures", "seeks", "io"),
+        src("plots.figures", "stw.seeks", "io"),
         run=seek_figure_run,
         model=model_file(),
     output:
@@ -201,7 +201,7 @@ rule seek_figure:
 rule figure_identified_vs_true:
     """Fig. S5 (diagnostic): final RLS models of the adaptive variants vs the true loop."""
     input:
-        src("figures", "seeks", "plant", "io"),
+        src("plots.figures", "stw.seeks", "stw.plant", "io"),
         runs=[seek_run(v) for v in ADAPTIVE_VARIANTS],
         loop=LOOP_FILE,
     output:

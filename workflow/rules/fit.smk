@@ -5,7 +5,7 @@
 rule fit_model:
     """Weighted least-squares (Sanathanan-Koerner) fit of the closed-loop model."""
     input:
-        src("fitting", "loop", "io"),
+        src("stw.fitting", "stw.loop", "io"),
         frf="results/identification/seed{iseed}/frf.npz",
         loop=LOOP_FILE,
     output:

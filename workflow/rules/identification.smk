@@ -4,7 +4,7 @@
 rule identify:
     """Identify the closed-loop frequency response of the synthetic STW at every track."""
     input:
-        src("identification", "plant", "io"),
+        src("stw.identification", "stw.plant", "io"),
         loop=LOOP_FILE,
     output:
         "results/identification/seed{iseed}/frf.npz",

@@ -24,7 +24,7 @@ rule inverse_comparison:
 rule nmp_tracking:
     """The NMP zeros of every adaptive estimate, seek by seek, against the true loop's."""
     input:
-        src("fidelity", "figures", "loop", "io"),
+        src("studies.fidelity", "plots.figures", "stw.loop", "io"),
         runs=[seek_run(v) for v in ADAPTIVE_VARIANTS],
         loop=LOOP_FILE,
     output:

@@ -16,7 +16,7 @@ wildcard_constraints:
 rule longrun_run:
     """One long run (longrun.n_seeks seeks, main noise seed)."""
     input:
-        src("seeks", "plant", "io"),
+        src("stw.seeks", "stw.plant", "io"),
         loop=LOOP_FILE,
         model=model_file(),
     output:
@@ -34,7 +34,7 @@ rule longrun_run:
 rule longrun_table:
     """The long runs in blocks: table and figure (Fig. S6)."""
     input:
-        src("fidelity", "figures", "seeks", "io"),
+        src("studies.fidelity", "plots.figures", "stw.seeks", "io"),
         runs=expand("results/longrun/{longrun}.npz", longrun=LONGRUNS),
         model=model_file(),
     output:

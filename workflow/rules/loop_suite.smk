@@ -13,7 +13,7 @@ wildcard_constraints:
 rule loop_suite_loop:
     """One loop of the suite built from its physical parameters (data/loop_suite.yaml)."""
     input:
-        src("loop_suite", "hdd_loop", "loop"),
+        src("pipeline.loop_suite", "stw.hdd_loop", "stw.loop"),
     output:
         "results/loop_suite/loops/{suite_loop}.json",
     log:
@@ -46,7 +46,7 @@ rule loop_suite_run:
 rule loop_suite:
     """The loop suite's table, adaptive_safe's check against the fixed inverse, Fig. S10."""
     input:
-        code=src("loop_suite", "figures", "io"),
+        code=src("pipeline.loop_suite", "plots.figures", "io"),
         runs=expand(
             "results/loop_suite/runs/{suite_loop}/{stw}/{corner}.csv",
             suite_loop=SUITE_NAMES,

@@ -39,10 +39,10 @@ STUDY_SCOPE = "results/study_scope.json"
 
 
 rule study_scope:
-    """What the study is on this loop (adaptive_inverse.scope): adapted to it, or stepped
+    """What the study is on this loop (adaptive_inverse.pipeline.scope): adapted to it, or stepped
     aside, each with the reason; the paper's "Scope" section prints it."""
     input:
-        src("scope"),
+        src("pipeline.scope"),
         loop=LOOP_FILE,
     output:
         STUDY_SCOPE,
@@ -85,9 +85,9 @@ rule paper:
     """Execute the paper notebook and render it to HTML and PDF."""
     input:
         **PAPER_INPUTS,
-        code=src("paper", "claims", "seeks", "identification", "io"),
+        code=src("pipeline.paper", "pipeline.claims", "stw.seeks", "stw.identification", "io"),
         # the version under the title is read from pyproject.toml; the commit is not an
-        # input (adaptive_inverse.paper: the paper names the commit it was built at)
+        # input (adaptive_inverse.pipeline.paper: the paper names the commit it was built at)
         version=[workflow_file(f) for f in ["pyproject.toml"] if (ROOT / f).is_file()],
         assets=[workflow_file(f"paper/build/{f}") for f in PAPER_ASSETS],
         paper_model=workflow_file("data/paper_model.json"),
@@ -110,7 +110,7 @@ rule paper:
             labels={"document": "the paper (PDF)"},
         ),
         notebook="results/paper/paper.ipynb",
-        # every claim of the paper, with the numbers it rests on (adaptive_inverse.claims)
+        # every claim of the paper, with the numbers it rests on (adaptive_inverse.pipeline.claims)
         claims="results/paper/claims.csv",
     log:
         "results/logs/paper.log",

@@ -1,5 +1,5 @@
 # A population of drives (config population): every drive its own closed loop, each
-# chunk of drives x variant one job simulating its drives at once (adaptive_inverse.batched),
+# chunk of drives x variant one job simulating its drives at once (adaptive_inverse.stw.batched),
 # then the per-drive table, its summary over the drives and Fig. S9.
 
 
@@ -28,7 +28,7 @@ rule population_table:
     """The per-drive table, the summary over the drives and Fig. S9."""
     input:
         **POPULATION_CHUNKS,
-        code=src("population", "figures", "structure", "io"),
+        code=src("studies.population", "plots.figures", "method.structure", "io"),
         model=model_file(),
     output:
         table=POPULATION_TABLE,

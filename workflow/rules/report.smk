@@ -2,7 +2,7 @@
 # the paper, every table as an HTML page and every figure, each with a category
 # and labels (the paper's figure and table numbers) so a reader finds it in one click.
 
-from adaptive_inverse.report import TABLES
+from adaptive_inverse.pipeline.report import TABLES
 
 # every table of results/tables the report shows (each made by its own rule)
 REPORT_TABLES = [f"results/report/tables/{stem}.html" for stem in TABLES]
@@ -15,7 +15,7 @@ wildcard_constraints:
 rule report_table:
     """One table of results/tables as an HTML page for the report."""
     input:
-        src("report"),
+        src("pipeline.report"),
         table="results/tables/{table}.csv",
     output:
         report(

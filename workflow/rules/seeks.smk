@@ -9,7 +9,7 @@ rule seek_runs:
     with its identification's fit: the structure monitor's reference, adaptive_safe's
     fallback)."""
     input:
-        src("seeks", "plant", "io"),
+        src("stw.seeks", "stw.plant", "io"),
         loop=LOOP_FILE,
         models=[model_file(), *[model_file(s) for s in FIDELITY_SEEDS]],
     output:
@@ -29,7 +29,7 @@ rule seek_runs:
 rule seek_run_nonadaptive:
     """The main run with the fixed inverse of the model fitted to identification {iseed}."""
     input:
-        src("seeks", "plant", "io"),
+        src("stw.seeks", "stw.plant", "io"),
         loop=LOOP_FILE,
         models="results/model/seed{iseed}/fitted_model.json",
     output:
@@ -48,7 +48,7 @@ rule seek_run_nonadaptive:
 rule fidelity_runs_nonadaptive:
     """The fidelity seeds' nonadaptive runs, each with the fit of its own identification."""
     input:
-        src("seeks", "plant", "io"),
+        src("stw.seeks", "stw.plant", "io"),
         loop=LOOP_FILE,
         models=[model_file(s) for s in FIDELITY_SEEDS],
     output:
@@ -67,7 +67,7 @@ rule fidelity_runs_nonadaptive:
 rule seek_table:
     """Per-seek results of the main run of a variant as CSV."""
     input:
-        src("seeks", "io"),
+        src("stw.seeks", "io"),
         run=main_run,
     output:
         "results/seeks/{anyvariant}.csv",

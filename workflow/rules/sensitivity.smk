@@ -14,7 +14,7 @@ SENSITIVITY_SEEDS = [int(s) for s in config["sensitivity"]["seeds"]]
 rule sensitivity_fits:
     """Identification and fit of every scenario's plant."""
     input:
-        src("fidelity", "fitting", "identification", "plant", "io"),
+        src("studies.fidelity", "stw.fitting", "stw.identification", "stw.plant", "io"),
         loop=LOOP_FILE,
     output:
         "results/sensitivity/fits.json",
@@ -47,7 +47,7 @@ rule sensitivity_runs:
 rule sensitivity:
     """The sensitivity table: the paper's behaviours under each scenario, means over the seeds."""
     input:
-        src("fidelity", "seeks", "loop", "io"),
+        src("studies.fidelity", "stw.seeks", "stw.loop", "io"),
         fits="results/sensitivity/fits.json",
         runs=[run for v in VARIANTS for run in sensitivity_runs(v)],
         loop=LOOP_FILE,

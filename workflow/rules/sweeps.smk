@@ -11,7 +11,7 @@ wildcard_constraints:
 rule sweep_point:
     """One value of one sweep: the variants that read the key, on every sweep seed."""
     input:
-        src("seeks", "plant", "sweeps", "io"),
+        src("stw.seeks", "stw.plant", "studies.sweeps", "io"),
         loop=LOOP_FILE,
         model=model_file(),  # the fixed inverse, the monitor's reference: the main fit
     output:
@@ -29,7 +29,7 @@ rule sweep_point:
 rule sweep_table:
     """A sweep's table and figure: t_s against the value, start-up and steady state."""
     input:
-        src("sweeps", "figures", "io"),
+        src("studies.sweeps", "plots.figures", "io"),
         points=sweep_point_files,
     output:
         table="results/tables/sweeps/{sweep}.csv",

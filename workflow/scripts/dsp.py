@@ -2,9 +2,9 @@
 
 import pandas as pd
 
-from adaptive_inverse.dsp import budget, cost_table
-from adaptive_inverse.inversion import split_zeros
 from adaptive_inverse.io import load_json, load_model, log_to, save_csv
+from adaptive_inverse.method.inversion import split_zeros
+from adaptive_inverse.studies.dsp import budget, cost_table
 
 cfg = snakemake.params.cfg
 with log_to(snakemake.log[0]) as log:

@@ -3,8 +3,8 @@ the loop (Table D4), with their per-seek cycles on the reference DSP."""
 
 import pandas as pd
 
-from adaptive_inverse.dsp import budget, extension_pieces, extension_table
 from adaptive_inverse.io import load_json, load_model, log_to, save_csv
+from adaptive_inverse.studies.dsp import budget, extension_pieces, extension_table
 
 p = snakemake.params
 with log_to(snakemake.log[0]) as log:

@@ -3,8 +3,8 @@ point, every form, for one regressor unit."""
 
 import pandas as pd
 
-from adaptive_inverse.dsp import precision_table
 from adaptive_inverse.io import load_model, log_to, save_csv
+from adaptive_inverse.studies.dsp import precision_table
 
 p = snakemake.params
 with log_to(snakemake.log[0]) as log:

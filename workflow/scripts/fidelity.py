@@ -2,16 +2,16 @@
 
 import pandas as pd
 
-from adaptive_inverse.fidelity import (
+from adaptive_inverse.io import load_model, log_to, save_csv
+from adaptive_inverse.studies.fidelity import (
     MetricContext,
     fidelity_table,
     ideal_metrics,
     nmp_zero_distance,
     run_metrics,
 )
-from adaptive_inverse.io import load_model, log_to, save_csv
-from adaptive_inverse.loop import load_closed_loop
-from adaptive_inverse.seeks import ideal_response, load_run, settings_from_params
+from adaptive_inverse.stw.loop import load_closed_loop
+from adaptive_inverse.stw.seeks import ideal_response, load_run, settings_from_params
 
 p = snakemake.params
 inp = snakemake.input

@@ -1,8 +1,8 @@
 """Rule figure_frf: Fig. 2."""
 
-from adaptive_inverse.figures import fig2_frf
 from adaptive_inverse.io import FRF_MEMBERS, load_model, load_npz, log_to, save_figure
-from adaptive_inverse.loop import load_closed_loop
+from adaptive_inverse.plots.figures import fig2_frf
+from adaptive_inverse.stw.loop import load_closed_loop
 
 with log_to(snakemake.log[0]):
     frf = load_npz(snakemake.input.frf, finite=FRF_MEMBERS)

@@ -1,8 +1,8 @@
 """Rule figure_magnitude_vs_track: Fig. 3."""
 
-from adaptive_inverse.figures import fig3_magnitude_vs_track
-from adaptive_inverse.identification import magnitude_vs_track
 from adaptive_inverse.io import FRF_MEMBERS, load_npz, log_to, save_figure
+from adaptive_inverse.plots.figures import fig3_magnitude_vs_track
+from adaptive_inverse.stw.identification import magnitude_vs_track
 
 AT_HZ = (100.0, 1000.0, 3000.0)
 with log_to(snakemake.log[0]):

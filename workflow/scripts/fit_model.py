@@ -2,9 +2,9 @@
 
 import pandas as pd
 
-from adaptive_inverse.fitting import fit_from_config, fit_report, model_comparison
 from adaptive_inverse.io import FRF_MEMBERS, load_npz, log_to, save_csv, save_json
-from adaptive_inverse.loop import load_closed_loop
+from adaptive_inverse.stw.fitting import fit_from_config, fit_report, model_comparison
+from adaptive_inverse.stw.loop import load_closed_loop
 
 cfg = snakemake.params.fit
 with log_to(snakemake.log[0]) as log:

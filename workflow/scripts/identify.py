@@ -1,8 +1,8 @@
 """Rule identify: multisine injection at every track of the synthetic STW."""
 
-from adaptive_inverse.identification import identify_from_config
 from adaptive_inverse.io import log_to, save_npz
-from adaptive_inverse.plant import plant_from_config
+from adaptive_inverse.stw.identification import identify_from_config
+from adaptive_inverse.stw.plant import plant_from_config
 
 with log_to(snakemake.log[0]) as log:
     plant = plant_from_config(snakemake.params.plant, snakemake.input.loop)

@@ -1,8 +1,8 @@
 """Rule loop_suite_loop: one loop of the suite built from its physical parameters."""
 
 from adaptive_inverse.io import log_to
-from adaptive_inverse.loop import write_closed_loop
-from adaptive_inverse.loop_suite import SuiteLoop, build_loop, loop_structure
+from adaptive_inverse.pipeline.loop_suite import SuiteLoop, build_loop, loop_structure
+from adaptive_inverse.stw.loop import write_closed_loop
 
 entry = snakemake.params.entry
 name = snakemake.wildcards.suite_loop

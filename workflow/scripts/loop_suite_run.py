@@ -4,7 +4,7 @@ prefilter corner."""
 import pandas as pd
 
 from adaptive_inverse.io import log_to, save_csv
-from adaptive_inverse.loop_suite import SuiteLoop, run_loop
+from adaptive_inverse.pipeline.loop_suite import SuiteLoop, run_loop
 
 p = snakemake.params.cfg
 name = snakemake.wildcards.suite_loop

@@ -2,16 +2,16 @@
 
 import pandas as pd
 
-from adaptive_inverse.figures import fig_loop_suite
 from adaptive_inverse.io import log_to, save_csv, save_figure
-from adaptive_inverse.loop import load_closed_loop
-from adaptive_inverse.loop_suite import (
+from adaptive_inverse.pipeline.loop_suite import (
     SuiteLoop,
     loop_structure,
     read_suite_run,
     safe_against_fixed,
     suite_table,
 )
+from adaptive_inverse.plots.figures import fig_loop_suite
+from adaptive_inverse.stw.loop import load_closed_loop
 
 p = snakemake.params
 with log_to(snakemake.log[0]) as log:

@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from adaptive_inverse.io import log_to
-from adaptive_inverse.paper import build_paper
+from adaptive_inverse.pipeline.paper import build_paper
 
 with log_to(snakemake.log[0]) as log:
     out = snakemake.output

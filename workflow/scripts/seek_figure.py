@@ -1,8 +1,8 @@
 """Rule seek_figure: settling time, trajectories or theta of one variant (Figs. 4, 5, 8-13)."""
 
-from adaptive_inverse import figures
 from adaptive_inverse.io import load_json, load_model, log_to, save_figure
-from adaptive_inverse.seeks import (
+from adaptive_inverse.plots import figures
+from adaptive_inverse.stw.seeks import (
     ideal_response,
     ideal_settling_time,
     load_run,

@@ -1,8 +1,8 @@
 """Rule sensitivity_fits: identification and fit of every sensitivity scenario's plant."""
 
-from adaptive_inverse.fidelity import scenario_fit
 from adaptive_inverse.io import log_to, save_json
-from adaptive_inverse.plant import plant_from_config
+from adaptive_inverse.studies.fidelity import scenario_fit
+from adaptive_inverse.stw.plant import plant_from_config
 
 cfg = snakemake.params.cfg
 with log_to(snakemake.log[0]) as log:

@@ -3,13 +3,13 @@
 import pandas as pd
 
 from adaptive_inverse.io import load_model, log_to, save_csv
-from adaptive_inverse.seeks import load_run, settings_from_params
-from adaptive_inverse.tables import settling_summary
+from adaptive_inverse.studies.tables import settling_summary
+from adaptive_inverse.stw.seeks import load_run, settings_from_params
 
 with log_to(snakemake.log[0]):
     runs = [load_run(path) for path in snakemake.input.runs]
     B, A = load_model(snakemake.input.model)
-    # the paper reports eq. (10)'s settling times only (adaptive_inverse.scope)
+    # the paper reports eq. (10)'s settling times only (adaptive_inverse.pipeline.scope)
     paper = pd.read_csv(snakemake.input.paper) if snakemake.params.paper_loop else None
     settings = settings_from_params(snakemake.params.settings)
     summary, nmp = settling_summary(runs, B, A, settings, paper)

@@ -1,8 +1,8 @@
 """Rule sweep_table: a sweep's table and figure (start-up and steady state per variant)."""
 
-from adaptive_inverse.figures import fig_sweep
 from adaptive_inverse.io import log_to, save_csv, save_figure
-from adaptive_inverse.sweeps import read_point, sweep_summary
+from adaptive_inverse.plots.figures import fig_sweep
+from adaptive_inverse.studies.sweeps import read_point, sweep_summary
 
 p = snakemake.params.sweep
 with log_to(snakemake.log[0]):

@@ -7,7 +7,7 @@ description: >
   7352.9 Hz), frequencies in Hz.  Every frequency is checked against the
   loop's Nyquist frequency before any job runs.  Unknown keys are errors.
   These defaults are the one source of defaults: the library's dataclasses
-  and functions take theirs from this file (adaptive_inverse.defaults).
+  and functions take theirs from this file (adaptive_inverse.config.defaults).
 type: object
 additionalProperties: false
 properties:
@@ -30,7 +30,7 @@ properties:
           them).  auto (default): paper when model_file is eq. (10), generic for
           any other loop.  Whatever it resolves to, the paper's "Scope" section
           lists what was adapted to the loop and which studies stepped aside,
-          and why (adaptive_inverse.scope).
+          and why (adaptive_inverse.pipeline.scope).
         enum: [auto, paper, generic]
         default: auto
       model_file:
@@ -494,7 +494,7 @@ properties:
       whose trajectory d (eq. 1) is chosen after every seek from the estimate: each candidate
       d is tried on the estimate and its own inverse (the ideal response, eq. 9), and the
       next seek uses the smallest d whose predicted settling is shortest
-      (adaptive_inverse.online_d).  A small d asks for a fast move and a large r.
+      (adaptive_inverse.method.online_d).  A small d asks for a fast move and a large r.
     type: object
     additionalProperties: false
     default: {}
@@ -511,7 +511,7 @@ properties:
     description: >
       Not in the paper: the rule of the variant adaptive_safe (adaptive_lpf_reset whose
       estimates are held only while the evidence says they are no worse than the fixed
-      inverse of the identified model; adaptive_inverse.acceptance).  After each seek the new
+      inverse of the identified model; adaptive_inverse.method.acceptance).  After each seek the new
       estimate must pass a structure gate (the identified model's number of NMP zeros, no
       more nearly cancelled pole-zero pairs than it within rls.guard_cancellation, every pole
       inside rls.guard_pole_radius); the adaptive branch reverts to the fixed inverse when

@@ -1,0 +1,59 @@
+"""What each step of the study reads from the config: one definition for the workflow and the API.
+
+The workflow's rules pass these as their ``params:`` (so a change to a key
+reruns exactly the steps that read it), and :mod:`adaptive_inverse.pipeline.study`
+runs the same steps with the same dictionaries.  Kept free of heavy
+imports: the workflow reads it while building the DAG.
+"""
+
+from __future__ import annotations
+
+from .variants import VARIANT_SECTIONS
+
+#: The ``seeks`` keys every run uses (not the variant list or the seed).
+SEEK_KEYS = ("n_seeks", "kf", "tail_seeks")
+
+
+def sections(config: dict, *names: str) -> dict:
+    """Config sections as plain dicts."""
+    return {name: dict(config[name]) for name in names}
+
+
+def seek_config(config: dict) -> dict:
+    """The seek-run keys every run uses (:data:`SEEK_KEYS`)."""
+    return {key: config["seeks"][key] for key in SEEK_KEYS}
+
+
+def model_orders(config: dict) -> dict:
+    """The model orders n, m (``fit.n_poles``, ``fit.n_zeros``): of the fit and the RLS estimate."""
+    return {key: config["fit"][key] for key in ("n_poles", "n_zeros")}
+
+
+def identification_params(config: dict) -> dict:
+    """The identification keys a run uses; its seed is passed on its own (``{iseed}``)."""
+    return {k: v for k, v in config["identification"].items() if k != "seed"}
+
+
+def seek_params(config: dict, variant: str) -> dict:
+    """Everything that sets a seek run of ``variant`` apart from its seed and its files:
+    the input of :func:`adaptive_inverse.stw.seeks.run_setup_from_config`."""
+    return {
+        "variant": variant,
+        **sections(
+            config, "plant", "trajectory", "inverse", "settling", *VARIANT_SECTIONS[variant]
+        ),
+        "seeks": seek_config(config),
+        "fit": model_orders(config),
+    }
+
+
+def settings_params(config: dict) -> dict:
+    """What :class:`~adaptive_inverse.stw.seeks.SeekSettings` reads (seek length, trajectory,
+    inverse, settling band, model orders): the input of
+    :func:`adaptive_inverse.stw.seeks.settings_from_params` for every step that computes
+    the ideal response or settling times (the same keys as in :func:`seek_params`)."""
+    return {
+        "seeks": seek_config(config),
+        **sections(config, "trajectory", "inverse", "settling"),
+        "fit": model_orders(config),
+    }

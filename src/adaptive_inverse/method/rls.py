@@ -1,0 +1,286 @@
+"""Recursive least squares, eq. (11)-(16) (Section IV).
+
+Parameter vector (eq. 13) ``theta = [a_1..a_n, b_0..b_m]`` and regressor
+(eq. 12, equation-error form)
+
+    phi(j) = [-y(j-1) .. -y(j-n), r(j-p) .. r(j-p-m)],   p = n - m,
+
+so ``y(j) = phi(j)^T theta`` for ``H = B/A`` (eq. 3, 6).  With ``n = 7``,
+``m = 5``: ``theta0 = [0_7, 1, 0_5]`` is ``y(j) = r(j-2)``, "unity gain".
+
+Units of ``P``: ``P`` has the units of ``1/phi^2``.  ``P0 = I`` with ``phi``
+in tracks is a very strong prior (the estimate barely moves from
+``theta0``); the same ``P0 = I`` with ``phi`` in encoder counts (2000 per
+track) equals ``4e6 I`` in tracks.  ``P0`` is therefore always a parameter.
+
+Two implementations that agree to round-off:
+
+* :func:`rls_reference` -- eq. (14)-(16) sample by sample (``P`` kept
+  symmetric), the definition.
+* :func:`rls_seek_update` -- with the inverse held fixed over a seek,
+  RLS over the seek's ``N`` samples equals one regularised least-squares
+  update from the previous seek's ``(theta, P)``::
+
+      P_N^{-1} = lambda^N P_0^{-1} + sum_j lambda^{N-j} phi_j phi_j^T
+
+  evaluated in covariance form through the matrix-inversion lemma
+  (an ``N x N`` system, well conditioned: ``D + Phi P Phi^T`` with
+  ``D = diag(lambda^j)``), so ``P`` never has to be inverted.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy import linalg
+from scipy.linalg import lapack
+
+
+def unity_gain_theta(n: int, m: int) -> np.ndarray:
+    """``theta0 = [0_n, 1, 0_m]``: the extremely poor initial estimate of V-A,
+    ``y(j) = r(j - p)`` for relative degree ``p = n - m``."""
+    th = np.zeros(n + m + 1)
+    th[n] = 1.0
+    return th
+
+
+@lru_cache(maxsize=64)
+def _regressor_index(N: int, n: int, m: int, start: int):
+    """Gather indices into ``concat(y, r)`` and signs for :func:`regressors`."""
+    p = n - m
+    j = np.arange(start, N)[:, None]
+    iy = j - np.arange(1, n + 1)[None, :]  # y(j-1) .. y(j-n)
+    ir = N + j - p - np.arange(0, m + 1)[None, :]  # r(j-p) .. r(j-p-m)
+    idx = np.concatenate((iy, ir), axis=1)
+    sign = np.concatenate((-np.ones(n), np.ones(m + 1)))
+    idx.setflags(write=False)
+    sign.setflags(write=False)
+    return idx, sign
+
+
+def regressors(r, y, n: int, m: int, start: int | None = None):
+    """Regressor matrix and targets over one seek, eq. (12).
+
+    Parameters
+    ----------
+    r, y : array_like, shape (N,)
+        Closed-loop input and output of one seek, samples ``j = 0..N-1``.
+    n, m : int
+        Model orders (``n >= m``).
+    start : int, optional
+        First sample used; default ``n`` (the paper skips the first ``n``
+        samples so that ``phi`` holds data of this seek only).
+
+    Returns
+    -------
+    Phi : ndarray, shape (N - start, n + m + 1)
+        Row ``j - start`` is ``phi(j)^T``.
+    Y : ndarray, shape (N - start,)
+    """
+    r = np.asarray(r)
+    y = np.asarray(y)
+    p = n - m
+    if start is None:
+        start = n
+    if start < n or start < p + m:
+        raise ValueError(f"start must be >= {max(n, p + m)} so phi uses this seek's data only")
+    N = y.size
+    if r.size != N:
+        raise ValueError("r and y must have the same length")
+    return stacked_regressors(np.concatenate((y, r)), N, n, m, start)
+
+
+def stacked_regressors(yr, N: int, n: int, m: int, start: int | None = None):
+    """:func:`regressors` from ``concat(y, r)`` (length ``2N``; or ``(D, 2N)`` for a stack
+    of drives), without checks."""
+    start = n if start is None else start
+    idx, sign = _regressor_index(N, n, m, start)
+    return yr[..., idx] * sign, yr[..., start:N].copy()
+
+
+def rls_step(theta, P, phi, y, forgetting: float = 1.0):
+    """One RLS step, eq. (14)-(16).  Returns new ``(theta, P)``."""
+    Pphi = P @ phi
+    denom = forgetting + phi @ Pphi
+    L = Pphi / denom  # eq. (15)
+    theta = theta + L * (y - phi @ theta)  # eq. (14)
+    P = (P - np.outer(Pphi, Pphi) / denom) / forgetting  # eq. (16)
+    P = 0.5 * (P + P.T)
+    return theta, P
+
+
+def _float_dtype(a) -> np.dtype:
+    """``a``'s dtype if it is floating (float32, long double stay what they are), else float64."""
+    dtype = np.asarray(a).dtype
+    return dtype if np.issubdtype(dtype, np.floating) else np.dtype(np.float64)
+
+
+def rls_reference(theta, P, Phi, Y, forgetting: float = 1.0):
+    """RLS over a block of samples, one :func:`rls_step` per row, in ``P``'s floating dtype
+    (float64 for any other: float32 and long double stay what they are)."""
+    dtype = _float_dtype(P)
+    theta = np.array(theta, dtype)
+    P = np.array(P, dtype)
+    Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
+    for phi, y in zip(Phi, Y, strict=True):
+        theta, P = rls_step(theta, P, phi, y, forgetting)
+    return theta, P
+
+
+def fixed_gain_step(theta, P, phi, y, forgetting: float = 1.0):
+    """Eq. (14)-(15) with ``P`` held, one sample, on the trailing axes (a stack of drives
+    (D, q), (D, q, q), (D, q), (D,) or one drive): the gain ``P phi / (lambda + phi^T P phi)``
+    and ``theta + gain (y - phi^T theta)``, every product summed over the last axis (the same
+    sums for one drive and for a stack)."""
+    Pphi = np.sum(P * phi[..., None, :], axis=-1)
+    e = y - np.sum(phi * theta, axis=-1)
+    return theta + Pphi * (e / (forgetting + np.sum(phi * Pphi, axis=-1)))[..., None]
+
+
+def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
+    """Eq. (14)-(15) over a block with ``P`` held (the paper's "fixed covariance matrices",
+    Section VI): :func:`fixed_gain_step` per row, no eq. (16) -- the per-sample cost drops from
+    ``~1.5 p^2`` to ``p^2`` MAC (``adaptive_inverse.studies.dsp``).  ``Phi`` (N, q) or (D, N, q)."""
+    P = np.asarray(P)
+    dtype = _float_dtype(P)
+    theta = np.array(theta, dtype)
+    Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
+    for j in range(Phi.shape[-2]):
+        theta = fixed_gain_step(theta, P, Phi[..., j, :], Y[..., j], forgetting)
+    return theta
+
+
+def ud_step(U, D, theta, phi, y, forgetting: float = 1.0):
+    """One RLS step, eq. (14)-(16), on the factors ``P = U diag(D) U^T`` (``U`` unit upper
+    triangular): Bierman's measurement update (G. J. Bierman, *Factorization Methods for
+    Discrete Sequential Estimation*, 1977), square-root-free, with the measurement variance
+    ``lambda`` and ``P / lambda`` after it for forgetting.  Returns new ``(U, D, theta)``;
+    ``U D U^T`` equals :func:`rls_step`'s ``P`` up to round-off."""
+    U, D = U.copy(), D.copy()
+    f = U.T @ phi
+    v = D * f
+    p = f.size
+    alpha = forgetting + v[0] * f[0]
+    D[0] *= forgetting / alpha
+    b = np.zeros_like(v)
+    b[0] = v[0]
+    for j in range(1, p):
+        beta = alpha
+        alpha = alpha + v[j] * f[j]
+        lam = -f[j] / beta
+        D[j] *= beta / alpha
+        col = U[:j, j].copy()
+        U[:j, j] = col + b[:j] * lam
+        b[:j] = b[:j] + v[j] * col
+        b[j] = v[j]
+    theta = theta + b * ((y - phi @ theta) / alpha)
+    if forgetting != 1.0:
+        D = D / forgetting
+    return U, D, theta
+
+
+def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0):
+    """RLS over a block on the stacked factors ``UD = [U | D]`` (``q x (q + 1)``), one
+    :func:`ud_step` per row, in ``UD``'s floating dtype."""
+    dtype = _float_dtype(UD)
+    UD = np.asarray(UD, dtype)
+    q = UD.shape[0]
+    U, D = UD[:, :q].copy(), UD[:, q].copy()
+    theta = np.array(theta, dtype)
+    for phi, y in zip(np.asarray(Phi, dtype), np.asarray(Y, dtype), strict=True):
+        U, D, theta = ud_step(U, D, theta, phi, y, forgetting)
+    return theta, np.column_stack((U, D))
+
+
+@lru_cache(maxsize=8)
+def _upper_mask(n: int) -> np.ndarray:
+    mask = np.triu(np.ones((n, n)))
+    mask.setflags(write=False)
+    return mask
+
+
+def covariance_trace(R):
+    """``trace(P) = ||R^{-1}||_F^2`` from square-root information factor(s).
+
+    ``R`` is (q, q) or a stack (S, q, q) of upper-triangular factors; returns a
+    float or an (S,) array.
+    """
+    R = np.asarray(R, float)
+    Rinv = np.linalg.inv(R)
+    return np.sum(Rinv**2, axis=(-2, -1)) if R.ndim == 3 else float(np.sum(Rinv**2))
+
+
+def sqrt_information(P) -> np.ndarray:
+    """Upper-triangular ``R`` with ``R^T R = P^{-1}`` (square-root information)."""
+    P = np.asarray(P, float)
+    # P = L L^T, so P^-1 = L^-T L^-1 = (L^-1)^T (L^-1); the QR of L^-1 gives an
+    # upper-triangular R with R^T R = P^-1, without ever forming P^-1.
+    Linv = linalg.solve_triangular(linalg.cholesky(P, lower=True), np.eye(P.shape[0]), lower=True)
+    return linalg.qr(Linv, mode="r")[0]
+
+
+def covariance(R) -> np.ndarray:
+    """``P = (R^T R)^{-1}`` from a square-root information factor."""
+    Rinv = linalg.solve_triangular(np.asarray(R, float), np.eye(R.shape[0]))
+    P = Rinv @ Rinv.T
+    return 0.5 * (P + P.T)
+
+
+def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0, dtype=np.float64):
+    """RLS over a block of samples as one least-squares update (see module doc).
+
+    Works on the square-root information factor ``R`` (``R^T R = P^{-1}``):
+    one Householder QR of the stacked ``[sqrt(lambda^N) [R, R theta];
+    sqrt(lambda^(N-j)) [phi_j^T, y_j]]`` gives the new ``[R, R theta]``.
+    QR is backward stable, so the estimate keeps ~``eps sqrt(cond P)``
+    accuracy even when ``P`` is extremely ill-conditioned (regressors in
+    absolute encoder counts), where the covariance recursion loses it.
+
+    Parameters
+    ----------
+    theta : (q,) ndarray
+    R : (q, q) ndarray, upper triangular
+    Phi : (N, q) ndarray
+    Y : (N,) ndarray
+    forgetting : float in (0, 1]
+    dtype : ``np.float64`` or ``np.float32``
+        The arithmetic of the QR and the back substitution (LAPACK's d- or s-routines).
+
+    Returns
+    -------
+    theta, R : the estimate and factor after the block; equal, up to
+        round-off, to :func:`rls_reference` from ``P = covariance(R)``.
+    """
+    dtype = np.dtype(dtype)
+    if dtype not in (np.float64, np.float32):
+        raise ValueError(f"dtype must be float64 or float32, got {dtype}")
+    Phi = np.asarray(Phi, dtype)
+    Y = np.asarray(Y, dtype)
+    N, q = Phi.shape
+    if N == 0:
+        return np.array(theta, dtype), np.array(R, dtype)
+    M = np.empty((q + N, q + 1), dtype)
+    M[:q, :q] = R
+    M[:q, q] = R @ theta
+    M[q:, :q] = Phi
+    M[q:, q] = Y
+    if forgetting != 1.0:
+        M[:q] *= np.sqrt(forgetting**N)
+        M[q:] *= np.sqrt(forgetting ** np.arange(N - 1, -1, -1.0))[:, None]
+    # LAPACK directly: the wrappers' checks cost more than the 56 x 14 QR itself
+    geqrf, trtrs = (
+        (lapack.dgeqrf, lapack.dtrtrs) if dtype == np.float64 else (lapack.sgeqrf, lapack.strtrs)
+    )
+    qr, _tau, _work, info = geqrf(M, overwrite_a=1)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"geqrf failed (info={info})")
+    # R factor (Householder vectors below removed), in the arithmetic's own dtype
+    T = (qr[: q + 1] * _upper_mask(q + 1)).astype(dtype, copy=False)
+    Rn = T[:q, :q]
+    theta_new, info = trtrs(Rn, T[:q, q])
+    if info != 0:
+        raise np.linalg.LinAlgError(
+            "singular information factor: no data and no prior in some direction"
+        )
+    return theta_new, Rn

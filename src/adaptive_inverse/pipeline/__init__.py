@@ -1,0 +1,13 @@
+"""Layer 6, the pipeline: checks before work, the study as a whole, its report and paper.
+
+Modules
+-------
+validation  configuration and loop-file checks, naming the key and what is allowed
+scope       which studies apply to a loop, and why the others step aside
+study       one study outside Snakemake (identify -> fit -> seeks), the Python API
+loop_suite  the study's seek runs on loops other than the one it was tuned on
+claims      every sentence of the paper that states a result, as a check
+report      the Snakemake report's table pages
+paper       the paper's build (jupytext -> typst -> PDF)
+cli         the command line
+"""

@@ -1,0 +1,442 @@
+"""The loop suite: the study's seek runs on closed loops other than the one it was tuned on.
+
+``data/loop_suite.yaml`` lists the loops: eq. (10) itself (a ``model_file``) and loops built
+from physical parameters (:func:`build_loop`: actuator, compensator, computation delay,
+discretised with ZOH, as :mod:`.hdd_loop`).  On each loop, with and without the paper
+drive's STW effects (its Dahl pivot friction and its unmodelled structural mode,
+``plant.calibration: paper`` against ``generic``), and on each of ``loop_suite.seeds``
+(identification and seek noise), :func:`run_loop` identifies the loop, fits a model of the
+loop's own orders and runs the variants, as :func:`.study.run_study` does for the study
+itself.  :func:`suite_rows` measures each run (start-up and steady-state mean, p99,
+censored seeks, the structure monitor's changed fraction) and :func:`suite_table` averages
+over the seeds: ``results/tables/loop_suite.csv``.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SuiteError
+
+#: ``loop_suite.stw_effects`` values and how the files and tables name them.
+STW_NAMES = {False: "stw_off", True: "stw_on"}
+#: A suite loop's name, whole (it names the loop's results folder).
+LOOP_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+#: The keys of a built loop's entry (the others: name, description, why, expect).
+BUILD_KEYS = (
+    "dt",
+    "crossover_hz",
+    "modes",
+    "amplifier_hz",
+    "integrator_ratio",
+    "lead_ratio",
+    "delay_samples",
+)
+#: The fit keys a suite entry may set for its loop.
+FIT_KEYS = {"max_iterations", "tolerance"}
+#: The STW's structural mode steps aside on a loop whose Nyquist frequency it is not below
+#: this fraction of (its zero as well): it cannot be placed on that sampler.
+MODE_NYQUIST_FRACTION = 0.95
+
+
+@dataclass(frozen=True)
+class SuiteLoop:
+    """One entry of the suite file."""
+
+    name: str
+    description: str
+    why: str
+    expect: dict
+    model_file: str | None = None
+    build: dict = field(default_factory=dict)
+    #: fit keys this loop needs (``max_iterations``, ``tolerance``), as a user would set them
+    fit: dict = field(default_factory=dict)
+
+    @property
+    def built(self) -> bool:
+        return self.model_file is None
+
+
+def load_suite(path) -> list[SuiteLoop]:
+    """The loops of a suite file, checked: every problem named with the entry and key."""
+    import yaml
+
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise SuiteError(f"{path}: cannot read the loop suite ({exc})") from exc
+    entries = data.get("loops") if isinstance(data, dict) else None
+    if not isinstance(entries, list) or not entries:
+        raise SuiteError(f"{path}: needs a non-empty list 'loops'")
+    loops, problems = [], []
+    for k, e in enumerate(entries):
+        where = f"{path}: loops[{k}]"
+        if not isinstance(e, dict) or not isinstance(e.get("name"), str):
+            problems.append(f"{where}: needs a 'name'")
+            continue
+        where = f"{path}: loop {e['name']!r}"
+        if not LOOP_NAME.fullmatch(e["name"]):
+            problems.append(
+                f"{where}: a suite loop's name is a path segment of its results: letters, "
+                "digits and '_', starting with a letter"
+            )
+            continue
+        expect = e.get("expect", {})
+        want = {"poles", "zeros", "relative_degree", "nmp_zeros"}
+        if not isinstance(expect, dict) or set(expect) != want:
+            problems.append(f"{where}: 'expect' needs exactly {sorted(want)}")
+        if "model_file" in e:
+            extra = sorted(set(e) & set(BUILD_KEYS))
+            if extra:
+                problems.append(f"{where}: a model_file entry has no build keys, got {extra}")
+            build = {}
+        else:
+            missing = [key for key in BUILD_KEYS if key not in e]
+            if missing:
+                problems.append(f"{where}: missing {missing} (or give a model_file)")
+                continue
+            build = {key: e[key] for key in BUILD_KEYS}
+            if not (isinstance(build["dt"], float | int) and 1e-6 <= build["dt"] <= 1e-3):
+                problems.append(f"{where}: dt must be in [1e-6, 1e-3] s, got {build['dt']!r}")
+            elif not 0 < build["crossover_hz"] < 0.25 / build["dt"]:
+                problems.append(
+                    f"{where}: crossover_hz must be in (0, Nyquist/2 = {0.25 / build['dt']:g}) "
+                    f"Hz, got {build['crossover_hz']!r}"
+                )
+            if not (isinstance(build["delay_samples"], int) and 0 <= build["delay_samples"] <= 4):
+                problems.append(f"{where}: delay_samples must be an integer 0..4")
+            for mode in build["modes"]:
+                if not (isinstance(mode, list) and len(mode) == 3):
+                    problems.append(f"{where}: each mode is [frequency Hz, damping, residue]")
+        fit = e.get("fit", {})
+        if not isinstance(fit, dict) or set(fit) - FIT_KEYS:
+            problems.append(f"{where}: 'fit' may set only {sorted(FIT_KEYS)}")
+            fit = {}
+        names = [lp.name for lp in loops]
+        if e["name"] in names:
+            problems.append(f"{where}: the name is used twice")
+        loops.append(
+            SuiteLoop(
+                name=e["name"],
+                description=str(e.get("description", e["name"])),
+                why=" ".join(str(e.get("why", "")).split()),
+                expect=dict(expect) if isinstance(expect, dict) else {},
+                model_file=e.get("model_file"),
+                build=build,
+                fit=dict(fit),
+            )
+        )
+    if problems:
+        raise SuiteError("invalid loop suite:\n  " + "\n  ".join(problems))
+    return loops
+
+
+def selected_loops(section: dict, root):
+    """``(file, loops by name, names run)`` of the config's ``loop_suite`` section, the file
+    found as ``plant.model_file`` is (the working directory, then ``root``); a
+    :class:`.validation.ConfigError` naming the key for a missing file, a bad file or a name
+    the file does not hold."""
+    from ..stw.loop import find_loop_file
+    from .validation import ConfigError
+
+    path = Path(find_loop_file(section["file"], root))
+    if not path.is_file():
+        raise ConfigError(f"loop_suite.file = {section['file']!r}: no such file")
+    try:
+        loops = {lp.name: lp for lp in load_suite(path)}
+    except SuiteError as exc:
+        raise ConfigError(f"loop_suite.file = {section['file']!r}: {exc}") from None
+    unknown = [n for n in section["loops"] if n not in loops]
+    if unknown:
+        raise ConfigError(
+            f"loop_suite.loops: {unknown} not in {section['file']}; allowed: {sorted(loops)}"
+        )
+    for name in section["loops"] or loops:
+        lp = loops[name]
+        if not lp.built and not Path(find_loop_file(lp.model_file, root)).is_file():
+            raise ConfigError(
+                f"loop_suite.file = {section['file']!r}: loop {name!r}: model_file "
+                f"{lp.model_file!r} not found"
+            )
+    return str(path), loops, list(section["loops"]) or list(loops)
+
+
+def build_loop(loop: SuiteLoop):
+    """``(num, den, dt)`` of a built loop (:func:`.hdd_loop.hdd_closed_loop`)."""
+    from ..stw.hdd_loop import hdd_closed_loop
+
+    b = loop.build
+    num, den = hdd_closed_loop(
+        float(b["dt"]),
+        float(b["crossover_hz"]),
+        integrator_ratio=b["integrator_ratio"],
+        lead_ratio=float(b["lead_ratio"]),
+        delay_samples=int(b["delay_samples"]),
+        modes=tuple(tuple(float(x) for x in m) for m in b["modes"]),
+        amplifier_hz=b["amplifier_hz"],
+    )
+    return num, den, float(b["dt"])
+
+
+def loop_structure(num, den) -> dict:
+    """The orders, relative degree and NMP zeros of a loop (the suite file's ``expect``)."""
+    from ..method.inversion import _roots
+
+    zeros = _roots(np.asarray(num, float))
+    return {
+        "poles": int(len(den) - 1),
+        "zeros": int(len(num) - 1),
+        "relative_degree": int(len(den) - len(num)),
+        "nmp_zeros": int(np.sum(np.abs(zeros) > 1.0)),
+    }
+
+
+#: The config sections a suite run reads (its params: a change elsewhere reruns nothing).
+RUN_SECTIONS = (
+    "plant",
+    "identification",
+    "fit",
+    "trajectory",
+    "inverse",
+    "settling",
+    "seeks",
+    "rls",
+    "prefilter",
+    "covariance_reset",
+    "acceptance",
+)
+
+
+def corner_label(corner) -> str:
+    """A ``loop_suite.corners`` entry as its wildcard: ``study``, ``auto`` or the Hz."""
+    if isinstance(corner, str):
+        return corner
+    return f"{float(corner):g}"
+
+
+def suite_config(
+    base: dict,
+    loop_file,
+    closed_loop,
+    stw_effects: bool,
+    seed: int,
+    fit: dict | None = None,
+    corner="study",
+) -> dict:
+    """The study config of one suite run: ``base`` (the study's :data:`RUN_SECTIONS`) on
+    ``loop_file``, a fit of the loop's own orders (and the entry's ``fit`` keys),
+    identification and seek noise ``seed``, the paper's STW effects on or off (the
+    structural mode off where the sampler cannot hold it); resolved for the loop
+    (:func:`.scope.resolve`).  The sections a suite run does not read keep their defaults,
+    and no Fig. 5 example seeks.  ``corner``: a ``loop_suite.corners`` entry (``study``
+    keeps the study's ``prefilter.corner_hz``; ``auto`` is resolved for the loop)."""
+    from ..config.defaults import with_defaults
+    from .scope import resolve
+
+    cfg = with_defaults({k: copy.deepcopy(base[k]) for k in RUN_SECTIONS if k in base})
+    plant = cfg["plant"]
+    plant["model_file"] = str(loop_file)
+    plant["calibration"] = "paper" if stw_effects else "generic"
+    nyquist = 0.5 / closed_loop.dt
+    mode = max(plant["mode_freq_hz"], plant["mode_zero_freq_hz"])
+    if stw_effects and mode >= MODE_NYQUIST_FRACTION * nyquist:
+        plant["mode_freq_hz"] = 0.0
+    cfg["fit"].update(fit or {}, n_poles=closed_loop.order, n_zeros=len(closed_loop.num) - 1)
+    cfg["identification"]["seed"] = int(seed)
+    cfg["seeks"]["seed"] = int(seed)
+    cfg["figures"]["example_seeks"] = []
+    if corner != "study":
+        cfg["prefilter"]["corner_hz"] = corner
+    cfg, _ = resolve(cfg, closed_loop)
+    return cfg
+
+
+def run_rows(run, startup_seeks: int, ideal: int, **labels) -> dict:
+    """One run of the suite measured: start-up and steady-state mean, steady-state p99,
+    censored seeks, the structure monitor's changed percentage, the fixed inverse's share
+    (``adaptive_safe``)."""
+    ts = np.asarray(run.settling, float)
+    k = min(startup_seeks, ts.size - 1)
+    steady = ts[k:]
+    return {
+        **labels,
+        "variant": run.variant,
+        "startup_mean": float(ts[:k].mean()) if k else float("nan"),
+        "steady_mean": float(steady.mean()),
+        "steady_p99": float(np.percentile(steady, 99)),
+        "censored": int(np.sum(run.censored)),
+        "structure_changed_percent": float(100.0 * np.mean(run.structure_changed)),
+        "fixed_held_percent": float(100.0 * np.mean(run.fixed_held))
+        if run.meta.get("acceptance")
+        else float("nan"),
+        "ideal": int(ideal),
+    }
+
+
+def run_loop(
+    base: dict,
+    loop: SuiteLoop,
+    loop_file,
+    stw_effects: bool,
+    seeds,
+    variants,
+    startup_seeks: int,
+    log=None,
+    corner="study",
+) -> list[dict]:
+    """Every seed's runs of ``variants`` on one loop of the suite, at the prefilter
+    ``corner`` (a ``loop_suite.corners`` entry): rows of :func:`run_rows`."""
+    from ..config import params as step_params
+    from ..stw.loop import load_closed_loop
+    from ..stw.seeks import ideal_settling_time, settings_from_params
+    from .study import run_resolved
+    from .validation import ConfigError, cross_problems
+
+    closed = load_closed_loop(loop_file, normalise_dc=base["plant"]["normalise_dc"])
+    rows = []
+    for seed in seeds:
+        cfg = suite_config(base, loop_file, closed, stw_effects, int(seed), loop.fit, corner)
+        where = (
+            f"loop suite: {loop.name}, {STW_NAMES[stw_effects]}, corner "
+            f"{corner_label(corner)}, seed {seed}"
+        )
+        problems = cross_problems(cfg, closed)
+        if problems:
+            raise ConfigError(f"{where}: invalid configuration:\n  " + "\n  ".join(problems))
+        study = run_resolved(cfg, loop_file, list(variants), where=where)
+        settings = settings_from_params(step_params.settings_params(study.config))
+        ideal = ideal_settling_time(study.fit.B, study.fit.A, settings)
+        mode_off = stw_effects and study.config["plant"]["mode_freq_hz"] == 0.0
+        for name in variants:
+            rows.append(
+                run_rows(
+                    study.runs[name],
+                    startup_seeks,
+                    ideal,
+                    loop=loop.name,
+                    stw_effects=STW_NAMES[stw_effects],
+                    corner=corner_label(corner),
+                    corner_hz=float(study.config["prefilter"]["corner_hz"]),
+                    seed=int(seed),
+                    structural_mode="off" if (mode_off or not stw_effects) else "on",
+                )
+            )
+            if log is not None:
+                r = rows[-1]
+                log(
+                    f"{loop.name} {STW_NAMES[stw_effects]} corner {r['corner_hz']:g} Hz "
+                    f"seed {seed} {name}: steady "
+                    f"{r['steady_mean']:.3f}, censored {r['censored']}, changed "
+                    f"{r['structure_changed_percent']:.1f} %"
+                )
+    return rows
+
+
+def read_suite_run(path, loop: str, stw: str, corner: str, seeds, variants):
+    """One ``loop_suite_run`` CSV, checked whole: a row per seed and variant, all of the
+    loop, STW setting and corner its path names.  A truncated or swapped file is refused
+    with its path and the remedy instead of being tabulated as the suite."""
+    from ..io import corrupt_file, read_csv_with
+
+    frame = read_csv_with(path, {"loop", "stw_effects", "corner", "seed", "variant", "steady_mean"})
+    expected = sorted((int(s), str(v)) for s in seeds for v in variants)
+    got = sorted(zip(frame.seed.astype(int), frame.variant.astype(str), strict=True))
+    labels = {
+        "loop": set(frame["loop"].astype(str)),
+        "stw_effects": set(frame.stw_effects.astype(str)),
+        "corner": set(frame.corner.astype(str)),
+    }
+    if got != expected or labels != {"loop": {loop}, "stw_effects": {stw}, "corner": {corner}}:
+        raise corrupt_file(
+            path,
+            f"holds {len(frame)} rows of loop(s) {sorted(labels['loop'])}, "
+            f"{sorted(labels['stw_effects'])}, corner(s) {sorted(labels['corner'])}; its path "
+            f"names {loop}, {stw}, corner {corner} with {len(seeds)} seed(s) x "
+            f"{len(variants)} variant(s) = {len(expected)} rows",
+        )
+    return frame
+
+
+def suite_table(rows, loops: list[SuiteLoop], structures: dict):
+    """``results/tables/loop_suite.csv``: per loop, STW setting and variant, the seeds'
+    means (start-up, steady state, p99, changed structure, fixed inverse's share), the
+    spread of the steady-state mean over the seeds, censored seeks summed over the seeds,
+    and the loop's structure (``structures[name]``: :func:`loop_structure`)."""
+    import pandas as pd
+
+    frame = pd.DataFrame(rows)
+    order = {lp.name: k for k, lp in enumerate(loops)}
+    out = []
+    if "corner" not in frame:  # rows of one corner, the study's
+        frame["corner"], frame["corner_hz"] = "study", float("nan")
+    keys = ["loop", "stw_effects", "corner", "variant"]
+    for (name, stw, corner, variant), g in frame.groupby(keys, sort=False):
+        s = structures[name]
+        out.append(
+            {
+                "loop": name,
+                "description": next(lp.description for lp in loops if lp.name == name),
+                "poles": s["poles"],
+                "zeros": s["zeros"],
+                "relative_degree": s["relative_degree"],
+                "nmp_zeros": s["nmp_zeros"],
+                "dt_us": s["dt_us"],
+                "stw_effects": stw,
+                "structural_mode": g["structural_mode"].iloc[0],
+                "corner": corner,
+                "corner_hz": float(g["corner_hz"].iloc[0]),
+                "variant": variant,
+                "ideal": float(g["ideal"].mean()),
+                "startup_mean": float(g["startup_mean"].mean()),
+                "steady_mean": float(g["steady_mean"].mean()),
+                "steady_spread": float(g["steady_mean"].std(ddof=1)) if len(g) > 1 else 0.0,
+                "steady_p99": float(g["steady_p99"].mean()),
+                "censored": int(g["censored"].sum()),
+                "structure_changed_percent": float(g["structure_changed_percent"].mean()),
+                "fixed_held_percent": float(g["fixed_held_percent"].mean()),
+                "n_seeds": int(len(g)),
+            }
+        )
+    table = pd.DataFrame(out)
+    table["_order"] = table["loop"].map(order)
+    table = table.sort_values(["_order", "stw_effects"], kind="stable").drop(columns="_order")
+    return table.reset_index(drop=True)
+
+
+def safe_against_fixed(table, slack: float = 0.2):
+    """Per loop, STW setting and corner: ``adaptive_safe``'s steady-state mean and censored seeks
+    against the fixed inverse's, and whether it holds (steady mean within ``slack`` samples
+    of the fixed inverse's or below, censored no more): the issue's acceptance check."""
+    import pandas as pd
+
+    rows = []
+    if "corner" not in table:
+        table = table.assign(corner="study")
+    for (name, stw, corner), g in table.groupby(["loop", "stw_effects", "corner"], sort=False):
+        g = g.set_index("variant")
+        if not {"nonadaptive", "adaptive_safe"} <= set(g.index):
+            continue
+        fixed, safe = g.loc["nonadaptive"], g.loc["adaptive_safe"]
+        rows.append(
+            {
+                "loop": name,
+                "stw_effects": stw,
+                "corner": corner,
+                "fixed_steady": fixed.steady_mean,
+                "safe_steady": safe.steady_mean,
+                "excess": safe.steady_mean - fixed.steady_mean,
+                "fixed_censored": int(fixed.censored),
+                "safe_censored": int(safe.censored),
+                "holds": bool(
+                    safe.steady_mean <= fixed.steady_mean + slack
+                    and safe.censored <= fixed.censored
+                ),
+            }
+        )
+    return pd.DataFrame(rows)
