@@ -26,7 +26,7 @@ def test_theta_periodic_amplitude_recovers_a_56_seek_sinusoid():
     theta = np.column_stack(
         [0.3 * np.sin(2 * np.pi * k / 56 + 0.4) + 0.001 * k, 0.1 * np.cos(2 * np.pi * k / 56) - 2.0]
     )
-    assert theta_periodic_amplitude(theta) == pytest.approx(0.2, rel=0.02)
+    assert theta_periodic_amplitude(theta, 56.0) == pytest.approx(0.2, rel=0.02)
 
 
 def test_ideal_metrics_of_eq10_are_the_paper_facts():
@@ -247,7 +247,11 @@ def test_start_up_and_shape_metrics():
     short = MetricContext(ideal=ctx.ideal, example_seeks=(5, 500), startup_seeks=50, B_true=B)
     assert np.isnan(run_metrics(runs, 0.05, 56.0, short)["nonadaptive_examples_leave_band"])
     # the metric's seeks are the paper's, whatever Fig. 5 is asked to draw
-    assert MetricContext(ideal=ctx.ideal).example_seeks == PAPER_EXAMPLE_SEEKS == (552, 572)
+    assert (
+        MetricContext(ideal=ctx.ideal, startup_seeks=50).example_seeks
+        == PAPER_EXAMPLE_SEEKS
+        == (552, 572)
+    )
     rst = runs["adaptive_lpf_reset"].settling
     assert m["reset_steady_std"] == pytest.approx(rst[50:].std(ddof=1))
     assert m["reset_std_without_seek1"] == pytest.approx(rst[1:].std(ddof=1))

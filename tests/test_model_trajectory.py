@@ -88,3 +88,17 @@ def test_sample_time_and_orders_are_the_papers():
     H = paper_model()
     assert H.dt == 68e-6  # Section III-A: T = 68 us
     assert len(H.poles()) == 7 and len(H.zeros()) == 5
+
+
+def test_one_nmp_zero_test_with_its_margin():
+    """``is_nmp``: the one definition of a nonminimum-phase zero, ``|z| > 1 + margin``; the
+    inverse counts a zero on the unit circle (margin < 0), the fit's report does not."""
+    from adaptive_inverse.method.polynomials import UNIT_CIRCLE_TOL, is_nmp, nmp_zeros
+
+    z = np.array([0.5, 1.0, 1.0 + 1e-12, -1.5, 2.0j])
+    assert is_nmp(z).tolist() == [False, False, True, True, True]
+    assert is_nmp(z, -UNIT_CIRCLE_TOL).tolist() == [False, True, True, True, True]
+    assert is_nmp(z, 0.6).tolist() == [False, False, False, False, True]
+    assert is_nmp(z.reshape(1, -1)).shape == (1, 5)
+    B = np.poly([0.5, -1.5, 3.0])
+    assert sorted(nmp_zeros(B).real) == pytest.approx([-1.5, 3.0])

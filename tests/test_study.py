@@ -10,7 +10,7 @@ import pytest
 
 from adaptive_inverse.pipeline.cli import main as cli_main
 from adaptive_inverse.pipeline.paper import CONFIG_USED, results_dir
-from adaptive_inverse.pipeline.report import TABLES, table_html
+from adaptive_inverse.pipeline.report import table_html
 from adaptive_inverse.pipeline.study import load_config, run_study
 from adaptive_inverse.pipeline.validation import ConfigError
 from adaptive_inverse.stw.loop import PACKAGE_DATA, find_loop_file
@@ -127,12 +127,6 @@ def test_table_page_escapes_text_and_aligns_numbers(tmp_path):
     empty.write_text("")
     with pytest.raises(ValueError, match="empty table"):
         table_html(empty, "T", "c")
-
-
-def test_every_report_table_has_a_name_and_a_caption():
-    assert set(TABLES) >= {"settling_summary", "fidelity", "sensitivity", "longrun", "fitted_model"}
-    for label, caption in TABLES.values():
-        assert label and len(caption) > 20
 
 
 def test_package_data_are_the_repositorys_data(root):

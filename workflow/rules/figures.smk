@@ -1,107 +1,49 @@
 # Every figure of the paper, numbered as in the paper (figS*: beyond the paper).
+from adaptive_inverse.config.catalogue import FIG3_AT_HZ, FIGURE, FIGURES, seek_figures
 
-DIAGRAM_CAPTIONS = {
-    "fig01_block_diagram": "Fig. 1. NMP dynamic inversion for settling time reduction.",
-    "fig06_block_diagram": "Fig. 6. Indirect adaptive dynamic inversion.",
-    "fig07_timing_diagram": "Fig. 7. Timing diagram: when phi(i, j) is measured (cached during "
-    "the seek), when theta-hat(i, j) is computed (samples n..kf, after the seek) and when "
-    "theta-hat_inv is updated (once, held over the next seek).",
-}
 
-# what each figure shows, in a few words: the report's label next to its number
-FIGURE_TITLES = {
-    "fig01_block_diagram": "NMP dynamic inversion (block diagram)",
-    "fig02_frf": "identified frequency responses and the fitted model",
-    "fig03_magnitude_vs_track": "closed-loop magnitude versus track",
-    "fig04_settling_nonadaptive": "settling time, fixed inverse",
-    "fig05_trajectories_nonadaptive": "output trajectories, fixed inverse",
-    "fig06_block_diagram": "indirect adaptive dynamic inversion (block diagram)",
-    "fig07_timing_diagram": "timing of measurement, estimation and inversion",
-    "fig08_trajectories_adaptive_baseline": "output trajectories, baseline adaptive",
-    "fig09_theta_adaptive_baseline": "parameter estimates, baseline adaptive",
-    "fig10_trajectories_adaptive_lpf": "output trajectories, adaptive with prefilters",
-    "fig11_settling_adaptive_lpf": "settling time, adaptive with prefilters",
-    "fig12_theta_adaptive_lpf_reset": "parameter estimates, prefilters and covariance resetting",
-    "fig13_settling_adaptive_lpf_reset": "settling time, prefilters and covariance resetting",
-    "figS1_mechanism": "the mechanism: pivot friction in the identification and the seeks",
-    "figS2_settling_adaptive_baseline": "settling time, baseline adaptive",
-    "figS3_theta_adaptive_lpf": "parameter estimates, adaptive with prefilters",
-    "figS4_trajectories_adaptive_lpf_reset": "output trajectories, prefilters and resetting",
-    "figS5_identified_vs_true": "final RLS models against the true loop",
-    "figS6_longrun": "long runs in blocks, with and without leakage",
-    "figS7_inverse_comparison": "NMP inverses compared on the noise-free model",
-    "figS8_nmp_tracking": "NMP zeros of the adaptive estimates, seek by seek",
-    "figS9_population": "a population of drives: settling time and time saved",
-    "figS10_loop_suite": "the loop suite: settling time of each variant on each loop",
-}
+def figure_files(stem):
+    return [f"results/figures/{stem}.pdf", f"results/figures/{stem}.png"]
 
-# figure stem -> (kind, variant, caption); the paper's number where it has one
-SEEK_FIGURES = {
-    "fig04_settling_nonadaptive": (
-        "settling",
-        "nonadaptive",
-        "Fig. 4. Settling time over the single-track seeks with the fixed inverse of the fitted "
-        f"model (d = {config['trajectory']['d']}): synthetic STW and ideal simulation.",
-    ),
-    "fig05_trajectories_nonadaptive": (
-        "trajectories",
-        "nonadaptive",
-        "Fig. 5. Simulated and synthetic-STW output trajectories with the fixed inverse: ideal "
-        "response, average over all seeks and the individual seeks named in the config.",
-    ),
-    "fig08_trajectories_adaptive_baseline": (
-        "trajectories",
-        "adaptive_baseline",
-        "Fig. 8. Output trajectories of all seeks with the baseline adaptive inverse (no prefilter).",
-    ),
-    "fig09_theta_adaptive_baseline": (
-        "theta",
-        "adaptive_baseline",
-        "Fig. 9. Parameter estimates at the end of each seek, baseline adaptive inversion.",
-    ),
-    "fig10_trajectories_adaptive_lpf": (
-        "trajectories",
-        "adaptive_lpf",
-        "Fig. 10. Output trajectories with the adaptive inverse and low-pass prefilters "
-        f"({config['prefilter']['corner_hz']:g} Hz).",
-    ),
-    "fig11_settling_adaptive_lpf": (
-        "settling",
-        "adaptive_lpf",
-        "Fig. 11. Settling time over the seeks, adaptive inversion with low-frequency weighting.",
-    ),
-    "fig12_theta_adaptive_lpf_reset": (
-        "theta",
-        "adaptive_lpf_reset",
-        "Fig. 12. Parameter estimates, adaptive inversion with prefilters and covariance resetting.",
-    ),
-    "fig13_settling_adaptive_lpf_reset": (
-        "settling",
-        "adaptive_lpf_reset",
-        "Fig. 13. Settling time over the seeks, adaptive inversion with prefilters and covariance resetting.",
-    ),
-    "figS2_settling_adaptive_baseline": (
-        "settling",
-        "adaptive_baseline",
-        "Fig. S2 (not in the paper). Settling time over the seeks, baseline adaptive inversion.",
-    ),
-    "figS3_theta_adaptive_lpf": (
-        "theta",
-        "adaptive_lpf",
-        "Fig. S3 (not in the paper). Parameter estimates, adaptive inversion with prefilters, no reset.",
-    ),
-    "figS4_trajectories_adaptive_lpf_reset": (
-        "trajectories",
-        "adaptive_lpf_reset",
-        "Fig. S4 (not in the paper). Output trajectories with prefilters and covariance resetting.",
-    ),
-}
-SEEK_FIGURES = {stem: spec for stem, spec in SEEK_FIGURES.items() if spec[1] in VARIANTS}
+
+def frf_file(seed=ID_SEED):
+    return f"results/identification/seed{seed}/frf.npz"
+
+
+SEEK_FIGURES = seek_figures(VARIANTS)
+
+
+def example_seeks(wildcards):
+    """Fig. 5 highlights the configured individual seeks; the other figures none."""
+    return config["figures"]["example_seeks"] if wildcards.stem.startswith("fig05") else []
+
+
+def seek_figure_run(wildcards):
+    """The main run drawn by a seek figure."""
+    return seek_run(SEEK_FIGURES[wildcards.stem].variant)
+
+
+def seek_figure_kind(wildcards):
+    return SEEK_FIGURES[wildcards.stem].kind
+
+
+def caption(wildcards):
+    """A figure's caption from the catalogue, with the config's values filled in."""
+    names = dict(wildcards.items())
+    return FIGURE[names.get("stem") or names["diagram"]].caption_for(config)
+
+
+def diagram_sizes(wildcards):
+    """The timing diagram (Fig. 7) is drawn with the model order and k_f; the others need nothing."""
+    if wildcards.diagram == "fig07_timing_diagram":
+        return {"n": config["fit"]["n_poles"], "kf": config["seeks"]["kf"]}
+    return {}
+
+
+DIAGRAMS = [f.stem for f in FIGURES if f.kind == "diagram"]
 
 OTHER_FIGURES = [
-    "fig01_block_diagram",
-    "fig06_block_diagram",
-    "fig07_timing_diagram",
+    *DIAGRAMS,
     "fig02_frf",
     "fig03_magnitude_vs_track",
 ]
@@ -112,7 +54,7 @@ ALL_FIGURES = [f for stem in [*OTHER_FIGURES, *SEEK_FIGURES] for f in figure_fil
 
 wildcard_constraints:
     stem="|".join(SEEK_FIGURES) or "none",
-    diagram="|".join(DIAGRAM_CAPTIONS),
+    diagram="|".join(DIAGRAMS),
 
 
 rule block_diagram:
@@ -127,7 +69,7 @@ rule block_diagram:
     benchmark:
         "results/benchmarks/figures/{diagram}.tsv"
     params:
-        caption=diagram_caption,
+        caption=caption,
         sizes=diagram_sizes,
     script:
         "../scripts/block_diagram.py"
@@ -148,9 +90,7 @@ rule figure_frf:
     benchmark:
         "results/benchmarks/figures/fig02_frf.tsv"
     params:
-        caption="Fig. 2. Identified frequency responses of the synthetic STW closed loop at every "
-        "track (grey), the weighted least-squares model fit, and the true loop it is built on "
-        "(plant.model_file; by default the paper's eq. 10).",
+        caption=FIGURE["fig02_frf"].caption_for(config),
         normalise_dc=config["plant"]["normalise_dc"],
     script:
         "../scripts/figure_frf.py"
@@ -169,9 +109,8 @@ rule figure_magnitude_vs_track:
     benchmark:
         "results/benchmarks/figures/fig03_magnitude_vs_track.tsv"
     params:
-        caption="Fig. 3. Closed-loop frequency magnitude, mean removed, at 100, 1000 and 3000 Hz "
-        "over the identified tracks: the encoder's "
-        f"{config['plant']['encoder_period']:g}-track period.",
+        caption=FIGURE["fig03_magnitude_vs_track"].caption_for(config),
+        at_hz=FIG3_AT_HZ,
     script:
         "../scripts/figure_magnitude_vs_track.py"
 
@@ -191,7 +130,7 @@ rule seek_figure:
         "results/benchmarks/figures/{stem}.tsv"
     params:
         kind=seek_figure_kind,
-        caption=seek_figure_caption,
+        caption=caption,
         example_seeks=example_seeks,
         settings=settings_params(),
     script:
@@ -212,8 +151,7 @@ rule figure_identified_vs_true:
     benchmark:
         "results/benchmarks/figures/figS5_identified_vs_true.tsv"
     params:
-        caption="Fig. S5 (diagnostic, not in the paper). Frequency response of each adaptive "
-        "variant's final RLS model against the true closed loop at the last seek's track.",
+        caption=FIGURE["figS5_identified_vs_true"].caption_for(config),
         plant=config["plant"],
     script:
         "../scripts/figure_identified_vs_true.py"

@@ -1,6 +1,19 @@
 # Long runs: far more seeks than the paper's 1000, on the main noise seed; the
 # adaptive variants as configured, and adaptive_lpf_reset with leakage.
 
+
+def longrun_params(wildcards):
+    """A long run: its variant's sections, longrun.n_seeks, and the leak for the remedy run."""
+    variant = wildcards.longrun.removesuffix("_leak")
+    params = seek_params(variant)
+    params["seeks"] = {**params["seeks"], "n_seeks": config["longrun"]["n_seeks"]}
+    params["label"] = wildcards.longrun
+    params["seed"] = MAIN_SEED
+    if wildcards.longrun.endswith("_leak"):
+        params["rls"] = {**params["rls"], "leak": config["longrun"]["leak"]}
+    return params
+
+
 LONGRUN = config["longrun"]
 LONGRUNS = [
     *LONGRUN["variants"],
@@ -49,7 +62,6 @@ rule longrun_table:
         block=LONGRUN["block_seeks"],
         settings=settings_params(),
         period=config["plant"]["encoder_period"],
-        caption="Fig. S6 (not in the paper). Long runs in blocks: mean settling time and the "
-        "seeks slower than the ideal + 1 sample per block, with and without leakage.",
+        caption=FIGURE["figS6_longrun"].caption_for(config),
     script:
         "../scripts/longrun_table.py"

@@ -1,6 +1,13 @@
 # The paper: paper/paper.md (a jupytext notebook) executed against results/,
 # rendered to a self-contained HTML (MathML maths, figures embedded) and a PDF.
 
+
+def study_config():
+    """The config without the records for the report (BUILD_KEY, SCOPE_KEY): what the
+    results depend on."""
+    return {key: value for key, value in config.items() if key not in (BUILD_KEY, SCOPE_KEY)}
+
+
 PAPER_INPUTS = {
     "source": workflow_file("paper/paper.md"),
     "figures": ALL_FIGURES,

@@ -1,8 +1,22 @@
 # The Snakemake report: the workflow's description (workflow/report/workflow.rst),
 # the paper, every table as an HTML page and every figure, each with a category
 # and labels (the paper's figure and table numbers) so a reader finds it in one click.
+from adaptive_inverse.config.catalogue import TABLE as TABLES
 
-from adaptive_inverse.pipeline.report import TABLES
+
+def table_title(wildcards):
+    """A report table's name: the paper's table number where it has one."""
+    return TABLES[wildcards.table].label
+
+
+def table_caption(wildcards):
+    return TABLES[wildcards.table].caption
+
+
+def table_labels(wildcards):
+    """The report's columns for a table: its name and its file."""
+    return {"table": table_title(wildcards), "file": f"{wildcards.table}.csv"}
+
 
 # every table of results/tables the report shows (each made by its own rule)
 REPORT_TABLES = [f"results/report/tables/{stem}.html" for stem in TABLES]

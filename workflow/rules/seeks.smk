@@ -4,6 +4,19 @@
 # the nonadaptive runs are split by the fit they use.
 
 
+def main_run(wildcards):
+    """The main run (main noise seed, main identification) of ``{anyvariant}``."""
+    return seek_run(wildcards.anyvariant)
+
+
+def seed_wildcard(wildcards):
+    return [int(wildcards.seed)]
+
+
+def adaptive_seek_params(wildcards):
+    return seek_params(wildcards.variant)
+
+
 rule seek_runs:
     """All runs of one adaptive variant: the main noise seed and the fidelity seeds (each
     with its identification's fit: the structure monitor's reference, adaptive_safe's

@@ -4,7 +4,7 @@ from adaptive_inverse.io import FRF_MEMBERS, load_npz, log_to, save_figure
 from adaptive_inverse.plots.figures import fig3_magnitude_vs_track
 from adaptive_inverse.stw.identification import magnitude_vs_track
 
-AT_HZ = (100.0, 1000.0, 3000.0)
+AT_HZ = tuple(snakemake.params.at_hz)  # the catalogue's, as its caption says
 with log_to(snakemake.log[0]):
     frf = load_npz(snakemake.input.frf, finite=FRF_MEMBERS)
     mags = magnitude_vs_track(frf["freqs_hz"], frf["H"], AT_HZ)

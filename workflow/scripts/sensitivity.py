@@ -2,8 +2,8 @@
 
 import pandas as pd
 
+from adaptive_inverse.config.params import SCENARIO_SECTIONS
 from adaptive_inverse.io import load_scenario_fits, log_to, save_csv
-from adaptive_inverse.pipeline.validation import SCENARIO_SECTIONS
 from adaptive_inverse.studies.fidelity import MetricContext, scenario_metrics
 from adaptive_inverse.stw.loop import load_closed_loop
 from adaptive_inverse.stw.seeks import ideal_response, load_run, settings_from_params

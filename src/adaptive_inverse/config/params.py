@@ -57,3 +57,23 @@ def settings_params(config: dict) -> dict:
         **sections(config, "trajectory", "inverse", "settling"),
         "fit": model_orders(config),
     }
+
+
+#: The config sections a sensitivity scenario may override.
+SCENARIO_SECTIONS = ("plant", "identification", "rls", "prefilter")
+
+
+def scenario_section(config: dict, scenario: dict, section: str) -> dict:
+    """A config section with a sensitivity scenario's overrides: the one merge of a
+    scenario, for the rules' params and for its checks.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config.
+    scenario : dict
+        One entry of ``sensitivity.scenarios`` (its sections override the config's keys).
+    section : str
+        The section's name.
+    """
+    return {**config[section], **scenario.get(section, {})}

@@ -72,3 +72,58 @@ def module_imports(package: Path, mod: str) -> set[str]:
                     if module_file(package, candidate).is_file():
                         found.add(candidate)
     return found
+
+
+class SourceFiles:
+    """The rules' ``src()``: the source files of package modules and of all they import.
+
+    Declared as a rule's inputs, so a code change reruns exactly the rules whose scripts
+    use that code.  The schema is an input wherever :mod:`.defaults` (which reads it) is.
+
+    Parameters
+    ----------
+    package : Path
+        The package's directory (``src/adaptive_inverse``).
+    name : callable
+        How a rule names a file (a path relative to the working directory, or absolute when
+        the workflow runs as a module of another).
+    """
+
+    def __init__(self, package: Path, name=str):
+        self.package = Path(package)
+        self.name = name
+        self._imports: dict[str, set[str]] = {}
+        self._files: dict[tuple, list[str]] = {}
+
+    def __call__(self, *mods: str) -> list[str]:
+        """The files of modules ``mods`` (dotted below the package: ``"stw.seeks"``).
+
+        Raises
+        ------
+        ValueError
+            If a module is not in the package.
+        """
+        key = tuple(sorted(mods))
+        if key not in self._files:
+            self._files[key] = self._walk(key)
+        return list(self._files[key])
+
+    def _walk(self, mods) -> list[str]:
+        unknown = [m for m in mods if not module_file(self.package, m).is_file()]
+        if unknown:
+            raise ValueError(f"src(): no module {unknown} in {self.package} (dotted: 'stw.seeks')")
+        todo, seen = [*mods, "__init__"], set()
+        while todo:
+            mod = todo.pop()
+            if mod in seen:
+                continue
+            seen.add(mod)
+            if mod not in self._imports:
+                self._imports[mod] = module_imports(self.package, mod)
+            todo.extend(self._imports[mod])
+            if "." in mod:  # importing it runs its subpackage's __init__
+                todo.append(mod.rsplit(".", 1)[0] + ".__init__")
+        files = [module_file(self.package, m) for m in seen]
+        if "config.defaults" in seen:
+            files.append(self.package / "schemas" / "config.schema.yaml")
+        return sorted(self.name(f) for f in files)

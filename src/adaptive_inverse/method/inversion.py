@@ -35,7 +35,7 @@ from scipy.linalg import lapack
 
 from ..errors import InversionError
 from .filtering import convolve_rows
-from .polynomials import trim_leading_zeros
+from .polynomials import UNIT_CIRCLE_TOL, is_nmp, trim_leading_zeros
 
 
 @dataclass(frozen=True)
@@ -89,7 +89,7 @@ class Inverse:
         return fir
 
 
-def split_zeros(B, unit_circle_tol: float = 1e-9):
+def split_zeros(B, unit_circle_tol: float = UNIT_CIRCLE_TOL):
     """Partition ``B`` into ``B_m`` (with ``b_0``) and monic ``B_n`` (eq. 2-5).
 
     Returns
@@ -104,7 +104,7 @@ def split_zeros(B, unit_circle_tol: float = 1e-9):
 def _split(B, unit_circle_tol):
     """:func:`split_zeros` of a polynomial with nonzero leading coefficient."""
     zeros = _roots(B)
-    nmp = np.abs(zeros) > 1.0 - unit_circle_tol
+    nmp = is_nmp(zeros, -unit_circle_tol)
     zeros_mp, zeros_nmp = zeros[~nmp], zeros[nmp]
     Bm = B[0] * _poly(zeros_mp)
     Bn = _poly(zeros_nmp)
@@ -169,7 +169,7 @@ def taylor_coefficients(Bn, order: int) -> np.ndarray:
 
 
 def taylor_inverse(
-    B, A, taylor_order: int = 0, unit_circle_tol: float = 1e-9, dc_tol: float = 1e-9
+    B, A, taylor_order: int = 0, unit_circle_tol: float = UNIT_CIRCLE_TOL, dc_tol: float = 1e-9
 ) -> Inverse:
     """The zero-order (or ``m_T``-order) Taylor NMP inverse, eq. (7)-(8).
 

@@ -16,6 +16,45 @@ if TYPE_CHECKING:  # python-control is imported only where a TransferFunction is
     import control
 
 
+#: A zero within this of the unit circle counts as on it: the inverse treats it as NMP and
+#: inverts it stably (:func:`is_nmp` with ``margin=-UNIT_CIRCLE_TOL``).
+UNIT_CIRCLE_TOL = 1e-9
+
+
+def is_nmp(zeros, margin: float = 0.0) -> np.ndarray:
+    """Which zeros are nonminimum phase: ``|z| > 1 + margin`` (elementwise, any shape).
+
+    Parameters
+    ----------
+    zeros : array_like of complex
+        The zeros.
+    margin : float
+        ``0`` counts the zeros strictly outside the unit circle; a negative margin also
+        counts those within ``|margin|`` of it (the inverse's choice, eq. 2: a zero on the
+        circle cannot be inverted causally); a positive one leaves near-circle zeros out
+        (the fit's report, ``fit.nmp_tol``).
+
+    Returns
+    -------
+    ndarray of bool
+    """
+    return np.abs(zeros) > 1.0 + margin
+
+
+def nmp_zeros(B, margin: float = 0.0) -> np.ndarray:
+    """The zeros of ``B`` that :func:`is_nmp` counts.
+
+    Parameters
+    ----------
+    B : array_like
+        The numerator, descending powers of ``z``.
+    margin : float
+        As for :func:`is_nmp`.
+    """
+    z = np.roots(np.asarray(B, float))
+    return z[is_nmp(z, margin)]
+
+
 def polymul(*polys) -> np.ndarray:
     """Product of polynomials (descending powers)."""
     return reduce(np.convolve, [np.atleast_1d(np.asarray(p, float)) for p in polys])

@@ -75,7 +75,7 @@ def periodic_amplitude(x, period: float, axis: int = -1) -> np.ndarray:
     return amp.reshape(x.shape[:-1])
 
 
-def periodicity_peak_ratio(x, period: float = 56.0) -> float:
+def periodicity_peak_ratio(x, period: float) -> float:
     """Power at ``1/period`` cycles/sample over the median power of the others.
 
     ``x`` is demeaned, and its periodogram is evaluated on the FFT grid of

@@ -27,13 +27,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .inversion import _roots
-from .polynomials import trim_leading_zeros
+from .polynomials import UNIT_CIRCLE_TOL, is_nmp, trim_leading_zeros
 
 #: The distance (in the z-plane) below which a zero and a pole count as cancelled
 #: (the default of ``rls.guard_cancellation``).
 CANCELLATION = 1e-3
 #: As :func:`.inversion.taylor_inverse`: a zero is NMP when ``|z| > 1 - UNIT_CIRCLE_TOL``.
-UNIT_CIRCLE_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -57,7 +56,7 @@ class Structure:
         z = _roots(trim_leading_zeros(np.asarray(B, float)))
         p = _roots(A)
         return cls(
-            n_nmp=int(np.sum(np.abs(z) > 1.0 - UNIT_CIRCLE_TOL)),
+            n_nmp=int(np.sum(is_nmp(z, -UNIT_CIRCLE_TOL))),
             cancelled_pairs=int(_cancelled(z[None], A[None], cancellation)[0]),
             max_pole=float(np.abs(p).max()) if p.size else 0.0,
         )
@@ -171,7 +170,7 @@ def monitor_run(
         # theta_to_polys of every row at once (eq. 13): A = [1, a_1..a_n], B = [b_0..b_m]
         est = thetas[rows]
         zb = stacked_roots(est[:, n:])
-        est_nmp[rows] = np.sum(np.abs(zb) > 1.0 - UNIT_CIRCLE_TOL, axis=1)
+        est_nmp[rows] = np.sum(is_nmp(zb, -UNIT_CIRCLE_TOL), axis=1)
         pairs = np.zeros(S, int)
         A_rows = np.concatenate((np.ones((rows.size, 1)), est[:, :n]), axis=1)
         pairs[rows] = _cancelled(zb, A_rows, cancellation)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def desired_trajectory(d: int = 3, length: int | None = None) -> np.ndarray:
+def desired_trajectory(d: int, length: int | None = None) -> np.ndarray:
     """Samples of the desired single-track trajectory ``y_d(k)`` of eq. (1).
 
     ``Y_D(z) = (1/(2 d^2)) (z+1)/(z-1) (sum_{i<d} z^i)^2 / z^{2d-1}``: the

@@ -187,13 +187,14 @@ def build_loop(loop: SuiteLoop):
 def loop_structure(num, den) -> dict:
     """The orders, relative degree and NMP zeros of a loop (the suite file's ``expect``)."""
     from ..method.inversion import _roots
+    from ..method.polynomials import is_nmp
 
     zeros = _roots(np.asarray(num, float))
     return {
         "poles": int(len(den) - 1),
         "zeros": int(len(num) - 1),
         "relative_degree": int(len(den) - len(num)),
-        "nmp_zeros": int(np.sum(np.abs(zeros) > 1.0)),
+        "nmp_zeros": int(np.sum(is_nmp(zeros))),
     }
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import jsonschema
 import yaml
 
+from ..config.params import SCENARIO_SECTIONS, scenario_section
 from ..config.schema_text import _allowed, _range
 from ..errors import ConfigError
 
@@ -586,10 +587,6 @@ def population_problems(config: dict, loop=None) -> list[str]:
     return lines
 
 
-#: The config sections a sensitivity scenario may override.
-SCENARIO_SECTIONS = ("plant", "identification", "rls", "prefilter")
-
-
 #: The names of the sensitivity table's own first row (rule sensitivity).
 BASE_SCENARIOS = ("calibrated (config)", "as configured")
 
@@ -610,7 +607,7 @@ def scenario_problems(config: dict, loop=None) -> list[str]:
         names.add(name)
         merged = {
             **config,
-            **{sec: {**config[sec], **sc.get(sec, {})} for sec in SCENARIO_SECTIONS},
+            **{sec: scenario_section(config, sc, sec) for sec in SCENARIO_SECTIONS},
             "sensitivity": {**config["sensitivity"], "scenarios": []},
         }
         where = f"sensitivity.scenarios[{k}] ({sc.get('name', '?')})"

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..method.polynomials import is_nmp, nmp_zeros
 from ..method.settling import periodicity_peak_ratio, settling_time
 from ..method.structure import changed_percent
 from ..stw.seeks import SeekRun
@@ -34,8 +35,8 @@ class MetricContext:
     """
 
     ideal: np.ndarray
+    startup_seeks: int  # the config's (no default here: the schema holds it)
     example_seeks: tuple[int, ...] = PAPER_EXAMPLE_SEEKS
-    startup_seeks: int = 100
     B_true: np.ndarray | None = None
 
 
@@ -51,7 +52,7 @@ def convergence_seek(ts, ideal: int, span: int = 10, slack: int = 1) -> float:
     return float(ok[0] + 1) if ok.size else float("nan")
 
 
-def theta_periodic_amplitude(theta, period: float = 56.0) -> float:
+def theta_periodic_amplitude(theta, period: float) -> float:
     """Mean over components of the amplitude of the ``period``-seek sinusoid in
     ``theta`` (S, q), after removing each component's mean and linear trend."""
     theta = np.asarray(theta, float)
@@ -76,12 +77,6 @@ def ideal_metrics(ideal_y, window: float) -> dict:
         "ideal_settling": int(settling_time(y, 1.0, window).samples),
         "ideal_exact_after": int(off[-1]) if off.size else -1,
     }
-
-
-def nmp_zeros(B) -> np.ndarray:
-    """Zeros of ``B`` outside the unit circle."""
-    z = np.roots(np.asarray(B, float))
-    return z[np.abs(z) > 1]
 
 
 def nmp_zero_distance(B_fit, B_true) -> float:
@@ -397,7 +392,7 @@ def nmp_tracking(run: SeekRun, B_true) -> dict:
     for theta in run.theta:
         B, _ = theta_to_polys(theta, n, m)
         zeros = np.roots(B)
-        est = zeros[np.abs(zeros) > 1]
+        est = zeros[is_nmp(zeros)]
         rows["n_nmp"].append(int(est.size))
         rows["distance"].append(
             float(max(np.abs(zeros - z).min() for z in true)) if true.size else 0.0

@@ -34,6 +34,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..method.polynomials import bandwidth_hz
 from ..stw.loop import ClosedLoop
 
 if TYPE_CHECKING:
@@ -79,16 +80,6 @@ class PopulationSpread:
         )
 
 
-def bandwidth_hz(B, A, dt: float) -> float:
-    """The closed loop's -3 dB bandwidth (Hz): where ``|H|`` first falls below
-    ``|H(1)|/sqrt(2)`` (the Nyquist frequency if it never does)."""
-    f = np.linspace(1.0, 0.5 / dt, 8192)
-    z = np.exp(2j * np.pi * f * dt)
-    mag = np.abs(np.polyval(B, z) / np.polyval(A, z))
-    below = np.flatnonzero(mag < abs(np.polyval(B, 1.0) / np.polyval(A, 1.0)) / np.sqrt(2))
-    return float(f[below[0]]) if below.size else 0.5 / dt
-
-
 def pole_frequency(p, dt: float) -> tuple[float, float]:
     """Natural frequency (Hz) and damping ratio of a discrete pole (``s = ln(p)/T``)."""
     s = np.log(complex(p)) / dt
@@ -105,6 +96,8 @@ def dominant_pair(B, A, dt: float) -> complex | None:
     if upper.size == 0:
         return None
     bw = bandwidth_hz(B, A, dt)
+    if not np.isfinite(bw):  # |H| never falls 3 dB: the pair nearest the Nyquist frequency
+        bw = 0.5 / dt
     freq = np.array([pole_frequency(p, dt)[0] for p in upper])
     return complex(upper[np.argmin(np.abs(freq - bw))])
 

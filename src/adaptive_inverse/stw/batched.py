@@ -47,7 +47,7 @@ from ..method.filtering import command_steps, convolve_rows, step_contributions
 from ..method.inversion import InversionError
 from ..method.nmp_inverses import nmp_inverse
 from ..method.online_d import choose_d
-from ..method.polynomials import theta_to_polys
+from ..method.polynomials import UNIT_CIRCLE_TOL, is_nmp, theta_to_polys
 from ..method.prefilter import ButterworthPrefilter, NoPrefilter
 from ..method.rls import fixed_gain_block, rls_reference, stacked_regressors, unity_gain_theta
 from ..method.settling import settling_time
@@ -335,7 +335,7 @@ def batched_inverse(
     m: int,
     method: str = "taylor",
     taylor_order: int = 0,
-    unit_circle_tol: float = 1e-9,
+    unit_circle_tol: float = UNIT_CIRCLE_TOL,
     dc_tol: float = 1e-9,
 ) -> BatchedInverse:
     """:func:`.nmp_inverses.nmp_inverse` of the RLS estimates ``theta`` (D, n+m+1) (eq. 13).
@@ -350,7 +350,7 @@ def batched_inverse(
     A = np.concatenate((np.ones((D, 1)), th[:, :n]), axis=1)
     B = th[:, n:]
     z = _zeros(B)
-    nmp = np.abs(z) > 1.0 - unit_circle_tol
+    nmp = is_nmp(z, -unit_circle_tol)
     s = nmp.sum(axis=1)
     Bm = B[:, :1] * _poly_left(z, ~nmp)  # degree m - s, left-aligned
     Bu = _poly_left(z, nmp)  # monic, degree s

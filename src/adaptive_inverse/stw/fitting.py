@@ -46,7 +46,7 @@ from scipy.linalg import null_space
 
 from ..config.defaults import DEFAULTS
 from ..errors import FitError
-from ..method.polynomials import bandwidth_hz, dc_gain, freqresp, tf_polys
+from ..method.polynomials import bandwidth_hz, dc_gain, freqresp, is_nmp, tf_polys
 
 _F = DEFAULTS["fit"]
 
@@ -414,7 +414,7 @@ def fit_report(result: FitResult, freqs_hz, H_tracks, reference, nmp_tol: float 
     """
     B, A = result.B, result.A
     zeros, poles = np.roots(B).astype(complex), np.roots(A).astype(complex)
-    nmp = np.abs(zeros) > 1.0 + nmp_tol
+    nmp = is_nmp(zeros, nmp_tol)
     H_tracks = np.atleast_2d(np.asarray(H_tracks, complex))
     H_fit = freqresp(B, A, freqs_hz, result.dt)
     ref = tf_polys(reference) if hasattr(reference, "num") else reference

@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import LoopFileError
+from ..method.polynomials import is_nmp
 
 
 @dataclass(frozen=True)
@@ -94,7 +95,7 @@ class ClosedLoop:
     def nmp_zeros(self) -> np.ndarray:
         """Zeros outside the unit circle."""
         z = self.zeros()
-        return z[np.abs(z) > 1.0]
+        return z[is_nmp(z)]
 
     def tf(self):
         """The loop as a ``control.TransferFunction``."""
