@@ -18,7 +18,7 @@ def root():
 def study(tmp_path_factory):
     """The small study (.test/config/config.yaml) run end to end in a scratch copy of the
     workflow, once per session: the end-to-end tests read it, copy it before changing it."""
-    from pipeline import TEST_CONFIG, copy_tree, snakemake
+    from snakemake_runs import TEST_CONFIG, copy_tree, snakemake
 
     work = copy_tree(tmp_path_factory.mktemp("study"))
     snakemake(work, "--configfile", TEST_CONFIG)

@@ -66,11 +66,9 @@ _EXPORTS = {
         "ideal_response",
         "paper_variant",
         "run_seeks",
-        "load_run",
-        "save_run",
-        "settings_from_config",
-        "variant_from_config",
     ],
+    "stw.run_config": ["settings_from_config", "variant_from_config"],
+    "stw.run_files": ["load_run", "save_run", "seek_table"],
     "config.variants": ["VARIANTS", "VARIANT_SECTIONS"],
     "method.settling": [
         "Settling",

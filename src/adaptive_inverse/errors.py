@@ -6,13 +6,29 @@ hits one logs its message and exits; :func:`.io.log_to`), with the builtin it al
 here under the same name (``adaptive_inverse.method.inversion.InversionError`` is this one).
 """
 
+__all__ = [
+    "BatchError",
+    "ClaimFailed",
+    "ConfigError",
+    "CorruptFileError",
+    "FitError",
+    "FixedPointError",
+    "InversionError",
+    "LoopFileError",
+    "PaperBuildError",
+    "RunError",
+    "StudyError",
+    "SuiteError",
+]
+
 
 class StudyError(Exception):
     """A step cannot go on; the message names the file or key and the remedy."""
 
 
 class ConfigError(StudyError, ValueError):
-    """The configuration is invalid; the message lists every problem (:mod:`.validation`)."""
+    """The configuration is invalid; the message lists every problem
+    (:mod:`~adaptive_inverse.pipeline.validation`)."""
 
 
 class CorruptFileError(StudyError, ValueError):
@@ -53,7 +69,17 @@ class PaperBuildError(StudyError, RuntimeError):
 
 class ClaimFailed(StudyError, AssertionError):
     """An asserted claim of the paper is false on the results it is built from
-    (:class:`.claims.Claim`: its name, the numbers it rests on, the sentence)."""
+    (:class:`~adaptive_inverse.pipeline.claims.Claim`: its name, the numbers it rests on, the
+    sentence).
+
+    Parameters
+    ----------
+    claim : Claim
+        The claim that does not hold (:class:`~adaptive_inverse.pipeline.claims.Claim`); kept as
+        ``self.claim``. The
+        message quotes its ``claim`` (name), ``evidence`` and ``printed`` (the sentence the
+        paper would print).
+    """
 
     def __init__(self, claim):
         self.claim = claim

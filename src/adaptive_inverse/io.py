@@ -24,6 +24,26 @@ import numpy as np
 
 from .errors import CorruptFileError, StudyError
 
+__all__ = [
+    "FIXED_ZIP_TIME",
+    "FRF_MEMBERS",
+    "CorruptFileError",
+    "atomic_write",
+    "corrupt_file",
+    "damaged_results",
+    "load_json",
+    "load_model",
+    "load_npz",
+    "load_scenario_fits",
+    "log_to",
+    "read_csv_with",
+    "read_seek_table",
+    "save_csv",
+    "save_figure",
+    "save_json",
+    "save_npz",
+]
+
 FIXED_ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 
 #: Members of an identification result (``results/identification/seed*/frf.npz``).
@@ -31,7 +51,21 @@ FRF_MEMBERS = ("tracks", "freqs_hz", "H", "variance", "dt")
 
 
 def corrupt_file(path, problem: str) -> CorruptFileError:
-    """The error for an unusable intermediate: its path, the problem and the remedy."""
+    """The error for an unusable intermediate: its path, the problem and the remedy.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file that cannot be used (named first in the message).
+    problem : str
+        What is wrong with it (``"missing"``, ``"an empty .npz"``, ...).
+
+    Returns
+    -------
+    CorruptFileError
+        The error, not raised: its message is ``"<path>: <problem> -- delete it and run
+        snakemake again ..."``, the remedy of a rebuilt intermediate.
+    """
     return CorruptFileError(
         f"{path}: {problem} -- delete it and run snakemake again (it is "
         "rebuilt), or rerun its rule with --forcerun <rule>"
@@ -41,7 +75,20 @@ def corrupt_file(path, problem: str) -> CorruptFileError:
 @contextlib.contextmanager
 def atomic_write(path):
     """Yield a unique temporary path beside ``path``; on success flush it to disk and
-    rename it to ``path``; on any failure remove it."""
+    rename it to ``path``; on any failure remove it.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write. Its directory is created if missing; the temporary file is
+        ``.<name>.<random>.part`` in that directory, so the rename stays on one file
+        system. The file is left with mode ``0o644``.
+
+    Yields
+    ------
+    Path
+        The temporary file to write to (it exists, empty, when the block starts).
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".part")
@@ -62,7 +109,19 @@ def atomic_write(path):
 
 
 def save_npz(path, **arrays) -> None:
-    """Write arrays to an uncompressed ``.npz`` with fixed member timestamps."""
+    """Write arrays to an uncompressed ``.npz`` with fixed member timestamps.
+
+    The members are written in sorted order, each dated :data:`FIXED_ZIP_TIME` with mode
+    ``0o644``, so the same arrays give the same bytes (written by :func:`atomic_write`).
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``.npz`` file to write.
+    **arrays : array_like
+        The members, by name (member ``<name>.npy``); object arrays are refused (no
+        pickles).
+    """
     with atomic_write(path) as tmp, zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_STORED) as zf:
         for name in sorted(arrays):
             buf = io.BytesIO()
@@ -74,7 +133,29 @@ def save_npz(path, **arrays) -> None:
 
 def load_npz(path, require=(), finite=()) -> dict:
     """Read a ``.npz`` into a plain dict of arrays (:class:`CorruptFileError` if it cannot,
-    if a member named in ``require`` is missing, or one named in ``finite`` holds NaN or inf)."""
+    if a member named in ``require`` is missing, or one named in ``finite`` holds NaN or inf).
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``.npz`` file (read without pickles).
+    require : iterable of str
+        Members that must be present.
+    finite : iterable of str
+        Members that must be present and, if of a float or complex dtype, hold no NaN or
+        inf (members of other dtypes are only checked to be present).
+
+    Returns
+    -------
+    dict
+        ``{member name: numpy.ndarray}`` of every member of the file.
+
+    Raises
+    ------
+    CorruptFileError
+        If the file is missing, not a readable ``.npz``, holds no member, lacks a member
+        named in ``require`` or ``finite``, or a ``finite`` member is not finite.
+    """
     try:
         with np.load(path, allow_pickle=False) as data:
             out = {k: data[k] for k in data.files}
@@ -116,13 +197,43 @@ def _jsonable(obj):
 
 
 def save_json(path, obj) -> None:
+    """Write ``obj`` as JSON: keys sorted, indented by 2, a final newline.
+
+    NumPy arrays and scalars are written as lists and plain numbers, tuples as lists,
+    dictionary keys as strings and a complex number as ``{"re": ..., "im": ...}``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write (by :func:`atomic_write`).
+    obj : object
+        What to write: dicts, lists, tuples, numbers, strings, None, NumPy arrays and
+        scalars, nested.
+    """
     with atomic_write(path) as tmp, open(tmp, "w") as fh:
         json.dump(_jsonable(obj), fh, indent=2, sort_keys=True)
         fh.write("\n")
 
 
 def load_json(path):
-    """Read a JSON file (:class:`CorruptFileError` naming it if it cannot)."""
+    """Read a JSON file (:class:`CorruptFileError` naming it if it cannot).
+
+    Parameters
+    ----------
+    path : str or Path
+        The JSON file.
+
+    Returns
+    -------
+    object
+        The parsed content (dicts, lists, numbers, strings, None).
+
+    Raises
+    ------
+    CorruptFileError
+        If the file is missing, is not valid JSON (the message gives the line and
+        column) or cannot be read.
+    """
     try:
         with open(path) as fh:
             return json.load(fh)
@@ -156,14 +267,52 @@ def _model_polys(path, fit, what: str = "") -> tuple[np.ndarray, np.ndarray]:
 
 
 def load_model(path) -> tuple[np.ndarray, np.ndarray]:
-    """``(B, A)`` of a fitted model written by the ``fit_model`` rule, checked finite."""
+    """``(B, A)`` of a fitted model written by the ``fit_model`` rule, checked finite.
+
+    Parameters
+    ----------
+    path : str or Path
+        The model's JSON file (keys ``B`` and ``A``: the numerator and denominator
+        coefficients of the discrete-time model).
+
+    Returns
+    -------
+    B, A : numpy.ndarray
+        The numerator and denominator coefficients (1-D float arrays).
+
+    Raises
+    ------
+    CorruptFileError
+        If the file cannot be read (:func:`load_json`), lacks ``B`` or ``A``, or their
+        coefficients are not 1-D, are empty or are not finite.
+    """
     return _model_polys(path, load_json(path))
 
 
 def load_scenario_fits(path, n_scenarios: int) -> list[dict]:
     """The sensitivity scenarios' fits (``sensitivity_fits``): one record per scenario,
     each with finite ``B``, ``A`` (as arrays) and ``nmp_zero_distance``; an emptied or
-    short file is refused with its path, not read as fewer scenarios."""
+    short file is refused with its path, not read as fewer scenarios.
+
+    Parameters
+    ----------
+    path : str or Path
+        The JSON file written by the ``sensitivity_fits`` rule (a list of records).
+    n_scenarios : int
+        How many records it must hold (one per sensitivity scenario).
+
+    Returns
+    -------
+    list of dict
+        Per scenario, in the file's order: ``{"B": ndarray, "A": ndarray,
+        "nmp_zero_distance": float}``.
+
+    Raises
+    ------
+    CorruptFileError
+        If the file cannot be read, is not a list of ``n_scenarios`` records, or a record
+        lacks finite non-empty ``B``, ``A`` or a numeric ``nmp_zero_distance``.
+    """
     fits = load_json(path)
     if not isinstance(fits, list) or len(fits) != n_scenarios:
         got = f"{len(fits)} records" if isinstance(fits, list) else type(fits).__name__
@@ -179,7 +328,17 @@ def load_scenario_fits(path, n_scenarios: int) -> list[dict]:
 
 
 def save_csv(path, frame) -> None:
-    """Write a pandas DataFrame (no index) with full float precision."""
+    """Write a pandas DataFrame (no index) with full float precision.
+
+    Floats are written with 10 significant digits (``%.10g``), with Unix line ends.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file to write (by :func:`atomic_write`).
+    frame : pandas.DataFrame
+        The table; its index is not written.
+    """
     with atomic_write(path) as tmp:
         frame.to_csv(tmp, index=False, float_format="%.10g", lineterminator="\n")
 
@@ -209,7 +368,16 @@ def _palette_png(path) -> None:
 
 def save_figure(fig, paths) -> None:
     """Save a matplotlib figure to each path (format from the suffix), dateless;
-    PNGs with a palette (:func:`_palette_png`)."""
+    PNGs with a palette (:func:`_palette_png`).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to save (at 150 dpi; the creation date and software metadata of PDF,
+        PNG and SVG files are left out).
+    paths : str, Path or iterable of them
+        One file or several (e.g. ``[pdf, png]``), each written by :func:`atomic_write`.
+    """
     for p in [paths] if isinstance(paths, (str, Path)) else paths:
         p = Path(p)
         fmt = p.suffix.lstrip(".")
@@ -226,6 +394,25 @@ def log_to(path):
     The last line of a successful step is ``compute <seconds> s``: the time
     spent inside the block, i.e. the step's work without the interpreter's
     start-up and imports (``benchmarks/bench_pipeline.py`` sums these).
+
+    Parameters
+    ----------
+    path : str, Path or None
+        The step's log file (its directory is created; the file is overwritten). None
+        redirects nothing: the block runs with the package's logger as it is, no
+        ``compute`` line is logged and exceptions pass through unchanged.
+
+    Yields
+    ------
+    logging.Logger
+        The ``adaptive_inverse`` logger.
+
+    Raises
+    ------
+    SystemExit
+        If the block raises a :class:`StudyError` (``path`` given): its type and message
+        are logged (no traceback) and are the exit message. Any other exception is logged
+        with its traceback and re-raised.
     """
     if path is None:
         yield logging.getLogger("adaptive_inverse")
@@ -259,8 +446,29 @@ def log_to(path):
 
 def read_csv_with(path, columns, missing: str | None = None):
     """An intermediate CSV with at least ``columns``: :class:`CorruptFileError` naming the
-    file (and the remedy) if it cannot be read or lacks one (``missing``: the message then;
-    default, the missing columns)."""
+    file (and the remedy) if it cannot be read or lacks one.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+    columns : iterable of str
+        The columns it must have (others are kept).
+    missing : str or None
+        The problem the error states when a column is missing; default (None): the
+        missing columns.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The whole table.
+
+    Raises
+    ------
+    CorruptFileError
+        If pandas cannot read the file (an ``OSError`` or ``ValueError``, a missing file
+        included) or a column of ``columns`` is missing.
+    """
     import pandas as pd
 
     try:
@@ -276,7 +484,26 @@ def read_csv_with(path, columns, missing: str | None = None):
 def read_seek_table(path, n_seeks: int):
     """A per-seek table (``results/seeks/{variant}.csv``), checked whole: seeks
     ``1..n_seeks`` in order, each with its settling time.  A truncated table is refused
-    with its path and the remedy instead of being read as a shorter run."""
+    with its path and the remedy instead of being read as a shorter run.
+
+    Parameters
+    ----------
+    path : str or Path
+        The per-seek CSV (columns ``seek`` and ``settling_time`` at least).
+    n_seeks : int
+        The run's number of seeks: the ``seek`` column must be exactly ``1..n_seeks``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The table, one row per seek.
+
+    Raises
+    ------
+    CorruptFileError
+        If it cannot be read (:func:`read_csv_with`), lacks ``seek`` or
+        ``settling_time``, or its ``seek`` column is not ``1..n_seeks`` in order.
+    """
     frame = read_csv_with(
         path,
         {"seek", "settling_time"},
@@ -297,6 +524,18 @@ def damaged_results(root) -> list[str]:
     Cheap (no member is read), so the workflow runs it before every DAG: a file
     truncated behind Snakemake's back, with its modification time restored, is
     reported instead of being trusted as up to date.
+
+    Parameters
+    ----------
+    root : str or Path
+        The directory searched recursively (``results/``); if it is not a directory,
+        nothing is reported.
+
+    Returns
+    -------
+    list of str
+        One :func:`corrupt_file` message per damaged file (the ``.npz``, then the
+        ``.json``, then the ``.csv`` files, each sorted by path); empty if none.
     """
     lines = []
     root = Path(root)

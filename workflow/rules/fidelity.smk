@@ -7,7 +7,7 @@ FIDELITY_TABLE = "results/tables/fidelity.csv"
 rule fidelity:
     """Fidelity table: every behaviour of the paper over the fidelity seeds."""
     input:
-        src("studies.fidelity", "stw.seeks", "stw.loop", "io"),
+        src("studies.fidelity", "stw.seeks", "stw.loop", "stw.run_config", "stw.run_files", "io"),
         # each fidelity seed: its own identification, fit and seek noise
         runs=[run for seed in fidelity_files() for run in seed["runs"].values()],
         models=[seed["model"] for seed in fidelity_files()],

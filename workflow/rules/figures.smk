@@ -2,45 +2,14 @@
 from adaptive_inverse.config.catalogue import FIG3_AT_HZ, FIGURE, FIGURES, seek_figures
 
 
-def figure_files(stem):
-    return [f"results/figures/{stem}.pdf", f"results/figures/{stem}.png"]
-
-
-def frf_file(seed=ID_SEED):
-    return f"results/identification/seed{seed}/frf.npz"
+include: "helpers/figures.smk"
 
 
 SEEK_FIGURES = seek_figures(VARIANTS)
 
 
-def example_seeks(wildcards):
-    """Fig. 5 highlights the configured individual seeks; the other figures none."""
-    return config["figures"]["example_seeks"] if wildcards.stem.startswith("fig05") else []
-
-
-def seek_figure_run(wildcards):
-    """The main run drawn by a seek figure."""
-    return seek_run(SEEK_FIGURES[wildcards.stem].variant)
-
-
-def seek_figure_kind(wildcards):
-    return SEEK_FIGURES[wildcards.stem].kind
-
-
-def caption(wildcards):
-    """A figure's caption from the catalogue, with the config's values filled in."""
-    names = dict(wildcards.items())
-    return FIGURE[names.get("stem") or names["diagram"]].caption_for(config)
-
-
-def diagram_sizes(wildcards):
-    """The timing diagram (Fig. 7) is drawn with the model order and k_f; the others need nothing."""
-    if wildcards.diagram == "fig07_timing_diagram":
-        return {"n": config["fit"]["n_poles"], "kf": config["seeks"]["kf"]}
-    return {}
-
-
 DIAGRAMS = [f.stem for f in FIGURES if f.kind == "diagram"]
+
 
 OTHER_FIGURES = [
     *DIAGRAMS,
@@ -118,7 +87,7 @@ rule figure_magnitude_vs_track:
 rule seek_figure:
     """Settling time, trajectories or parameter estimates of one variant's run."""
     input:
-        src("plots.figures", "stw.seeks", "io"),
+        src("plots.figures", "stw.seeks", "stw.run_config", "stw.run_files", "io"),
         run=seek_figure_run,
         model=model_file(),
     output:
@@ -140,7 +109,7 @@ rule seek_figure:
 rule figure_identified_vs_true:
     """Fig. S5 (diagnostic): final RLS models of the adaptive variants vs the true loop."""
     input:
-        src("plots.figures", "stw.seeks", "stw.plant", "io"),
+        src("plots.figures", "stw.seeks", "stw.plant", "stw.identification", "stw.run_files", "io"),
         runs=[seek_run(v) for v in ADAPTIVE_VARIANTS],
         loop=LOOP_FILE,
     output:

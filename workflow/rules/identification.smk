@@ -1,9 +1,7 @@
 # Section III-A: pseudo-random sinusoidal injection at 100 tracks, 1 track apart.
 
 
-def identification_config():
-    """The identification keys a run uses; the seed is the {iseed} wildcard."""
-    return study_params.identification_params(config)
+include: "helpers/identification.smk"
 
 
 rule identify:

@@ -2,23 +2,12 @@
 # and NPZ-ignore, on the noise-free fitted model and, through the inverse.method and
 # inverse.taylor_order sweeps (sweeps.smk), in the fixed and adaptive seek runs.
 
+
+include: "helpers/inverses.smk"
+
+
 INVERSE_TABLE = "results/tables/inverse_comparison.csv"
 NMP_TRACKING_TABLE = "results/tables/nmp_tracking.csv"
-
-
-def sweep_of(key):
-    """The name of the first sweep of ``key`` in sweeps.studies, or None."""
-    return next((name for name, study in SWEEPS.items() if study["key"] == key), None)
-
-
-def inverse_comparison_inputs(wildcards):
-    """The fitted model and, where configured, the inverse.method and taylor_order sweeps."""
-    inputs = {"code": src("plots.inverse_figures", "io"), "model": model_file()}
-    for name, key in (("method_sweep", "inverse.method"), ("order_sweep", "inverse.taylor_order")):
-        sweep = sweep_of(key)
-        if sweep is not None:
-            inputs[name] = f"results/tables/sweeps/{sweep}.csv"
-    return inputs
 
 
 rule inverse_comparison:
@@ -42,7 +31,7 @@ rule inverse_comparison:
 rule nmp_tracking:
     """The NMP zeros of every adaptive estimate, seek by seek, against the true loop's."""
     input:
-        src("studies.fidelity", "plots.figures", "stw.loop", "io"),
+        src("studies.fidelity", "plots.figures", "stw.loop", "stw.run_files", "io"),
         runs=[seek_run(v) for v in ADAPTIVE_VARIANTS],
         loop=LOOP_FILE,
     output:

@@ -2,16 +2,7 @@
 # adaptive variants as configured, and adaptive_lpf_reset with leakage.
 
 
-def longrun_params(wildcards):
-    """A long run: its variant's sections, longrun.n_seeks, and the leak for the remedy run."""
-    variant = wildcards.longrun.removesuffix("_leak")
-    params = seek_params(variant)
-    params["seeks"] = {**params["seeks"], "n_seeks": config["longrun"]["n_seeks"]}
-    params["label"] = wildcards.longrun
-    params["seed"] = MAIN_SEED
-    if wildcards.longrun.endswith("_leak"):
-        params["rls"] = {**params["rls"], "leak": config["longrun"]["leak"]}
-    return params
+include: "helpers/longrun.smk"
 
 
 LONGRUN = config["longrun"]
@@ -29,7 +20,7 @@ wildcard_constraints:
 rule longrun_run:
     """One long run (longrun.n_seeks seeks, main noise seed)."""
     input:
-        src("stw.seeks", "stw.plant", "io"),
+        src("stw.seeks", "stw.plant", "stw.run_config", "stw.run_files", "io"),
         loop=LOOP_FILE,
         model=model_file(),
     output:
@@ -47,7 +38,14 @@ rule longrun_run:
 rule longrun_table:
     """The long runs in blocks: table and figure (Fig. S6)."""
     input:
-        src("studies.fidelity", "plots.figures", "stw.seeks", "io"),
+        src(
+            "studies.fidelity",
+            "plots.figures",
+            "stw.seeks",
+            "stw.run_config",
+            "stw.run_files",
+            "io",
+        ),
         runs=expand("results/longrun/{longrun}.npz", longrun=LONGRUNS),
         model=model_file(),
     output:

@@ -6,6 +6,10 @@ from adaptive_inverse.pipeline.loop_suite import RUN_SECTIONS as SUITE_RUN_SECTI
 from adaptive_inverse.pipeline.loop_suite import STW_NAMES, corner_label, selected_loops
 from adaptive_inverse.stw.loop import find_loop_file
 
+
+include: "helpers/loop_suite.smk"
+
+
 SUITE = config["loop_suite"]
 # the file's loops, checked before any job (a ConfigError naming loop_suite.file or .loops)
 SUITE_FILE, SUITE_LOOPS, SUITE_NAMES = selected_loops(SUITE, ROOT)
@@ -13,41 +17,6 @@ SUITE_STW = [STW_NAMES[bool(on)] for on in SUITE["stw_effects"]]
 SUITE_CORNERS = {corner_label(c): c for c in SUITE["corners"]}
 LOOP_SUITE_TABLE = "results/tables/loop_suite.csv"
 LOOP_SUITE_CHECK = "results/tables/loop_suite_check.csv"
-
-
-def suite_loop_file(name):
-    """A suite loop's model file: the entry's own, or the one built from its parameters."""
-    entry = SUITE_LOOPS[name]
-    if entry.built:
-        return f"results/loop_suite/loops/{name}.json"
-    return find_loop_file(entry.model_file, ROOT)
-
-
-def suite_loop_params(wildcards):
-    """What a built loop depends on: its entry's parameters, description and expectation."""
-    entry = SUITE_LOOPS[wildcards.suite_loop]
-    return {"build": entry.build, "description": entry.description, "expect": entry.expect}
-
-
-def suite_run_inputs(wildcards):
-    return {
-        "code": src("pipeline.loop_suite", "pipeline.study", "io"),
-        "loop": suite_loop_file(wildcards.suite_loop),
-    }
-
-
-def suite_run_params(wildcards):
-    """What one loop's runs depend on: the run sections, the entry's fit keys, the seeds,
-    the variants, the STW setting, the prefilter corner and the start-up length."""
-    return {
-        "base": sections(*SUITE_RUN_SECTIONS),
-        "fit": SUITE_LOOPS[wildcards.suite_loop].fit,
-        "seeds": SUITE["seeds"],
-        "variants": SUITE["variants"],
-        "stw_effects": wildcards.stw == STW_NAMES[True],
-        "corner": SUITE_CORNERS[wildcards.corner],
-        "startup_seeks": config["sweeps"]["startup_seeks"],
-    }
 
 
 wildcard_constraints:

@@ -12,7 +12,7 @@ rule mechanism:
     """The pivot's two loops, the noise-free fixed-inverse seeks (tables and Fig. S1) and
     seek 1 from the unity-gain start on four truths (the start-up as evidence)."""
     input:
-        src("studies.mechanism", "stw.plant", "stw.seeks", "plots.figures", "io"),
+        src("studies.mechanism", "stw.plant", "stw.seeks", "plots.figures", "stw.run_config", "io"),
         model=model_file(),
         loop=LOOP_FILE,
     output:

@@ -2,10 +2,7 @@
 # rendered to a self-contained HTML (MathML maths, figures embedded) and a PDF.
 
 
-def study_config():
-    """The config without the records for the report (BUILD_KEY, SCOPE_KEY): what the
-    results depend on."""
-    return {key: value for key, value in config.items() if key not in (BUILD_KEY, SCOPE_KEY)}
+include: "helpers/paper.smk"
 
 
 PAPER_INPUTS = {

@@ -3,6 +3,10 @@
 # then the per-drive table, its summary over the drives and Fig. S9.
 from adaptive_inverse.studies.population import chunk_bounds
 
+
+include: "helpers/population.smk"
+
+
 POP = config["population"]
 POP_VARIANTS = list(POP["variants"])
 POP_CHUNK_BOUNDS = chunk_bounds(int(POP["n_drives"]), int(POP["chunk_drives"]))
@@ -12,37 +16,6 @@ POPULATION_CHUNKS = {
 }
 POPULATION_TABLE = "results/tables/population.csv"
 POPULATION_SUMMARY = "results/tables/population_summary.csv"
-
-
-def population_chunk_inputs(wildcards):
-    """The code and the loop; the nominal drive's fitted model for the nonadaptive runs."""
-    inputs = {
-        "code": src("stw.batched", "studies.population", "stw.seeks", "stw.plant", "io"),
-        "loop": LOOP_FILE,
-    }
-    if wildcards.popvariant == "nonadaptive":
-        inputs["model"] = model_file()
-    return inputs
-
-
-def population_chunk_params(wildcards):
-    """What one chunk's drives depend on: the run's keys, the drive draws and noise seeds,
-    its drives (not n_drives: more drives leave the full chunks as they are)."""
-    first, stop = POP_CHUNK_BOUNDS[int(wildcards.chunk)]
-    return {
-        "run": study_params.seek_params(config, wildcards.popvariant),
-        "population": {k: POP[k] for k in ("seed", "noise_seed", "spread")},
-        "first": first,
-        "stop": stop,
-    }
-
-
-def population_table_params():
-    """The table's keys; the start-up is the sweeps' (sweeps.startup_seeks)."""
-    return {
-        **{k: POP[k] for k in ("n_drives", "variants", "tracks_per_surface")},
-        "startup_seeks": config["sweeps"]["startup_seeks"],
-    }
 
 
 wildcard_constraints:

@@ -3,22 +3,12 @@
 # and labels (the paper's figure and table numbers) so a reader finds it in one click.
 from adaptive_inverse.config.catalogue import TABLE as TABLES
 
-
-def table_title(wildcards):
-    """A report table's name: the paper's table number where it has one."""
-    return TABLES[wildcards.table].label
-
-
-def table_caption(wildcards):
-    return TABLES[wildcards.table].caption
-
-
-def table_labels(wildcards):
-    """The report's columns for a table: its name and its file."""
-    return {"table": table_title(wildcards), "file": f"{wildcards.table}.csv"}
-
-
 # every table of results/tables the report shows (each made by its own rule)
+
+
+include: "helpers/report.smk"
+
+
 REPORT_TABLES = [f"results/report/tables/{stem}.html" for stem in TABLES]
 
 

@@ -4,17 +4,7 @@
 # the nonadaptive runs are split by the fit they use.
 
 
-def main_run(wildcards):
-    """The main run (main noise seed, main identification) of ``{anyvariant}``."""
-    return seek_run(wildcards.anyvariant)
-
-
-def seed_wildcard(wildcards):
-    return [int(wildcards.seed)]
-
-
-def adaptive_seek_params(wildcards):
-    return seek_params(wildcards.variant)
+include: "helpers/seeks.smk"
 
 
 rule seek_runs:
@@ -22,7 +12,7 @@ rule seek_runs:
     with its identification's fit: the structure monitor's reference, adaptive_safe's
     fallback)."""
     input:
-        src("stw.seeks", "stw.plant", "io"),
+        src("stw.seeks", "stw.plant", "stw.run_config", "stw.run_files", "io"),
         loop=LOOP_FILE,
         models=[model_file(), *[model_file(s) for s in FIDELITY_SEEDS]],
     output:
@@ -42,7 +32,7 @@ rule seek_runs:
 rule seek_run_nonadaptive:
     """The main run with the fixed inverse of the model fitted to identification {iseed}."""
     input:
-        src("stw.seeks", "stw.plant", "io"),
+        src("stw.seeks", "stw.plant", "stw.run_config", "stw.run_files", "io"),
         loop=LOOP_FILE,
         models="results/model/seed{iseed}/fitted_model.json",
     output:
@@ -61,7 +51,7 @@ rule seek_run_nonadaptive:
 rule fidelity_runs_nonadaptive:
     """The fidelity seeds' nonadaptive runs, each with the fit of its own identification."""
     input:
-        src("stw.seeks", "stw.plant", "io"),
+        src("stw.seeks", "stw.plant", "stw.run_config", "stw.run_files", "io"),
         loop=LOOP_FILE,
         models=[model_file(s) for s in FIDELITY_SEEDS],
     output:
@@ -80,7 +70,7 @@ rule fidelity_runs_nonadaptive:
 rule seek_table:
     """Per-seek results of the main run of a variant as CSV."""
     input:
-        src("stw.seeks", "io"),
+        src("stw.seeks", "stw.run_files", "io"),
         run=main_run,
     output:
         "results/seeks/{anyvariant}.csv",

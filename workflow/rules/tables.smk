@@ -10,7 +10,7 @@ ALL_TABLES = [
 rule settling_summary:
     """One row per variant: t_s mean, std, median, max, censored, with the paper's values."""
     input:
-        src("studies.tables", "io"),
+        src("studies.tables", "stw.run_config", "stw.run_files", "io"),
         runs=[seek_run(v) for v in VARIANTS],
         model=model_file(),
         paper=workflow_file("data/paper_reported.csv"),

@@ -1,7 +1,8 @@
 """Rule block_diagram: Fig. 1, Fig. 6 and Fig. 7 drawn from code."""
 
-from adaptive_inverse.io import log_to, save_figure
+from adaptive_inverse.io import log_to
 from adaptive_inverse.plots import figures
+from adaptive_inverse.plots.figures import save_figure
 
 with log_to(snakemake.log[0]):
     p = snakemake.params

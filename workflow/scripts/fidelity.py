@@ -11,7 +11,9 @@ from adaptive_inverse.studies.fidelity import (
     run_metrics,
 )
 from adaptive_inverse.stw.loop import load_closed_loop
-from adaptive_inverse.stw.seeks import ideal_response, load_run, settings_from_params
+from adaptive_inverse.stw.run_config import settings_from_params
+from adaptive_inverse.stw.run_files import load_run
+from adaptive_inverse.stw.seeks import ideal_response
 
 p = snakemake.params
 inp = snakemake.input

@@ -1,7 +1,7 @@
 """Rule figure_frf: Fig. 2."""
 
-from adaptive_inverse.io import FRF_MEMBERS, load_model, load_npz, log_to, save_figure
-from adaptive_inverse.plots.figures import fig2_frf
+from adaptive_inverse.io import FRF_MEMBERS, load_model, load_npz, log_to
+from adaptive_inverse.plots.figures import fig2_frf, save_figure
 from adaptive_inverse.stw.loop import load_closed_loop
 
 with log_to(snakemake.log[0]):

@@ -3,12 +3,12 @@
 import numpy as np
 
 from adaptive_inverse.config.variants import VARIANT_LABELS
-from adaptive_inverse.io import log_to, save_figure
+from adaptive_inverse.io import log_to
 from adaptive_inverse.method.polynomials import freqresp, theta_to_polys
-from adaptive_inverse.plots.figures import fig_identified_vs_true
+from adaptive_inverse.plots.figures import fig_identified_vs_true, save_figure
 from adaptive_inverse.stw.identification import BAND_HIGH_NYQUIST_FRACTION
 from adaptive_inverse.stw.plant import plant_from_config
-from adaptive_inverse.stw.seeks import load_run
+from adaptive_inverse.stw.run_files import load_run
 
 with log_to(snakemake.log[0]):
     plant = plant_from_config(snakemake.params.plant, snakemake.input.loop).seeking()

@@ -1,7 +1,7 @@
 """Rule figure_magnitude_vs_track: Fig. 3."""
 
-from adaptive_inverse.io import FRF_MEMBERS, load_npz, log_to, save_figure
-from adaptive_inverse.plots.figures import fig3_magnitude_vs_track
+from adaptive_inverse.io import FRF_MEMBERS, load_npz, log_to
+from adaptive_inverse.plots.figures import fig3_magnitude_vs_track, save_figure
 from adaptive_inverse.stw.identification import magnitude_vs_track
 
 AT_HZ = tuple(snakemake.params.at_hz)  # the catalogue's, as its caption says

@@ -2,10 +2,11 @@
 
 import pandas as pd
 
-from adaptive_inverse.io import load_json, load_model, log_to, save_csv, save_figure
+from adaptive_inverse.io import load_json, load_model, log_to, save_csv
 from adaptive_inverse.method.nmp_inverses import comparison_table, noise_free_metrics
+from adaptive_inverse.plots.figures import save_figure
 from adaptive_inverse.plots.inverse_figures import fig_inverse_comparison
-from adaptive_inverse.stw.seeks import settings_from_params
+from adaptive_inverse.stw.run_config import settings_from_params
 
 p = snakemake.params
 inp = snakemake.input

@@ -2,10 +2,12 @@
 
 import pandas as pd
 
-from adaptive_inverse.io import load_model, log_to, save_csv, save_figure
-from adaptive_inverse.plots.figures import fig_longrun
+from adaptive_inverse.io import load_model, log_to, save_csv
+from adaptive_inverse.plots.figures import fig_longrun, save_figure
 from adaptive_inverse.studies.fidelity import block_summary
-from adaptive_inverse.stw.seeks import ideal_settling_time, load_run, settings_from_params
+from adaptive_inverse.stw.run_config import settings_from_params
+from adaptive_inverse.stw.run_files import load_run
+from adaptive_inverse.stw.seeks import ideal_settling_time
 
 p = snakemake.params
 with log_to(snakemake.log[0]):

@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from adaptive_inverse.io import log_to, save_csv, save_figure
+from adaptive_inverse.io import log_to, save_csv
 from adaptive_inverse.pipeline.loop_suite import (
     SuiteLoop,
     loop_structure,
@@ -10,7 +10,7 @@ from adaptive_inverse.pipeline.loop_suite import (
     safe_against_fixed,
     suite_table,
 )
-from adaptive_inverse.plots.figures import fig_loop_suite
+from adaptive_inverse.plots.figures import fig_loop_suite, save_figure
 from adaptive_inverse.stw.loop import load_closed_loop
 
 p = snakemake.params

@@ -4,8 +4,8 @@ seek 1 from the unity-gain start on four truths."""
 import numpy as np
 import pandas as pd
 
-from adaptive_inverse.io import load_model, log_to, save_csv, save_figure
-from adaptive_inverse.plots.figures import fig_mechanism
+from adaptive_inverse.io import load_model, log_to, save_csv
+from adaptive_inverse.plots.figures import fig_mechanism, save_figure
 from adaptive_inverse.studies.mechanism import (
     error_table,
     first_seek_table,
@@ -14,7 +14,8 @@ from adaptive_inverse.studies.mechanism import (
     pivot_summary,
 )
 from adaptive_inverse.stw.plant import plant_from_config
-from adaptive_inverse.stw.seeks import ideal_settling_time, settings_from_params
+from adaptive_inverse.stw.run_config import settings_from_params
+from adaptive_inverse.stw.seeks import ideal_settling_time
 
 p = snakemake.params
 with log_to(snakemake.log[0]) as log:

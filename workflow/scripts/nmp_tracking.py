@@ -2,12 +2,12 @@
 
 import pandas as pd
 
-from adaptive_inverse.io import log_to, save_csv, save_figure
+from adaptive_inverse.io import log_to, save_csv
 from adaptive_inverse.method.polynomials import nmp_zeros
-from adaptive_inverse.plots.figures import fig_nmp_tracking
+from adaptive_inverse.plots.figures import fig_nmp_tracking, save_figure
 from adaptive_inverse.studies.fidelity import nmp_tracking, nmp_tracking_summary
 from adaptive_inverse.stw.loop import load_closed_loop
-from adaptive_inverse.stw.seeks import load_run
+from adaptive_inverse.stw.run_files import load_run
 
 with log_to(snakemake.log[0]) as log:
     truth = load_closed_loop(snakemake.input.loop, normalise_dc=snakemake.params.normalise_dc)

@@ -4,7 +4,7 @@ import time
 
 from adaptive_inverse.io import load_model, log_to, save_npz
 from adaptive_inverse.studies.population import DRIVE_COLUMNS, simulate_chunk
-from adaptive_inverse.stw.seeks import run_setup_from_config
+from adaptive_inverse.stw.run_config import run_setup_from_config
 
 p = snakemake.params.chunk
 with log_to(snakemake.log[0]) as log:

@@ -3,9 +3,9 @@
 import numpy as np
 import pandas as pd
 
-from adaptive_inverse.io import load_model, load_npz, log_to, save_csv, save_figure
+from adaptive_inverse.io import load_model, load_npz, log_to, save_csv
 from adaptive_inverse.method.structure import Structure
-from adaptive_inverse.plots.figures import fig_population
+from adaptive_inverse.plots.figures import fig_population, save_figure
 from adaptive_inverse.studies.population import (
     DRIVE_COLUMNS,
     drive_statistics,

@@ -1,13 +1,11 @@
 """Rule seek_figure: settling time, trajectories or theta of one variant (Figs. 4, 5, 8-13)."""
 
-from adaptive_inverse.io import load_json, load_model, log_to, save_figure
+from adaptive_inverse.io import load_json, load_model, log_to
 from adaptive_inverse.plots import figures
-from adaptive_inverse.stw.seeks import (
-    ideal_response,
-    ideal_settling_time,
-    load_run,
-    settings_from_params,
-)
+from adaptive_inverse.plots.figures import save_figure
+from adaptive_inverse.stw.run_config import settings_from_params
+from adaptive_inverse.stw.run_files import load_run
+from adaptive_inverse.stw.seeks import ideal_response, ideal_settling_time
 
 p = snakemake.params
 with log_to(snakemake.log[0]):

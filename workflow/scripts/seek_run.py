@@ -8,7 +8,9 @@ adaptive_safe's fallback).
 import numpy as np
 
 from adaptive_inverse.io import load_model, log_to
-from adaptive_inverse.stw.seeks import run_seeks, run_setup_from_config, save_run
+from adaptive_inverse.stw.run_config import run_setup_from_config
+from adaptive_inverse.stw.run_files import save_run
+from adaptive_inverse.stw.seeks import run_seeks
 
 cfg = snakemake.params.cfg
 seeds = [int(s) for s in snakemake.params.seeds]

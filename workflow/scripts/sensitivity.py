@@ -6,7 +6,9 @@ from adaptive_inverse.config.params import SCENARIO_SECTIONS
 from adaptive_inverse.io import load_scenario_fits, log_to, save_csv
 from adaptive_inverse.studies.fidelity import MetricContext, scenario_metrics
 from adaptive_inverse.stw.loop import load_closed_loop
-from adaptive_inverse.stw.seeks import ideal_response, load_run, settings_from_params
+from adaptive_inverse.stw.run_config import settings_from_params
+from adaptive_inverse.stw.run_files import load_run
+from adaptive_inverse.stw.seeks import ideal_response
 
 p = snakemake.params
 with log_to(snakemake.log[0]) as log:

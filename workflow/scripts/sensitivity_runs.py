@@ -1,7 +1,9 @@
 """Rule sensitivity_runs: one variant's seek runs under every sensitivity scenario."""
 
 from adaptive_inverse.io import load_scenario_fits, log_to
-from adaptive_inverse.stw.seeks import run_seeks, run_setup_from_config, save_run
+from adaptive_inverse.stw.run_config import run_setup_from_config
+from adaptive_inverse.stw.run_files import save_run
+from adaptive_inverse.stw.seeks import run_seeks
 
 cfg = snakemake.params.cfg
 name = cfg["variant"]

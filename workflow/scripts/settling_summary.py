@@ -4,7 +4,8 @@ import pandas as pd
 
 from adaptive_inverse.io import load_model, log_to, save_csv
 from adaptive_inverse.studies.tables import settling_summary
-from adaptive_inverse.stw.seeks import load_run, settings_from_params
+from adaptive_inverse.stw.run_config import settings_from_params
+from adaptive_inverse.stw.run_files import load_run
 
 with log_to(snakemake.log[0]):
     runs = [load_run(path) for path in snakemake.input.runs]

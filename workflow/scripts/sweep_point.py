@@ -4,7 +4,8 @@ import pandas as pd
 
 from adaptive_inverse.io import load_model, log_to, save_csv
 from adaptive_inverse.studies.sweeps import point_rows
-from adaptive_inverse.stw.seeks import run_seeks, run_setup_from_config
+from adaptive_inverse.stw.run_config import run_setup_from_config
+from adaptive_inverse.stw.seeks import run_seeks
 
 point = snakemake.params.point
 with log_to(snakemake.log[0]) as log:

@@ -11,6 +11,22 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+__all__ = [
+    "FIG3_AT_HZ",
+    "FIGURE",
+    "FIGURES",
+    "OTHER_FIGURES",
+    "PAPER_FIGURES",
+    "SEEK_KINDS",
+    "TABLE",
+    "TABLES",
+    "Figure",
+    "Table",
+    "figure_number",
+    "seek_figures",
+    "sweep_caption",
+]
+
 #: the report's categories of figures
 PAPER_FIGURES = "3. Figures of the paper"
 OTHER_FIGURES = "4. Figures beyond the paper"
@@ -390,6 +406,12 @@ def seek_figures(variants) -> dict[str, Figure]:
     ----------
     variants : iterable of str
         The seek variants of the study (``seeks.variants``).
+
+    Returns
+    -------
+    dict
+        ``{stem: Figure}`` of the :data:`FIGURES` whose ``kind`` is a seek figure's
+        (:data:`SEEK_KINDS`) and whose ``variant`` is one of ``variants``, in catalogue order.
     """
     variants = set(variants)
     return {f.stem: f for f in FIGURES if f.kind in SEEK_KINDS and f.variant in variants}
@@ -404,6 +426,11 @@ def sweep_caption(key: str, name: str) -> str:
         The swept config key.
     name : str
         The sweep's name.
+
+    Returns
+    -------
+    str
+        ``"Sweep of <key> (<name>): mean settling time over the sweep seeds ..."``.
     """
     return (
         f"Sweep of {key} ({name}): mean settling time over the sweep seeds "

@@ -14,6 +14,8 @@ from pathlib import Path
 from .defaults import schema
 from .schema_text import _allowed
 
+__all__ = ["HEADER", "main", "render"]
+
 HEADER = """\
 # Configuration
 
@@ -63,7 +65,21 @@ def _rows(prefix: str, node: dict) -> list[str]:
 
 
 def render(root: dict | None = None) -> str:
-    """The Markdown of ``config/README.md`` for the schema ``root`` (default: the package's)."""
+    """The Markdown of ``config/README.md`` for the schema ``root`` (default: the package's).
+
+    Parameters
+    ----------
+    root : dict or None
+        A parsed config schema (a JSON-schema object whose ``properties`` are the
+        config's sections); None: the package's (:func:`.defaults.schema`).
+
+    Returns
+    -------
+    str
+        :data:`HEADER`, the schema's description, then per section a heading, its
+        description and a table with one row per key (``key``, ``default``, ``allowed``,
+        ``meaning``; a sub-section's keys as ``section.sub.key``), ending in one newline.
+    """
     root = schema() if root is None else root
     lines = [HEADER, _text(root.get("description", "")), ""]
     for section, node in root["properties"].items():
@@ -97,6 +113,21 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """Write ``config/README.md`` from the schema (:func:`render`), or check it is current.
+
+    Parameters
+    ----------
+    argv : list of str or None
+        The command line's arguments: the Markdown file (default ``config/README.md``)
+        and ``--check``; None: ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status: 0 when the file was written or, with ``--check``, is current; 1
+        when, with ``--check``, it is missing or differs from :func:`render` (a message on
+        stderr says how to rewrite it). Without ``--check`` the file is overwritten.
+    """
     args = _parser().parse_args(argv)
     out = Path(args.out)
     text = render()

@@ -16,19 +16,54 @@ from pathlib import Path
 
 import yaml
 
+__all__ = [
+    "DEFAULTS",
+    "SCHEMA_FILE",
+    "canonical_order",
+    "defaults",
+    "merge",
+    "schema",
+    "schema_keys",
+    "with_defaults",
+]
+
 #: The config schema (also ``workflow/schemas/config.schema.yaml``, a link to it).
 SCHEMA_FILE = Path(__file__).resolve().parents[1] / "schemas" / "config.schema.yaml"
 
 
 @lru_cache(maxsize=1)
 def schema() -> dict:
-    """The parsed config schema."""
+    """The parsed config schema.
+
+    Read once from :data:`SCHEMA_FILE` (cached: every call returns the same dict, which
+    callers must not change).
+
+    Returns
+    -------
+    dict
+        The schema, a JSON-schema object whose ``properties`` are the config's sections.
+    """
     with open(SCHEMA_FILE) as fh:
         return yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
 def schema_keys(node: dict | None = None, path: tuple = ()):
-    """``(key path, schema node)`` of every key of the config that is not a section."""
+    """``(key path, schema node)`` of every key of the config that is not a section.
+
+    Parameters
+    ----------
+    node : dict or None
+        The schema node to walk; None: the whole schema (:func:`schema`).
+    path : tuple of str
+        The key path of ``node`` (prefixed to every path yielded; the recursion's).
+
+    Yields
+    ------
+    tuple
+        ``(path, node)``: the key's path from the config's root, e.g. ``("plant",
+        "sensor_noise")``, and its schema node. An object with ``properties`` is a section:
+        its keys are yielded instead of it.
+    """
     node = schema() if node is None else node
     if node.get("type") == "object" and "properties" in node:
         for key, sub in node["properties"].items():
@@ -55,7 +90,14 @@ def _all_defaults() -> dict:
 
 
 def defaults() -> dict:
-    """Every section of the config with its schema defaults (a fresh copy)."""
+    """Every section of the config with its schema defaults (a fresh copy).
+
+    Returns
+    -------
+    dict
+        ``{section: {key: default}}``, nested as the schema's sections; a key without a
+        ``default:`` (a required one) is left out, a ``null`` default is kept as None.
+    """
     return copy.deepcopy(_all_defaults())
 
 
@@ -65,7 +107,23 @@ DEFAULTS = defaults()
 
 def merge(base, over):
     """``over`` on top of ``base`` as Snakemake merges config files: nested sections
-    key by key, lists and scalars replaced."""
+    key by key, lists and scalars replaced.
+
+    Parameters
+    ----------
+    base : object
+        The config (or a section, a value) merged into.
+    over : object
+        What overrides it: where both are dicts, each key of ``over`` is merged into
+        ``base``'s (added if ``base`` lacks it); otherwise ``over`` replaces ``base``.
+
+    Returns
+    -------
+    object
+        The merged value; neither argument is changed. What comes from ``over`` is a deep
+        copy; the values of ``base`` that ``over`` does not touch are the same objects, not
+        copies.
+    """
     if isinstance(base, dict) and isinstance(over, dict):
         out = dict(base)
         for k, v in over.items():
@@ -80,7 +138,20 @@ def canonical_order(config, template=None):
 
     What a rule's params show depends on the order of their keys; Snakemake merges config
     files key by key, so restating a default (``plant: {sensor_noise: 0.0075}``) moved the
-    key and every job that reads the section looked changed."""
+    key and every job that reads the section looked changed.
+
+    Parameters
+    ----------
+    config : object
+        The config, a section or a value; a value that is not a dict is returned as it is.
+    template : dict or None
+        The order to follow, nested as ``config``; None: :data:`DEFAULTS`.
+
+    Returns
+    -------
+    object
+        ``config`` with every dict rebuilt in that order (the same keys and values).
+    """
     template = DEFAULTS if template is None else template
     if not (isinstance(config, dict) and isinstance(template, dict)):
         return config
@@ -93,5 +164,16 @@ def with_defaults(config: dict) -> dict:
 
     Lists and scalars are taken from ``config`` as they are; nested sections
     are merged key by key.
+
+    Parameters
+    ----------
+    config : dict
+        A config, possibly partial (sections and keys it gives override the defaults);
+        None or empty: the defaults alone.
+
+    Returns
+    -------
+    dict
+        A new config: :func:`defaults` with ``config`` merged on top (:func:`merge`).
     """
     return merge(defaults(), config or {})

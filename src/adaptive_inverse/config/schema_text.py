@@ -1,11 +1,27 @@
 """How a schema node's allowed values read in words: one wording for the validation messages
-(:mod:`.validation`) and the config reference (:mod:`.config_docs`).  Stdlib only."""
+(:mod:`~adaptive_inverse.pipeline.validation`) and the config reference (:mod:`.config_docs`).
+Stdlib only."""
 
 from __future__ import annotations
 
+__all__ = []
+
 
 def _range(node: dict) -> str | None:
-    """The allowed interval of a numeric schema node, e.g. ``(0, 1]``."""
+    """The allowed interval of a numeric schema node, e.g. ``(0, 1]``.
+
+    Parameters
+    ----------
+    node : dict
+        A schema node (its ``minimum``, ``exclusiveMinimum``, ``maximum``,
+        ``exclusiveMaximum``; an exclusive bound wins over an inclusive one).
+
+    Returns
+    -------
+    str or None
+        The interval, an open end written ``-inf`` or ``inf``; None if the node has no
+        bound.
+    """
     lo = node.get("exclusiveMinimum", node.get("minimum"))
     hi = node.get("exclusiveMaximum", node.get("maximum"))
     if lo is None and hi is None:
@@ -16,7 +32,20 @@ def _range(node: dict) -> str | None:
 
 
 def _allowed(node: dict) -> str:
-    """The allowed values of a key, as the validation messages state them."""
+    """The allowed values of a key, as the validation messages state them.
+
+    Parameters
+    ----------
+    node : dict
+        The key's schema node (``enum``, ``const``, ``anyOf``, ``type``, bounds, an
+        array's ``items``, ``minItems``, ``uniqueItems``, a string's ``minLength``).
+
+    Returns
+    -------
+    str
+        E.g. ``"one of `taylor`, `zpetc`"``, ``"number, (0, 1]"``, ``"list (at least 1,
+        distinct) of integer"``; ``"any"`` if the node restricts nothing.
+    """
     if "enum" in node:
         return "one of " + ", ".join(f"`{v}`" for v in node["enum"])
     if "const" in node:

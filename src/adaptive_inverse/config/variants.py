@@ -3,12 +3,16 @@
 Kept free of heavy imports: the workflow reads it while building the DAG.
 """
 
+__all__ = ["PAPER_VARIANTS", "VARIANTS", "VARIANT_LABELS", "VARIANT_SECTIONS"]
+
 #: The paper's runs: fixed inverse (III-B), baseline RLS (V-A), with low-pass
 #: prefilters (V-B), and with covariance resetting as well (V-C); and this study's
-#: ``adaptive_safe`` (V-C's with supervised acceptance, :mod:`.acceptance`); and the paper's two
+#: ``adaptive_safe`` (V-C's with supervised acceptance,
+# :mod:`~adaptive_inverse.method.acceptance`); and the paper's two
 #: named extensions (Section VI and [14]): ``adaptive_fixed_covariance`` (V-C's with ``P`` held
 #: at ``P(reset seek, k_f)``: eq. (14)-(15) only) and ``adaptive_online_d`` (V-C's with the
-#: trajectory's ``d`` chosen after every seek from the estimate, :mod:`.online_d`).
+#: trajectory's ``d`` chosen after every seek from the estimate,
+# :mod:`~adaptive_inverse.method.online_d`).
 VARIANTS = (
     "nonadaptive",
     "adaptive_baseline",

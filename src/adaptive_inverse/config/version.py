@@ -20,6 +20,15 @@ import tomllib
 from functools import cache
 from pathlib import Path
 
+__all__ = [
+    "CHECKOUT",
+    "DISTRIBUTION",
+    "describe",
+    "package_version",
+    "pyproject_version",
+    "version_info",
+]
+
 DISTRIBUTION = "adaptive-inverse"
 #: the repository this file lies in when it runs from a checkout (src/adaptive_inverse/..)
 CHECKOUT = Path(__file__).resolve().parents[3]
@@ -28,7 +37,20 @@ _GIT_VARIABLES = ("GIT_DIR", "GIT_WORK_TREE", "GIT_INDEX_FILE", "GIT_CEILING_DIR
 
 
 def pyproject_version(root: str | Path) -> str | None:
-    """``project.version`` of ``root/pyproject.toml`` if it is this project's, else None."""
+    """``project.version`` of ``root/pyproject.toml`` if it is this project's, else None.
+
+    Parameters
+    ----------
+    root : str or Path
+        The directory whose ``pyproject.toml`` is read.
+
+    Returns
+    -------
+    str or None
+        The version string; None if the file is missing or unreadable, is not valid TOML,
+        has no ``[project]`` table, names another project than :data:`DISTRIBUTION`, or
+        its ``version`` is not a string (e.g. declared ``dynamic``).
+    """
     try:
         project = tomllib.loads((Path(root) / "pyproject.toml").read_text())["project"]
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, KeyError, TypeError):
@@ -41,7 +63,16 @@ def pyproject_version(root: str | Path) -> str | None:
 @cache
 def package_version() -> str:
     """The version of the running code: the checkout's ``pyproject.toml``, else the
-    installed metadata, else ``0+unknown`` (neither, e.g. a bare copy of ``src/``)."""
+    installed metadata, else ``0+unknown`` (neither, e.g. a bare copy of ``src/``).
+
+    Computed once per process (cached).
+
+    Returns
+    -------
+    str
+        :func:`pyproject_version` of :data:`CHECKOUT` if it is this project's checkout,
+        else the installed :data:`DISTRIBUTION`'s version, else ``"0+unknown"``.
+    """
     found = pyproject_version(CHECKOUT)
     if found is not None:
         return found
@@ -81,6 +112,19 @@ def version_info(root: str | Path | None = None) -> dict:
     exported tree: a repository around it does not count) or git is not installed;
     ``dirty`` is True when tracked files differ from that commit (untracked files do not
     count, as with ``git describe --dirty``), False when it cannot be known.
+
+    Parameters
+    ----------
+    root : str, Path or None
+        The workflow checkout; None: :data:`CHECKOUT`. Only a ``root`` with a ``.git`` of
+        its own (a directory, or the file of a worktree or submodule) is asked; git runs
+        without the ``GIT_DIR``-like variables that would point it elsewhere.
+
+    Returns
+    -------
+    dict
+        ``version`` (:func:`package_version`, whatever ``root`` is), ``commit`` (str) and
+        ``dirty`` (bool).
     """
     root = CHECKOUT if root is None else Path(root)
     info = {"version": package_version(), "commit": "unknown", "dirty": False}
@@ -98,7 +142,19 @@ def version_info(root: str | Path | None = None) -> dict:
 def describe(info: dict) -> str:
     """A :func:`version_info` record as text: ``"adaptive-inverse 0.1.0 at commit 5e57b22"``,
     ``" (uncommitted changes)"`` after it when dirty, ``"adaptive-inverse 0.1.0 (commit
-    unknown)"`` without a commit."""
+    unknown)"`` without a commit.
+
+    Parameters
+    ----------
+    info : dict
+        A :func:`version_info` record: ``version``, and optionally ``commit`` (absent:
+        ``"unknown"``) and ``dirty`` (absent: False).
+
+    Returns
+    -------
+    str
+        The one line.
+    """
     text = f"{DISTRIBUTION} {info['version']}"
     if info.get("commit", "unknown") == "unknown":
         return text + " (commit unknown)"

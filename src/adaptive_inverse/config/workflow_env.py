@@ -13,6 +13,14 @@ import os
 import re
 from pathlib import Path
 
+__all__ = [
+    "SourceFiles",
+    "module_file",
+    "module_imports",
+    "package_modules",
+    "use_workflow_src",
+]
+
 #: ``from .x import``, ``from ..sub.x import``, ``from . import x, y as z``,
 #: ``from adaptive_inverse.sub.x import``, at any indentation (the package imports lazily
 #: inside functions too)
@@ -23,18 +31,53 @@ _IMPORT = re.compile(
 
 
 def use_workflow_src(src: str) -> None:
-    """Put ``src`` first on ``PYTHONPATH`` for the jobs this process starts."""
+    """Put ``src`` first on ``PYTHONPATH`` for the jobs this process starts.
+
+    Parameters
+    ----------
+    src : str
+        The workflow's ``src/`` directory. Changes ``os.environ["PYTHONPATH"]`` of this
+        process: ``src``, then the entries it had, without empty ones and without ``src``
+        again (calling it twice changes nothing). The running interpreter's ``sys.path``
+        is not changed.
+    """
     rest = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p and p != src]
     os.environ["PYTHONPATH"] = os.pathsep.join([src, *rest])
 
 
 def module_file(package: Path, mod: str) -> Path:
-    """The file of module ``mod``, dotted below the package (``"stw.seeks"``, ``"errors"``)."""
+    """The file of module ``mod``, dotted below the package (``"stw.seeks"``, ``"errors"``).
+
+    Parameters
+    ----------
+    package : Path
+        The package's directory (``src/adaptive_inverse``).
+    mod : str
+        The module, dotted below the package (``"stw.__init__"`` for a subpackage's
+        ``__init__``).
+
+    Returns
+    -------
+    Path
+        ``package/stw/seeks.py``; whether it exists is not checked.
+    """
     return package.joinpath(*mod.split(".")).with_suffix(".py")
 
 
 def package_modules(package: Path) -> list[str]:
-    """Every module of the package, dotted below it (``__init__`` files left out)."""
+    """Every module of the package, dotted below it (``__init__`` files left out).
+
+    Parameters
+    ----------
+    package : Path
+        The package's directory (``src/adaptive_inverse``); searched recursively for
+        ``*.py`` files.
+
+    Returns
+    -------
+    list of str
+        The modules sorted, e.g. ``["__main__", "config.catalogue", ..., "stw.seeks"]``.
+    """
     return sorted(
         f.relative_to(package).with_suffix("").as_posix().replace("/", ".")
         for f in package.rglob("*.py")
@@ -49,7 +92,22 @@ def module_imports(package: Path, mod: str) -> set[str]:
     every DAG build.  A match inside a string only adds a dependency (a conservative rerun),
     never drops one; names of ``from . import (...)`` continued on later lines are not seen
     (the package writes them on one line; a test compares the scan with ``ast`` on every
-    module)."""
+    module).
+
+    Parameters
+    ----------
+    package : Path
+        The package's directory (``src/adaptive_inverse``).
+    mod : str
+        The module whose source is scanned, dotted below ``package``.
+
+    Returns
+    -------
+    set of str
+        The imported modules that are files of the package, dotted below it; an import
+        of a subpackage (its ``__init__``), of a name that is not a module, or from
+        above the package is left out.
+    """
     here = mod.split(".")[:-1]  # the subpackage the module is in
     found = set()
     text = module_file(package, mod).read_text()

@@ -66,6 +66,16 @@ import numpy as np
 
 from .structure import Structure
 
+__all__ = [
+    "AcceptanceRule",
+    "HISTORY_SEEKS",
+    "PREDICTED_SEEKS",
+    "RULES",
+    "STD_FLOOR",
+    "SeekPredictor",
+    "Supervisor",
+]
+
 #: ``acceptance.rule`` choices.
 RULES = ("supervised", "always")
 #: Floor of the fixed inverse's settling-time spread in the revert test (samples).
@@ -80,7 +90,30 @@ PREDICTED_SEEKS = 3
 
 class SeekPredictor:
     """Step 2 of the rule: the settling time a candidate ``B/A`` predicts for its own inverse
-    from the last seeks' measured data (module doc).  ``None`` when it cannot be inverted."""
+    from the last seeks' measured data (module doc).  ``None`` when it cannot be inverted.
+
+    Calling it with ``(B, A, u, y)`` simulates ``B/A`` from rest over the measured input ``u``
+    and output ``y`` of the last seeks (at most :data:`HISTORY_SEEKS` of them, concatenated),
+    adds the output error ``y - B/A u`` of each of the last :data:`PREDICTED_SEEKS` seeks to the
+    ideal response of ``B/A`` to its own inverse of ``method`` (eq. 9), and returns the worst of
+    their settling times (samples; a censored one counts ``N``), or ``None`` when
+    :func:`.nmp_inverses.nmp_inverse` raises :class:`.inversion.InversionError`.
+
+    Parameters
+    ----------
+    N : int
+        Samples per seek (``k_f + 1``): the length of the ideal response and of each seek's
+        part of ``u`` and ``y``.
+    d : int
+        Half-duration (samples) of the desired trajectory ``y_d`` of eq. (1).
+    method : str
+        The inverse method (:data:`.nmp_inverses.METHODS`).
+    taylor_order : int
+        ``m_T`` of the Taylor inverse (eq. 8); used by ``method="taylor"`` only.
+    window : float
+        Half-width of the settling band (tracks) the prediction must settle into: the run's
+        ``settling.window`` narrowed by ``band_margin`` (:class:`AcceptanceRule`).
+    """
 
     def __init__(self, N: int, d: int, method: str, taylor_order: int, window: float):
         from .trajectory import desired_trajectory
@@ -90,6 +123,22 @@ class SeekPredictor:
         self.method, self.taylor_order, self.window = method, taylor_order, window
 
     def __call__(self, B, A, u, y) -> int | None:
+        """The predicted settling time (samples) of ``B/A`` with its own inverse, or ``None``.
+
+        Parameters
+        ----------
+        B, A : array_like
+            The candidate's numerator and denominator (descending powers of ``z``).
+        u, y : ndarray, shape (k N,)
+            The measured loop input ``r`` and output ``y`` (tracks) of the last ``k`` seeks,
+            one after the other, each shifted to the first seek's start position.
+
+        Returns
+        -------
+        int or None
+            The largest settling time over the last :data:`PREDICTED_SEEKS` seeks (``N`` for a
+            censored one); ``None`` if ``B/A`` cannot be inverted.
+        """
         from scipy import signal
 
         from .inversion import InversionError
@@ -110,7 +159,37 @@ class SeekPredictor:
 
 @dataclass(frozen=True)
 class AcceptanceRule:
-    """``adaptive_safe``'s rule (the config's ``acceptance`` section; see the module doc)."""
+    """``adaptive_safe``'s rule (the config's ``acceptance`` section; see the module doc).
+
+    Attributes
+    ----------
+    rule : {"supervised", "always"}
+        :data:`RULES`: the supervisor of the module doc, or every estimate accepted
+        (``adaptive_lpf_reset``).
+    prediction : bool
+        Apply the prediction gate (step 2).
+    projection : bool
+        Return an estimate that fails the structure gate to the last accepted one (step 6).
+    window : int
+        Seeks of each branch's settling times kept for the revert test (step 5); ``>= 1``.
+    confidence : float
+        Multiplier of the revert test's margin (step 5); ``>= 0``.
+    probe_seeks : int
+        Seeks on the fixed inverse after a revert before the first probe (step 4), doubled at
+        each revert; ``>= 1``.
+    min_fixed_seeks : int
+        Seeks the fixed inverse runs before the first probe (step 3); ``>= 1``.
+    band_margin : float
+        Fraction of ``settling.window`` by which the prediction gate narrows the settling band
+        (step 2); in ``[0, 1)``.
+
+    Raises
+    ------
+    ValueError
+        If ``rule`` is not in :data:`RULES`, ``window``, ``probe_seeks`` or
+        ``min_fixed_seeks`` is below 1, ``confidence`` is negative (or NaN) or ``band_margin``
+        is outside ``[0, 1)``.
+    """
 
     rule: str = "supervised"
     prediction: bool = True
@@ -138,6 +217,23 @@ class Supervisor:
     ``after_seek`` returns ``"fixed"`` (hold the fixed inverse again), ``"adapt"`` (invert the
     new estimate and hold it), ``"readopt"`` (hold the last accepted estimate again) or
     ``"keep"`` (hold what is held).
+
+    Parameters
+    ----------
+    rule : AcceptanceRule
+        The rule's settings (``window``, ``confidence``, ``probe_seeks``, ...).
+    reference : Structure
+        The identified model's structure, which the structure gate (step 1) compares against.
+    pole_radius : float
+        Every pole of a candidate must have a modulus below it (``rls.guard_pole_radius``).
+    cancellation : float
+        Pole-zero distance below which a pair counts as nearly cancelled
+        (``rls.guard_cancellation``).
+    censored_value : int
+        The settling time (samples) a censored seek counts in the revert test (``k_f + 1``).
+    predictor : SeekPredictor, optional
+        The prediction gate (step 2); ignored when ``rule.prediction`` is false, and without
+        it only the structure gate applies.
     """
 
     def __init__(
@@ -165,7 +261,19 @@ class Supervisor:
         self._wait = rule.probe_seeks
 
     def admissible(self, B, A) -> bool:
-        """The structure gate (step 1): ``B/A`` has the identified model's structure."""
+        """The structure gate (step 1): ``B/A`` has the identified model's structure.
+
+        Parameters
+        ----------
+        B, A : array_like
+            The estimate's numerator and denominator (descending powers of ``z``).
+
+        Returns
+        -------
+        bool
+            True if ``B/A`` has the reference's number of NMP zeros, no more nearly cancelled
+            pole-zero pairs than it and every pole of modulus below ``pole_radius``.
+        """
         s = Structure.of(B, A, cancellation=self.cancellation)
         return (
             s.n_nmp == self.reference.n_nmp
@@ -174,8 +282,24 @@ class Supervisor:
         )
 
     def passes(self, B, A, u=None, y=None, admissible: bool | None = None) -> bool:
-        """The structure gate (step 1; ``admissible``: its result when already known) and,
-        with a predictor and the last seeks' data ``u``, ``y``, the prediction gate (step 2)."""
+        """The structure gate (step 1) and, with a predictor and the last seeks' data, the
+        prediction gate (step 2): the predicted settling time below the fixed inverse's mean.
+
+        Parameters
+        ----------
+        B, A : array_like
+            The candidate's numerator and denominator (descending powers of ``z``).
+        u, y : ndarray, optional
+            The last seeks' measured input and output (:meth:`SeekPredictor.__call__`);
+            without ``u`` the prediction gate is skipped.
+        admissible : bool, optional
+            The structure gate's result when already known (:meth:`admissible` is not run).
+
+        Returns
+        -------
+        bool
+            True if the candidate passes both gates.
+        """
         if not (self.admissible(B, A) if admissible is None else admissible):
             return False
         if self.predictor is None or u is None:
@@ -195,8 +319,27 @@ class Supervisor:
         return bool(np.any(means > f.mean() + margin))
 
     def after_seek(self, settling: int, censored: bool, B, A, u=None, y=None) -> str:
-        """Record the seek just run; decide the next seek's inverse (estimate ``B/A``; the
-        last seeks' measured input and output ``u``, ``y`` for the prediction gate)."""
+        """Record the seek just run; decide the next seek's inverse.
+
+        Also sets :attr:`structure_ok` (whether the estimate passed the structure gate; always
+        True without projection) for the caller's projection (step 6).
+
+        Parameters
+        ----------
+        settling : int
+            The settling time of the seek just run (samples).
+        censored : bool
+            The seek did not settle within it (counts ``censored_value``).
+        B, A : array_like
+            The new RLS estimate's numerator and denominator (descending powers of ``z``).
+        u, y : ndarray, optional
+            The last seeks' measured input and output, for the prediction gate.
+
+        Returns
+        -------
+        str
+            ``"fixed"``, ``"adapt"``, ``"readopt"`` or ``"keep"`` (the class doc).
+        """
         self._seek += 1
         admissible = self.admissible(B, A)  # once per seek: the gate and the projection
         self.structure_ok = admissible if self.rule.projection else True
@@ -223,7 +366,13 @@ class Supervisor:
         return "keep"
 
     def accept(self, B, A) -> None:
-        """The estimate ``B/A`` was inverted and is held: the last accepted estimate."""
+        """The estimate ``B/A`` was inverted and is held: the last accepted estimate.
+
+        Parameters
+        ----------
+        B, A : array_like
+            The estimate's numerator and denominator (copied).
+        """
         self.accepted = (np.asarray(B, float).copy(), np.asarray(A, float).copy())
 
     def inversion_failed(self) -> None:

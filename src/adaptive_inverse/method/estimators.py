@@ -31,9 +31,26 @@ from .rls import (
     unity_gain_theta,
 )
 
+__all__ = [
+    "FastRLS",
+    "FixedCovarianceRLS",
+    "FixedModel",
+    "FixedPointRLS",
+    "RLS_FORMS",
+    "RangeRLS",
+    "ReferenceRLS",
+    "UDRLS",
+]
+
 
 class FixedModel:
-    """A fixed model ``(B, A)``: the nonadaptive inverse (no estimation)."""
+    """A fixed model ``(B, A)``: the nonadaptive inverse (no estimation).
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``), held as float64.
+    """
 
     adaptive = False
 
@@ -41,6 +58,7 @@ class FixedModel:
         self._B, self._A = np.asarray(B, float), np.asarray(A, float)
 
     def model(self):
+        """``(B, A)`` as given."""
         return self._B, self._A
 
 
@@ -78,7 +96,18 @@ class _RLS:
         self._seek = 0
 
     def update(self, Phi, Y) -> None:
-        """RLS over one seek's regressors (the seeks counted from 1 as they come)."""
+        """RLS over one seek's regressors (the seeks counted from 1 as they come).
+
+        After seek ``reset_seek`` the state is saved, and every later seek starts from it
+        (covariance resetting); leakage follows the update.
+
+        Parameters
+        ----------
+        Phi : ndarray, shape (N, n + m + 1)
+            The seek's regressors (eq. 12), one row per sample.
+        Y : ndarray, shape (N,)
+            The seek's targets ``y(j)``.
+        """
         self._seek += 1
         if self._reset_state is not None and self._seek > self.reset_seek:
             self.state = self._reset_state.copy()
@@ -128,7 +157,39 @@ class _SingleDriveRLS(_RLS):
 
 
 class FastRLS(_SingleDriveRLS):
-    """Per-seek square-root RLS (:func:`.rls.rls_seek_update`)."""
+    """Per-seek square-root RLS (:func:`.rls.rls_seek_update`).
+
+    The state is the square-root information factor ``R`` (``R^T R = P^{-1}``), starting from
+    ``R = I / sqrt(p0)``.
+
+    Parameters
+    ----------
+    n, m : int
+        Model orders: ``deg A = n``, ``deg B = m``; ``theta`` has ``n + m + 1`` entries
+        ``[a_1..a_n, b_0..b_m]`` (eq. 13).
+    p0 : float
+        ``P0 = p0 I``, the initial covariance, in the units of the regressor (``1/phi^2``,
+        :mod:`.rls`).
+    theta0 : array_like, shape (n + m + 1,), optional
+        The initial estimate; default :func:`.rls.unity_gain_theta` (``y(j) = r(j - p)``).
+    forgetting : float
+        ``lambda`` in (0, 1] of eq. (15)-(16); the paper uses 1.
+    reset_seek : int or None
+        Covariance resetting (Section V-C): the seek (counted from 1) whose final state every
+        later seek starts from; None disables it.
+    dtype : numpy dtype
+        The arithmetic of the update: ``np.float64`` or ``np.float32`` (any other raises
+        ``ValueError`` at the first update); ``theta`` and ``R`` are stored in it.
+    **leakage
+        ``leak``, ``leak_seeks``, ``leak_start`` (not in the paper; ``leak = 0``: off): after
+        every seek from ``leak_start`` on, ``theta`` moves a fraction ``leak`` towards its
+        exponential average over ``leak_seeks`` seeks.
+
+    Raises
+    ------
+    ValueError
+        If ``theta0`` does not have shape ``(n + m + 1,)``.
+    """
 
     def _start(self, q, p0):
         self.state = np.eye(q) / np.sqrt(p0)  # R with R^T R = P0^-1
@@ -144,14 +205,49 @@ class FastRLS(_SingleDriveRLS):
         self._factors.append(self.state)
 
     def traces(self) -> np.ndarray:
-        """``trace P(i, k_f)`` of every seek so far, from all factors at once."""
+        """``trace P(i, k_f)`` of every seek so far, from all factors at once.
+
+        Returns
+        -------
+        ndarray, shape (seeks,)
+            One trace per seek updated (empty before the first).
+        """
         if not self._factors:
             return np.zeros(0)
         return covariance_trace(np.stack(self._factors))
 
 
 class ReferenceRLS(_SingleDriveRLS):
-    """Eq. (14)-(16) sample by sample, ``P`` kept, in ``dtype`` arithmetic."""
+    """Eq. (14)-(16) sample by sample, ``P`` kept, in ``dtype`` arithmetic.
+
+    Parameters
+    ----------
+    n, m : int
+        Model orders: ``deg A = n``, ``deg B = m``; ``theta`` has ``n + m + 1`` entries
+        ``[a_1..a_n, b_0..b_m]`` (eq. 13).
+    p0 : float
+        ``P0 = p0 I``, the initial covariance, in the units of the regressor (``1/phi^2``,
+        :mod:`.rls`).
+    theta0 : array_like, shape (n + m + 1,), optional
+        The initial estimate; default :func:`.rls.unity_gain_theta` (``y(j) = r(j - p)``).
+    forgetting : float
+        ``lambda`` in (0, 1] of eq. (15)-(16); the paper uses 1.
+    reset_seek : int or None
+        Covariance resetting (Section V-C): the seek (counted from 1) whose final state every
+        later seek starts from; None disables it.
+    dtype : numpy dtype
+        The floating type ``theta``, ``P`` and the regressors are stored and updated in
+        (float64, float32 or long double).
+    **leakage
+        ``leak``, ``leak_seeks``, ``leak_start`` (not in the paper; ``leak = 0``: off): after
+        every seek from ``leak_start`` on, ``theta`` moves a fraction ``leak`` towards its
+        exponential average over ``leak_seeks`` seeks.
+
+    Raises
+    ------
+    ValueError
+        If ``theta0`` does not have shape ``(n + m + 1,)``.
+    """
 
     def _start(self, q, p0):
         self.theta = self.theta.astype(self.dtype)
@@ -165,13 +261,37 @@ class ReferenceRLS(_SingleDriveRLS):
         self._traces.append(float(np.trace(self.state)))
 
     def traces(self) -> np.ndarray:
+        """``trace P(i, k_f)`` of every seek so far (float64)."""
         return np.array(self._traces, float)
 
 
 class FixedCovarianceRLS(ReferenceRLS):
     """Eq. (14)-(16) until the covariance-reset seek, then ``P`` held at ``P(reset_seek, k_f)``
     and only eq. (14)-(15) run (:func:`.rls.fixed_gain_block`): the paper's "fixed covariance
-    matrices" (Section VI), with the matrix covariance resetting would preload."""
+    matrices" (Section VI), with the matrix covariance resetting would preload.
+
+    Parameters
+    ----------
+    n, m : int
+        Model orders: ``deg A = n``, ``deg B = m``; ``theta`` has ``n + m + 1`` entries
+        ``[a_1..a_n, b_0..b_m]`` (eq. 13).
+    p0 : float
+        ``P0 = p0 I``, the initial covariance, in the units of the regressor (``1/phi^2``,
+        :mod:`.rls`).
+    theta0 : array_like, shape (n + m + 1,), optional
+        The initial estimate; default :func:`.rls.unity_gain_theta`.
+    forgetting : float
+        ``lambda`` in (0, 1] of eq. (15)-(16).
+    reset_seek : int
+        The seek (counted from 1) whose final ``P`` is held from the next seek on; required.
+    **kw
+        :class:`ReferenceRLS`'s ``dtype`` and the leakage parameters.
+
+    Raises
+    ------
+    ValueError
+        If ``reset_seek`` is None, or ``theta0`` has the wrong shape.
+    """
 
     def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None, **kw):
         if reset_seek is None:
@@ -188,7 +308,37 @@ class FixedCovarianceRLS(ReferenceRLS):
 
 class UDRLS(_SingleDriveRLS):
     """Eq. (14)-(16) sample by sample on ``P = U D U^T`` (Bierman's UD factorisation,
-    :func:`.rls.rls_ud`): no square roots, ``P`` symmetric and positive by construction."""
+    :func:`.rls.rls_ud`): no square roots, ``P`` symmetric and positive by construction.
+
+    The state is ``[U | D]``, ``q x (q + 1)``, starting from ``U = I``, ``D = p0``.
+
+    Parameters
+    ----------
+    n, m : int
+        Model orders: ``deg A = n``, ``deg B = m``; ``theta`` has ``n + m + 1`` entries
+        ``[a_1..a_n, b_0..b_m]`` (eq. 13).
+    p0 : float
+        ``P0 = p0 I``, the initial covariance, in the units of the regressor (``1/phi^2``,
+        :mod:`.rls`).
+    theta0 : array_like, shape (n + m + 1,), optional
+        The initial estimate; default :func:`.rls.unity_gain_theta` (``y(j) = r(j - p)``).
+    forgetting : float
+        ``lambda`` in (0, 1] of eq. (15)-(16); the paper uses 1.
+    reset_seek : int or None
+        Covariance resetting (Section V-C): the seek (counted from 1) whose final state every
+        later seek starts from; None disables it.
+    dtype : numpy dtype
+        The floating type of ``theta`` and the factors, and of the update's arithmetic.
+    **leakage
+        ``leak``, ``leak_seeks``, ``leak_start`` (not in the paper; ``leak = 0``: off): after
+        every seek from ``leak_start`` on, ``theta`` moves a fraction ``leak`` towards its
+        exponential average over ``leak_seeks`` seeks.
+
+    Raises
+    ------
+    ValueError
+        If ``theta0`` does not have shape ``(n + m + 1,)``.
+    """
 
     def _start(self, q, p0):
         self.theta = self.theta.astype(self.dtype)
@@ -202,6 +352,7 @@ class UDRLS(_SingleDriveRLS):
         self._traces.append(float(np.sum(U**2 * D)))  # trace(U D U^T)
 
     def traces(self) -> np.ndarray:
+        """``trace P(i, k_f)`` of every seek so far (float64)."""
         return np.array(self._traces, float)
 
 
@@ -209,7 +360,31 @@ class RangeRLS(ReferenceRLS):
     """Eq. (14)-(16) in float64 in :class:`ReferenceRLS`'s arithmetic (``hold``: ``P`` held
     after the reset seek, :class:`FixedCovarianceRLS`'s), recording the largest magnitude of
     every quantity the fixed-point update stores (``ranges``; with ``hold``, over the seeks
-    that hold ``P``): the simulation a fixed-point scaling is chosen from."""
+    that hold ``P``): the simulation a fixed-point scaling is chosen from.
+
+    Parameters
+    ----------
+    n, m : int
+        Model orders: ``deg A = n``, ``deg B = m``; ``theta`` has ``n + m + 1`` entries
+        ``[a_1..a_n, b_0..b_m]`` (eq. 13).
+    p0 : float
+        ``P0 = p0 I``, the initial covariance, in the units of the regressor (``1/phi^2``,
+        :mod:`.rls`).
+    theta0 : array_like, shape (n + m + 1,), optional
+        The initial estimate; default :func:`.rls.unity_gain_theta`.
+    forgetting : float
+        ``lambda`` in (0, 1] of eq. (15)-(16).
+    reset_seek : int or None
+        The covariance-reset seek (counted from 1); required with ``hold``.
+    **kw
+        ``hold`` (bool, default False): hold ``P`` after ``reset_seek``, recording only the
+        seeks after it; the others are :class:`ReferenceRLS`'s (``dtype``, leakage).
+
+    Raises
+    ------
+    ValueError
+        If ``hold`` is set without a ``reset_seek``, or ``theta0`` has the wrong shape.
+    """
 
     def __init__(self, n, m, p0: float, theta0=None, forgetting=1.0, reset_seek=None, **kw):
         self.hold = bool(kw.pop("hold", False))
@@ -229,6 +404,8 @@ class RangeRLS(ReferenceRLS):
 
     @property
     def ranges(self) -> dict:
+        """The largest magnitude of each quantity and ``P``'s smallest diagonal entry
+        (``P_diag_min``) recorded so far (:class:`.fixed_point.RangeRecordingRLS`)."""
         return {**self.recorder.ranges, "P_diag_min": self.recorder.p_diag_min}
 
 
@@ -239,11 +416,38 @@ class FixedPointRLS(ReferenceRLS):
 
     ``hold``: the fixed covariance -- eq. (14)-(16) in float64 up to the covariance-reset seek
     (the stored matrix is computed once, between seeks), then ``P(reset_seek, k_f)`` stored in
-    the words and eq. (14)-(15) only, in fixed point."""
+    the words and eq. (14)-(15) only, in fixed point.
+
+    Parameters
+    ----------
+    n, m : int
+        Model orders: ``deg A = n``, ``deg B = m``; ``theta`` has ``n + m + 1`` entries
+        ``[a_1..a_n, b_0..b_m]`` (eq. 13).
+    p0 : float
+        ``P0 = p0 I``, the initial covariance, in the units of the regressor (``1/phi^2``,
+        :mod:`.rls`).
+    word : WordFormat
+        The DSP's word (:data:`.fixed_point.WORDS`).
+    frac : dict
+        The binary point of each quantity of :data:`.fixed_point.QUANTITIES`
+        (:func:`.fixed_point.scaling`).
+    hold : bool
+        The fixed covariance (above); needs ``reset_seek``.
+    leak : float
+        Must be 0: leakage is not implemented in fixed point.
+    **kw
+        :class:`ReferenceRLS`'s (``theta0``, ``forgetting``, ``reset_seek``, leakage's
+        others); ``dtype`` is float64 (the float part), whatever is passed.
+
+    Raises
+    ------
+    ValueError
+        If ``leak`` is nonzero, or ``hold`` is set without a ``reset_seek``.
+    FixedPointError
+        If ``frac`` lacks a quantity or ``theta``'s binary point does not fit the word.
+    """
 
     def __init__(self, n, m, p0: float, *, word, frac: dict, hold=False, leak=0.0, **kw):
-        """``kw``: :class:`ReferenceRLS`'s (``theta0``, ``forgetting``, ``reset_seek``,
-        leakage's others); ``dtype`` is float64 (the float part), whatever is passed."""
         if leak:
             raise ValueError("leakage is not implemented in fixed point")
         if hold and kw.get("reset_seek") is None:

@@ -1,4 +1,5 @@
-"""Arithmetic shared by the single-drive seek loop and the batched one (:mod:`.batched`).
+"""Arithmetic shared by the single-drive seek loop and the batched one
+(:mod:`~adaptive_inverse.stw.batched`).
 
 Both loops compute these with the same operations in the same order, on a
 (D, ...) stack of drives (D = 1 for the single-drive loop), so a drive's
@@ -8,7 +9,8 @@ numbers do not depend on how many drives are simulated with it:
   denominators), summed in a fixed order (``numpy.convolve`` may use a BLAS dot
   whose summation order is its own);
 * :func:`impulse_responses` and :func:`step_contributions` -- a held inverse's
-  response to the seek command ``y_d`` over its carried tail (:class:`.seeks.SeekCommand`):
+  response to the seek command ``y_d`` over its carried tail
+  (:class:`~adaptive_inverse.stw.seeks.SeekCommand`):
   the impulse response from powers of the inverse's companion matrix by repeated
   doubling, convolved with the increments of ``y_d`` and summed.  Equal to
   ``scipy.signal.lfilter(num, den, y_d)`` to round-off (tested).
@@ -20,10 +22,31 @@ from functools import lru_cache
 
 import numpy as np
 
+__all__ = [
+    "command_steps",
+    "convolve_rows",
+    "impulse_responses",
+    "step_contributions",
+    "trajectory_steps",
+]
+
 
 def convolve_rows(a, b) -> np.ndarray:
     """Row-wise ``numpy.convolve`` of (D, la) and (D, lb) (or 1-D ``a``, ``b``): output ``k``
-    is ``sum_i a[i] b[k - i]`` added in increasing ``i`` from 0.0."""
+    is ``sum_i a[i] b[k - i]`` added in increasing ``i`` from 0.0.
+
+    Parameters
+    ----------
+    a : array_like, shape (D, la) or (la,)
+        The first polynomials' coefficients, one row per drive.
+    b : array_like, shape (D, lb) or (lb,)
+        The second polynomials' coefficients (broadcast against ``a``'s leading axes).
+
+    Returns
+    -------
+    ndarray, shape (D, la + lb - 1) or (la + lb - 1,)
+        The products' coefficients, in float64.
+    """
     a, b = np.asarray(a, float), np.asarray(b, float)
     la, lb = a.shape[-1], b.shape[-1]
     if lb == 1:  # 0.0 + a[i] b[0] is a[i] b[0]
@@ -39,7 +62,22 @@ def impulse_responses(num: np.ndarray, den: np.ndarray, K: int) -> np.ndarray:
     (D, L) in powers of ``z^-1`` (``den[:, 0] = 1``): ``h(0) = b_0``,
     ``h(k) = c Ac^(k-1) e_1`` with the companion matrix ``Ac`` of ``den`` and
     ``c = b[1:] - b_0 a[1:]``; the powers by repeated doubling, as elementwise
-    products summed over the state (a fixed order for any number of rows)."""
+    products summed over the state (a fixed order for any number of rows).
+
+    Parameters
+    ----------
+    num : ndarray, shape (D, L)
+        Numerators, coefficients of ``z^0, z^-1, ...``.
+    den : ndarray, shape (D, L)
+        Denominators, same layout, ``den[:, 0] = 1`` (not checked).
+    K : int
+        Number of samples of each impulse response (``>= 1``).
+
+    Returns
+    -------
+    ndarray, shape (D, K)
+        ``h(0) .. h(K-1)`` of each filter.
+    """
     D, L = den.shape
     h = np.empty((D, K))
     h[:, 0] = num[:, 0]
@@ -88,7 +126,18 @@ def _rowmat(X, M):
 
 
 def trajectory_steps(yd) -> list[tuple[int, float]]:
-    """The nonzero increments ``(k, y_d(k) - y_d(k-1))`` of a seek command."""
+    """The nonzero increments ``(k, y_d(k) - y_d(k-1))`` of a seek command.
+
+    Parameters
+    ----------
+    yd : array_like, shape (K,)
+        The command ``y_d(k)`` (tracks), ``k = 0 .. K-1``; ``y_d(-1) = 0``.
+
+    Returns
+    -------
+    list of (int, float)
+        Sample index and increment (tracks) of every nonzero increment, in increasing ``k``.
+    """
     dyd = np.diff(np.asarray(yd, float), prepend=0.0)
     return [(int(k), float(dyd[k])) for k in np.flatnonzero(dyd)]
 
@@ -96,7 +145,20 @@ def trajectory_steps(yd) -> list[tuple[int, float]]:
 @lru_cache(maxsize=64)
 def command_steps(d: int, K: int) -> tuple[tuple[int, float], ...]:
     """:func:`trajectory_steps` of eq. (1)'s ``y_d`` with ``d`` over ``K`` samples, computed
-    once per ``(d, K)``: the seek loops ask for it at every seek that changes ``d``."""
+    once per ``(d, K)``: the seek loops ask for it at every seek that changes ``d``.
+
+    Parameters
+    ----------
+    d : int
+        Half-duration (samples) of eq. (1)'s acceleration pulse.
+    K : int
+        Number of samples of ``y_d`` (the seek's length).
+
+    Returns
+    -------
+    tuple of (int, float)
+        The increments (:func:`trajectory_steps`), as a tuple (cached; do not modify).
+    """
     from .trajectory import desired_trajectory
 
     return tuple(trajectory_steps(desired_trajectory(int(d), K)))
@@ -105,7 +167,24 @@ def command_steps(d: int, K: int) -> tuple[tuple[int, float], ...]:
 def step_contributions(num: np.ndarray, den: np.ndarray, steps, K: int) -> np.ndarray:
     """The responses (D, K) of the filters ``num/den`` (D, L) to the command whose
     increments are ``steps`` (:func:`trajectory_steps`): its impulse responses
-    convolved with the increments, then summed over time."""
+    convolved with the increments, then summed over time.
+
+    Parameters
+    ----------
+    num, den : ndarray, shape (D, L)
+        The filters (:func:`impulse_responses`), coefficients of ``z^0, z^-1, ...``,
+        ``den[:, 0] = 1``.
+    steps : iterable of (int, float)
+        The command's increments ``(k, y_d(k) - y_d(k-1))`` (:func:`trajectory_steps`,
+        :func:`command_steps`), each with ``0 <= k < K``.
+    K : int
+        Number of samples of the responses.
+
+    Returns
+    -------
+    ndarray, shape (D, K)
+        Each filter's response to the command, ``lfilter(num, den, y_d)`` to round-off.
+    """
     h = impulse_responses(num, den, K)
     g = np.zeros_like(h)
     for lag, step in steps:

@@ -12,7 +12,7 @@ headroom (:func:`frac_bits`, :class:`RangeRecordingRLS`).  Then:
   bits (a DSP's 40-bit accumulator for 16-bit words, 56 for 24, 72 for 32), which no sum of at
   most 256 products of words can overflow;
 * a result is stored once, rounded to nearest with ties towards ``+inf`` (add half an LSB, shift
-  right) and saturated to the word (:func:`round_shift`, :func:`saturate`); every saturation is
+  right) and saturated to the word (:func:`round_shift`, :func:`store`); every saturation is
   counted;
 * the one division per sample is a reciprocal ``1 / (lambda + phi^T P phi)``, rounded the same
   way; a denominator that is not positive (``P`` no longer positive definite in the words)
@@ -20,7 +20,7 @@ headroom (:func:`frac_bits`, :class:`RangeRecordingRLS`).  Then:
 
 Integers are numpy ``int64`` where a product of two words fits (``W <= 32``) and Python
 integers (``object`` arrays) where a sum of products may not: every step is exact, which
-``tests/test_fixed_point.py`` checks against :class:`fractions.Fraction` arithmetic.
+``tests/method/test_fixed_point.py`` checks against :class:`fractions.Fraction` arithmetic.
 """
 
 from __future__ import annotations
@@ -32,11 +32,49 @@ import numpy as np
 
 from ..errors import FixedPointError
 
+__all__ = [
+    "FixedPointError",
+    "FixedPointKernel",
+    "QUANTITIES",
+    "RangeRecordingRLS",
+    "Saturation",
+    "WORDS",
+    "WordFormat",
+    "accumulate",
+    "dot",
+    "frac_bits",
+    "matvec",
+    "mul",
+    "quantize",
+    "reciprocal",
+    "round_shift",
+    "scaling",
+    "shift_int",
+    "store",
+    "to_float",
+]
+
 
 @dataclass(frozen=True)
 class WordFormat:
     """A DSP's word: ``word_bits``-bit two's complement, ``2 word_bits + 8``-bit accumulator;
-    named by its fractional bits at full scale (``q15`` is a 16-bit word)."""
+    named by its fractional bits at full scale (``q15`` is a 16-bit word).
+
+    Attributes
+    ----------
+    name : str
+        The format's name (``"q15"``, ``"q23"``, ``"q31"``: :data:`WORDS`).
+    word_bits : int
+        ``W``, the bits of a stored word including the sign; in ``8 .. 32``.
+    headroom_bits : int
+        Bits left unused above a quantity's largest recorded magnitude when its binary point
+        is chosen (:func:`frac_bits`).
+
+    Raises
+    ------
+    FixedPointError
+        If ``word_bits`` is outside ``8 .. 32``.
+    """
 
     name: str
     word_bits: int
@@ -68,7 +106,27 @@ WORDS = {w.name: w for w in (WordFormat("q15", 16), WordFormat("q23", 24), WordF
 
 def frac_bits(max_abs: float, word: WordFormat) -> int:
     """The binary point that holds ``max_abs`` with ``word.headroom_bits`` to spare:
-    the largest ``f`` with ``max_abs 2^(f + headroom) < 2^(W - 1)``."""
+    the largest ``f`` with ``max_abs 2^(f + headroom) < 2^(W - 1)``.
+
+    Parameters
+    ----------
+    max_abs : float
+        The largest magnitude the quantity takes (its float64 range); ``<= 0`` (never
+        nonzero) gives the binary point of a quantity below 1.
+    word : WordFormat
+        The word the quantity is stored in (``word_bits``, ``headroom_bits``).
+
+    Returns
+    -------
+    int
+        The number of fractional bits ``f`` (negative when ``max_abs`` needs more integer
+        bits than the word has).
+
+    Raises
+    ------
+    FixedPointError
+        If ``max_abs`` is not finite.
+    """
     if not math.isfinite(max_abs):
         raise FixedPointError(f"cannot scale a quantity whose range is {max_abs}")
     if max_abs <= 0.0:
@@ -78,14 +136,36 @@ def frac_bits(max_abs: float, word: WordFormat) -> int:
 
 
 class Saturation:
-    """Clips to the word and counts the values that did not fit (one count per element)."""
+    """Clips to the word and counts the values that did not fit (one count per element).
+
+    Parameters
+    ----------
+    word : WordFormat
+        The word whose range ``lo .. hi`` values are clipped to.
+
+    Attributes
+    ----------
+    count : int
+        The number of values clipped so far.
+    """
 
     def __init__(self, word: WordFormat):
         self.word = word
         self.count = 0
 
     def __call__(self, q):
-        """``q`` (int64, or Python integers) clipped to the word, as int64."""
+        """``q`` (int64, or Python integers) clipped to the word, as int64.
+
+        Parameters
+        ----------
+        q : array_like of int
+            Integers (int64, or an ``object`` array of Python integers).
+
+        Returns
+        -------
+        ndarray of int64
+            ``q`` clipped to ``word.lo .. word.hi``; every clipped element adds 1 to ``count``.
+        """
         w = self.word
         a = np.asarray(q)
         if a.dtype == object:  # beyond int64: clip first, exactly
@@ -101,7 +181,18 @@ class Saturation:
         return a
 
     def scalar(self, v: int) -> int:
-        """One Python integer clipped to the word (counted)."""
+        """One Python integer clipped to the word (counted).
+
+        Parameters
+        ----------
+        v : int
+            The value.
+
+        Returns
+        -------
+        int
+            ``v`` clipped to ``word.lo .. word.hi``.
+        """
         if v > self.word.hi:
             self.count += 1
             return self.word.hi
@@ -112,12 +203,41 @@ class Saturation:
 
 
 def shift_int(v: int, s: int) -> int:
-    """:func:`round_shift` of one Python integer."""
+    """:func:`round_shift` of one Python integer.
+
+    Parameters
+    ----------
+    v : int
+        The value.
+    s : int
+        Bits to shift right, rounding to nearest with ties towards ``+inf`` (``s > 0``), or
+        to shift left exactly (``s <= 0``).
+
+    Returns
+    -------
+    int
+        ``round(v / 2^s)``.
+    """
     return (v + (1 << (s - 1))) >> s if s > 0 else v << -s
 
 
 def quantize(x, f: int, sat: Saturation):
-    """Float ``x`` to the word with ``f`` fractional bits: round to nearest (ties up), saturate."""
+    """Float ``x`` to the word with ``f`` fractional bits: round to nearest (ties up), saturate.
+
+    Parameters
+    ----------
+    x : array_like of float
+        The values.
+    f : int
+        Fractional bits (binary point) of the word.
+    sat : Saturation
+        The word's saturation (counts the values that do not fit).
+
+    Returns
+    -------
+    ndarray of int64
+        The stored integers ``q``, standing for ``q 2^-f``.
+    """
     w = sat.word
     scaled = np.ldexp(np.asarray(x, float), f)  # exact: a power of two
     scaled = np.clip(scaled, w.lo - 1.0, w.hi + 1.0)  # outside: saturates either way
@@ -125,14 +245,40 @@ def quantize(x, f: int, sat: Saturation):
 
 
 def to_float(q, f: int):
-    """The value a word with ``f`` fractional bits stands for (exact for ``W <= 53``)."""
+    """The value a word with ``f`` fractional bits stands for (exact for ``W <= 53``).
+
+    Parameters
+    ----------
+    q : array_like of int
+        Stored integers.
+    f : int
+        Their fractional bits.
+
+    Returns
+    -------
+    ndarray of float
+        ``q 2^-f``.
+    """
     return np.ldexp(np.asarray(q, np.int64).astype(float), -f)
 
 
 def round_shift(t, s: int):
     """``round(t / 2^s)``, ties towards ``+inf``, exactly: ``floor((t + 2^(s-1)) / 2^s)`` for
     ``s > 0``, ``t 2^-s`` for ``s <= 0``.  ``t`` int64 with ``|t| < 2^62`` (a product of two
-    words) or Python integers (``object``); a left shift returns Python integers."""
+    words) or Python integers (``object``); a left shift returns Python integers.
+
+    Parameters
+    ----------
+    t : int or array_like of int
+        The values (int64 or Python integers).
+    s : int
+        Bits to shift right (``s > 0``, rounded) or left (``s < 0``, exact).
+
+    Returns
+    -------
+    ndarray
+        int64 for a right shift of int64 ``t``, Python integers (``object``) otherwise.
+    """
     t = np.asarray(t, dtype=object) if isinstance(t, int) else np.asarray(t)
     if t.dtype == object:
         if s > 0:
@@ -146,7 +292,23 @@ def round_shift(t, s: int):
 
 
 def mul(a, b, s: int, sat: Saturation):
-    """Element-wise products of words (exact in int64), rounded by ``s`` bits, saturated."""
+    """Element-wise products of words (exact in int64), rounded by ``s`` bits, saturated.
+
+    Parameters
+    ----------
+    a, b : array_like of int
+        Words (broadcast against each other).
+    s : int
+        Bits the products are shifted right by (:func:`round_shift`): the factors' fractional
+        bits minus the result's.
+    sat : Saturation
+        The result word's saturation.
+
+    Returns
+    -------
+    ndarray of int64
+        The stored products.
+    """
     return sat(round_shift(np.multiply(a, b, dtype=np.int64), s))
 
 
@@ -157,7 +319,20 @@ _SPLIT = 16
 
 def accumulate(a, b, axis: int = -1):
     """``sum(a * b)`` over ``axis`` of words, exactly, as the pair ``(hi, lo)`` with value
-    ``2^16 hi + lo`` (the accumulator): ``b = 2^16 (b >> 16) + (b & 0xFFFF)``."""
+    ``2^16 hi + lo`` (the accumulator): ``b = 2^16 (b >> 16) + (b & 0xFFFF)``.
+
+    Parameters
+    ----------
+    a, b : array_like of int
+        Words (int64; broadcast against each other).
+    axis : int
+        The axis summed over.
+
+    Returns
+    -------
+    hi, lo : ndarray of int64
+        The accumulator pair.
+    """
     a, b = np.asarray(a, np.int64), np.asarray(b, np.int64)
     hi = np.sum(a * (b >> _SPLIT), axis=axis)
     lo = np.sum(a * (b & 0xFFFF), axis=axis)
@@ -165,13 +340,42 @@ def accumulate(a, b, axis: int = -1):
 
 
 def matvec(M, v):
-    """``M @ v`` of words, exactly, as the accumulator pair (see :func:`accumulate`)."""
+    """``M @ v`` of words, exactly, as the accumulator pair (see :func:`accumulate`).
+
+    Parameters
+    ----------
+    M : array_like of int
+        A matrix of words (int64).
+    v : array_like of int
+        A vector (or matrix) of words (int64), split into 16-bit halves.
+
+    Returns
+    -------
+    hi, lo : ndarray of int64
+        The accumulator pair of ``M @ v``.
+    """
     M, v = np.asarray(M, np.int64), np.asarray(v, np.int64)
     return M @ (v >> _SPLIT), M @ (v & 0xFFFF)
 
 
 def store(acc, s: int, sat: Saturation):
-    """The accumulator ``(hi, lo)`` rounded by ``s`` bits (ties up) and saturated to a word."""
+    """The accumulator ``(hi, lo)`` rounded by ``s`` bits (ties up) and saturated to a word.
+
+    Parameters
+    ----------
+    acc : tuple of ndarray
+        The accumulator pair ``(hi, lo)``, value ``2^16 hi + lo`` (:func:`accumulate`,
+        :func:`matvec`).
+    s : int
+        Bits shifted right (rounded; left for ``s < 0``).
+    sat : Saturation
+        The result word's saturation.
+
+    Returns
+    -------
+    ndarray of int64
+        The stored words.
+    """
     hi, lo = acc
     if s > _SPLIT:  # floor((2^16 hi + lo + 2^(s-1)) / 2^s) = round(hi + floor(lo / 2^16), s - 16)
         return sat(round_shift(hi + (lo >> _SPLIT), s - _SPLIT))
@@ -182,13 +386,45 @@ def store(acc, s: int, sat: Saturation):
 
 
 def dot(a, b, s: int, sat: Saturation):
-    """A stored dot product: :func:`accumulate` then :func:`store`."""
+    """A stored dot product: :func:`accumulate` then :func:`store`.
+
+    Parameters
+    ----------
+    a, b : array_like of int
+        Words (int64), summed over the last axis.
+    s : int
+        Bits the exact sum is shifted right by (rounded).
+    sat : Saturation
+        The result word's saturation.
+
+    Returns
+    -------
+    ndarray of int64
+        The stored dot product(s).
+    """
     return store(accumulate(a, b), s, sat)
 
 
 def reciprocal(d: int, fd: int, fr: int, sat: Saturation) -> int | None:
     """``round(2^fr / (d 2^-fd))``: the reciprocal of a positive word ``d`` (``fd`` fractional
-    bits) with ``fr`` fractional bits, ties up; None if ``d <= 0``."""
+    bits) with ``fr`` fractional bits, ties up; None if ``d <= 0``.
+
+    Parameters
+    ----------
+    d : int
+        The divisor's word.
+    fd : int
+        The divisor's fractional bits.
+    fr : int
+        The reciprocal's fractional bits.
+    sat : Saturation
+        The reciprocal word's saturation.
+
+    Returns
+    -------
+    int or None
+        The stored reciprocal, saturated; None for a divisor that is not positive.
+    """
     d = int(d)
     if d <= 0:
         return None
@@ -209,7 +445,16 @@ class RangeRecordingRLS:
     """Eq. (14)-(16) in float64, sample by sample, in exactly the arithmetic of
     :func:`.rls.rls_reference` (or, with ``P`` held, :func:`.rls.fixed_gain_block`), recording
     on the side the largest magnitude of every quantity of :data:`QUANTITIES` and the smallest
-    diagonal entry of ``P``: the simulation a fixed-point scaling is chosen from."""
+    diagonal entry of ``P``: the simulation a fixed-point scaling is chosen from.
+
+    Attributes
+    ----------
+    ranges : dict
+        Largest magnitude recorded so far of each quantity of :data:`QUANTITIES` (``phi``
+        includes the targets ``y``).
+    p_diag_min : float
+        Smallest diagonal entry of ``P`` at the end of a block so far (``inf`` before any).
+    """
 
     def __init__(self):
         self.ranges = dict.fromkeys(QUANTITIES, 0.0)
@@ -220,7 +465,28 @@ class RangeRecordingRLS:
             self.ranges[k] = max(self.ranges[k], float(np.max(np.abs(v))))
 
     def block(self, theta, P, Phi, Y, forgetting=1.0, hold=False):
-        """RLS over one seek's rows; ``hold``: ``P`` is not updated (eq. 14-15 only)."""
+        """RLS over one seek's rows; ``hold``: ``P`` is not updated (eq. 14-15 only).
+
+        Parameters
+        ----------
+        theta : array_like, shape (q,)
+            The estimate before the seek.
+        P : array_like, shape (q, q)
+            The covariance before the seek.
+        Phi : ndarray, shape (N, q)
+            The seek's regressors (eq. 12), one row per sample.
+        Y : ndarray, shape (N,)
+            The seek's targets.
+        forgetting : float
+            ``lambda`` of eq. (15)-(16).
+        hold : bool
+            Hold ``P`` (the fixed covariance, :func:`.rls.fixed_gain_block`'s arithmetic).
+
+        Returns
+        -------
+        theta, P : ndarray
+            The estimate and covariance after the seek (float64).
+        """
         from .rls import fixed_gain_step, rls_step
 
         theta, P = np.array(theta, float), np.array(P, float)
@@ -250,6 +516,30 @@ class FixedPointKernel:
     ``k = (P phi) rec`` (eq. 15); the error ``e = y - phi^T theta`` (``y`` aligned in the
     accumulator); ``theta + k e`` (eq. 14); with ``P`` updated, ``P - k (P phi)^T`` on the upper
     triangle, mirrored (eq. 16), and ``P / lambda`` as ``P`` times the stored ``1 / lambda``.
+
+    Parameters
+    ----------
+    word : WordFormat
+        The DSP's word.
+    frac : dict
+        Fractional bits of each quantity of :data:`QUANTITIES` (:func:`scaling`); other keys
+        are ignored.
+    forgetting : float
+        ``lambda`` of eq. (15)-(16), stored in the denominator's format (and ``1 / lambda``,
+        for ``lambda != 1``, in its own).
+
+    Attributes
+    ----------
+    sat : Saturation
+        The saturation of every stored result (its ``count``).
+    lost : int
+        Samples whose update was skipped (denominator not positive).
+
+    Raises
+    ------
+    FixedPointError
+        If ``frac`` lacks a quantity, or ``theta``'s binary point is outside
+        ``0 .. word_bits - 1``.
     """
 
     def __init__(self, word: WordFormat, frac: dict, forgetting: float = 1.0):
@@ -280,7 +570,26 @@ class FixedPointKernel:
         return [sat(t + sat(shift_int(kk * e, s))) for t, kk in zip(theta, k, strict=True)]
 
     def sample(self, theta, P, phi, y, hold: bool):
-        """One sample's update on words; returns new ``(theta, P)`` (int64)."""
+        """One sample's update on words; returns new ``(theta, P)`` (int64).
+
+        Parameters
+        ----------
+        theta : ndarray of int64, shape (q,)
+            The estimate's words.
+        P : ndarray of int64, shape (q, q)
+            The covariance's words.
+        phi : ndarray of int64, shape (q,)
+            The sample's regressor words.
+        y : int
+            The sample's target word (``phi``'s binary point).
+        hold : bool
+            Hold ``P`` (eq. 14-15 only).
+
+        Returns
+        -------
+        theta, P : ndarray of int64
+            After the sample; unchanged if the update was lost.
+        """
         f, sat = self.f, self.sat
         Pphi = store(matvec(P, phi), f["P"] + f["phi"] - f["Pphi"], sat)
         den = sat(self.lam + dot(phi, Pphi, f["phi"] + f["Pphi"] - f["den"], sat))
@@ -299,7 +608,24 @@ class FixedPointKernel:
         return theta, P
 
     def block(self, theta, P, Phi, Y):
-        """Eq. (14)-(16) over one seek's rows (words)."""
+        """Eq. (14)-(16) over one seek's rows (words).
+
+        Parameters
+        ----------
+        theta : ndarray of int64, shape (q,)
+            The estimate's words.
+        P : ndarray of int64, shape (q, q)
+            The covariance's words.
+        Phi : ndarray of int64, shape (N, q)
+            The seek's regressor words.
+        Y : ndarray of int64, shape (N,)
+            The seek's target words.
+
+        Returns
+        -------
+        theta, P : ndarray of int64
+            After the seek.
+        """
         for phi, y in zip(Phi, Y, strict=True):
             theta, P = self.sample(theta, P, phi, y, hold=False)
         return theta, P
@@ -307,7 +633,24 @@ class FixedPointKernel:
     def held_block(self, theta, P, Phi, Y):
         """Eq. (14)-(15) with ``P`` held over one seek's rows: the gains depend on ``phi`` and
         the held ``P`` only, so they are computed for all rows at once (the same words as
-        :meth:`sample` with ``hold=True`` row by row); the estimate runs row by row."""
+        :meth:`sample` with ``hold=True`` row by row); the estimate runs row by row.
+
+        Parameters
+        ----------
+        theta : array_like of int64, shape (q,)
+            The estimate's words.
+        P : ndarray of int64, shape (q, q)
+            The held covariance's words (symmetric).
+        Phi : array_like of int64, shape (N, q)
+            The seek's regressor words.
+        Y : array_like of int64, shape (N,)
+            The seek's target words.
+
+        Returns
+        -------
+        ndarray of int64, shape (q,)
+            The estimate's words after the seek.
+        """
         f, sat = self.f, self.sat
         Phi = np.asarray(Phi, np.int64)
         Pphi = store(matvec(Phi, P), f["P"] + f["phi"] - f["Pphi"], sat)  # P symmetric
@@ -325,5 +668,18 @@ class FixedPointKernel:
 
 def scaling(ranges: dict, word: WordFormat) -> dict:
     """Binary points of :data:`QUANTITIES` from a float64 run's ranges
-    (:class:`RangeRecordingRLS`)."""
+    (:class:`RangeRecordingRLS`).
+
+    Parameters
+    ----------
+    ranges : dict
+        Largest magnitude of each quantity of :data:`QUANTITIES` (``RangeRecordingRLS.ranges``).
+    word : WordFormat
+        The word they are stored in.
+
+    Returns
+    -------
+    dict
+        Fractional bits of each quantity (:func:`frac_bits`).
+    """
     return {k: frac_bits(ranges[k], word) for k in QUANTITIES}

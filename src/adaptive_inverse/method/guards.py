@@ -29,6 +29,8 @@ import numpy as np
 from .inversion import _roots
 from .polynomials import trim_leading_zeros
 
+__all__ = ["GUARDS", "structural_problem"]
+
 #: ``rls.guard`` choices.
 GUARDS = ("none", "structural")
 
@@ -36,7 +38,31 @@ GUARDS = ("none", "structural")
 def structural_problem(
     B, A, pole_radius: float, zero_margin: float, cancellation: float
 ) -> str | None:
-    """Why the estimate ``B/A`` should not be inverted, or None if it may."""
+    """Why the estimate ``B/A`` should not be inverted, or None if it may.
+
+    The checks, in this order: a numerator that is identically zero; non-finite poles or
+    zeros; a pole of modulus ``>= pole_radius``; a zero whose modulus is within
+    ``zero_margin`` of 1; a zero closer than ``cancellation`` to a pole (module doc).
+
+    Parameters
+    ----------
+    B, A : array_like
+        The estimate's numerator and denominator (descending powers of ``z``; leading zero
+        coefficients are dropped).
+    pole_radius : float
+        Largest admissible pole modulus (exclusive; ``rls.guard_pole_radius``).
+    zero_margin : float
+        Smallest admissible distance ``| |z| - 1 |`` of a zero from the unit circle
+        (``rls.guard_zero_margin``).
+    cancellation : float
+        Smallest admissible distance in the ``z``-plane between a zero and a pole
+        (``rls.guard_cancellation``).
+
+    Returns
+    -------
+    str or None
+        The first check that failed, in words; None if all pass.
+    """
     p = _roots(trim_leading_zeros(A))
     try:
         z = _roots(trim_leading_zeros(B))

@@ -37,6 +37,14 @@ from ..errors import InversionError
 from .filtering import convolve_rows
 from .polynomials import UNIT_CIRCLE_TOL, is_nmp, trim_leading_zeros
 
+__all__ = [
+    "Inverse",
+    "InversionError",
+    "split_zeros",
+    "taylor_coefficients",
+    "taylor_inverse",
+]
+
 
 @dataclass(frozen=True)
 class Inverse:
@@ -92,11 +100,24 @@ class Inverse:
 def split_zeros(B, unit_circle_tol: float = UNIT_CIRCLE_TOL):
     """Partition ``B`` into ``B_m`` (with ``b_0``) and monic ``B_n`` (eq. 2-5).
 
+    Parameters
+    ----------
+    B : array_like
+        The numerator (descending powers of ``z``); leading zero coefficients are dropped.
+    unit_circle_tol : float
+        Zeros with ``|z| > 1 - unit_circle_tol`` go to ``B_n`` (NMP).
+
     Returns
     -------
     Bm, Bn : ndarray
         Descending-power polynomials with ``B = Bm * Bn`` up to round-off.
     zeros_mp, zeros_nmp : ndarray (complex)
+        The zeros of ``Bm`` and of ``Bn``.
+
+    Raises
+    ------
+    ValueError
+        If ``B`` is identically zero.
     """
     return _split(trim_leading_zeros(B), unit_circle_tol)
 
@@ -155,6 +176,23 @@ def taylor_coefficients(Bn, order: int) -> np.ndarray:
     With every zero of ``B_n`` outside the unit circle the series
     ``1/B_n(z) = sum_i alpha_i z^i`` converges on ``|z| <= 1``; truncated at
     ``m_T`` it is the noncausal polynomial approximation of the paper.
+
+    Parameters
+    ----------
+    Bn : array_like
+        The NMP factor ``B_n(z)`` (descending powers of ``z``).
+    order : int
+        ``m_T``, the highest power kept.
+
+    Returns
+    -------
+    ndarray, shape (order + 1,)
+        ``alpha_0 .. alpha_mT``.
+
+    Raises
+    ------
+    InversionError
+        If ``B_n(0) = 0``.
     """
     asc = np.asarray(Bn, float)[::-1].tolist()  # ascending powers: c_0 + c_1 z + ...
     if asc[0] == 0.0:
@@ -188,7 +226,15 @@ def taylor_inverse(
     Returns
     -------
     Inverse
-        The causal filter, with ``delay = k_p = p + m_n + m_T``.
+        The causal filter, with ``delay = k_p = p + m_n + m_T``.  Without NMP zeros the
+        effective ``m_T`` is 0 and ``num``, ``den`` are padded with ``taylor_order`` zeros (the
+        same coefficient count for every estimate).
+
+    Raises
+    ------
+    InversionError
+        If ``taylor_order < 0``, a coefficient is not finite, ``B`` or ``A`` is identically
+        zero, ``deg B > deg A``, or the DC normalisation is below ``dc_tol`` (module doc).
     """
     if taylor_order < 0:
         raise InversionError(f"taylor_order must be >= 0, got {taylor_order}")

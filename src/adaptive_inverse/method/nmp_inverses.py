@@ -36,6 +36,22 @@ from .filtering import convolve_rows
 from .inversion import Inverse, InversionError, split_zeros, taylor_inverse
 from .polynomials import trim_leading_zeros
 
+__all__ = [
+    "COMPARED",
+    "METHODS",
+    "OMEGA",
+    "compared",
+    "comparison_table",
+    "ideal_response",
+    "lagless_response",
+    "nmp_inverse",
+    "noise_free_metrics",
+    "npz_ignore_inverse",
+    "response",
+    "zmetc_inverse",
+    "zpetc_inverse",
+]
+
 #: The inverse methods, as ``inverse.method`` names them.
 METHODS = ("taylor", "zpetc", "zmetc", "npz_ignore")
 
@@ -80,14 +96,57 @@ def _factors(B, A, dc_tol):
 
 
 def npz_ignore_inverse(B, A, dc_tol: float = 1e-9) -> Inverse:
-    """NPZ-ignore: the NMP zeros dropped, their DC gain kept (see the module docstring)."""
+    """NPZ-ignore: the NMP zeros dropped, their DC gain kept (see the module docstring).
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``); strictly proper.
+    dc_tol : float
+        Smallest admissible ``|B_u(1)|`` (absolute).
+
+    Returns
+    -------
+    Inverse
+        The causal inverse (``method="npz_ignore"``, ``taylor_order = 0``, ``alpha = [1]``,
+        ``Bn = B_u``).
+
+    Raises
+    ------
+    InversionError
+        If the model is not strictly proper or ``|B_u(1)| < dc_tol`` (an NMP zero at
+        ``z = 1``).
+    """
     A, Bm, Bu, d, s, bu1 = _factors(B, A, dc_tol)
     den = np.concatenate((Bm * bu1, np.zeros(d + s)))
     return _inverse(A, den, d + s, s, Bu, "npz_ignore")
 
 
 def zpetc_inverse(B, A, dc_tol: float = 1e-9) -> Inverse:
-    """ZPETC (Tomizuka 1987): zero phase error, unity DC gain (see the module docstring)."""
+    """ZPETC (Tomizuka 1987): zero phase error, unity DC gain (see the module docstring).
+
+    ``num`` and ``den`` are padded with trailing zeros to ``n + m + 1`` coefficients
+    (``m = deg B``), the count of the most NMP zeros ``B`` can have.
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``); strictly proper.
+    dc_tol : float
+        Smallest admissible ``|B_u(1)|`` (absolute).
+
+    Returns
+    -------
+    Inverse
+        The causal inverse (``method="zpetc"``, ``taylor_order = 0``, ``alpha = [1]``,
+        ``Bn = B_u``).
+
+    Raises
+    ------
+    InversionError
+        If the model is not strictly proper or ``|B_u(1)| < dc_tol`` (an NMP zero at
+        ``z = 1``).
+    """
     A, Bm, Bu, d, s, bu1 = _factors(B, A, dc_tol)
     num = convolve_rows(A, Bu[::-1])  # A(z) B~_u(z): B~_u has B_u's coefficients reversed
     den = np.concatenate((Bm * bu1**2, np.zeros(d + 2 * s)))
@@ -101,14 +160,55 @@ def zpetc_inverse(B, A, dc_tol: float = 1e-9) -> Inverse:
 
 
 def zmetc_inverse(B, A, dc_tol: float = 1e-9) -> Inverse:
-    """ZMETC: an all-pass response, ``|T| = 1`` (see the module docstring)."""
+    """ZMETC: an all-pass response, ``|T| = 1`` (see the module docstring).
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``); strictly proper.
+    dc_tol : float
+        Smallest admissible ``|B_u(1)|`` (absolute).
+
+    Returns
+    -------
+    Inverse
+        The causal inverse (``method="zmetc"``, ``taylor_order = 0``, ``alpha = [1]``,
+        ``Bn = B_u``).
+
+    Raises
+    ------
+    InversionError
+        If the model is not strictly proper or ``|B_u(1)| < dc_tol`` (an NMP zero at
+        ``z = 1``).
+    """
     A, Bm, Bu, d, s, bu1 = _factors(B, A, dc_tol)
     den = np.concatenate((convolve_rows(Bm, Bu[::-1]), np.zeros(d)))
     return _inverse(A, den, d, s, Bu, "zmetc")
 
 
 def nmp_inverse(B, A, method: str = "taylor", taylor_order: int = 0) -> Inverse:
-    """The inverse of ``B/A`` by ``method`` (:data:`METHODS`)."""
+    """The inverse of ``B/A`` by ``method`` (:data:`METHODS`).
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``).
+    method : str
+        One of :data:`METHODS`; each with its default tolerances.
+    taylor_order : int
+        ``m_T`` of eq. (8); used by ``"taylor"`` only.
+
+    Returns
+    -------
+    Inverse
+        The causal inverse (:func:`.inversion.taylor_inverse`, :func:`zpetc_inverse`,
+        :func:`zmetc_inverse` or :func:`npz_ignore_inverse`).
+
+    Raises
+    ------
+    InversionError
+        If ``method`` is unknown or the method cannot invert ``B/A``.
+    """
     if method == "taylor":
         return taylor_inverse(B, A, taylor_order)
     if method == "zpetc":
@@ -121,7 +221,22 @@ def nmp_inverse(B, A, method: str = "taylor", taylor_order: int = 0) -> Inverse:
 
 
 def response(inv: Inverse, B, A, omega) -> np.ndarray:
-    """``T(e^{jw}) = H(e^{jw}) H_inv(e^{jw})`` of the model ``B/A`` and an inverse of it."""
+    """``T(e^{jw}) = H(e^{jw}) H_inv(e^{jw})`` of the model ``B/A`` and an inverse of it.
+
+    Parameters
+    ----------
+    inv : Inverse
+        The inverse (``num``, ``den`` in powers of ``z^-1``).
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``).
+    omega : array_like
+        Frequencies (rad/sample).
+
+    Returns
+    -------
+    ndarray of complex
+        ``T`` at each frequency.
+    """
     z = np.exp(1j * np.asarray(omega, float))
     H = np.polyval(B, z) / np.polyval(A, z)
     zi = 1.0 / z
@@ -130,7 +245,22 @@ def response(inv: Inverse, B, A, omega) -> np.ndarray:
 
 
 def lagless_response(inv: Inverse, B, A, omega) -> np.ndarray:
-    """:func:`response` with the inverse's ``delay`` removed (``T e^{jw delay}``)."""
+    """:func:`response` with the inverse's ``delay`` removed (``T e^{jw delay}``).
+
+    Parameters
+    ----------
+    inv : Inverse
+        The inverse; its ``delay`` (samples) is removed.
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``).
+    omega : array_like
+        Frequencies (rad/sample).
+
+    Returns
+    -------
+    ndarray of complex
+        ``T e^{jw delay}`` at each frequency.
+    """
     omega = np.asarray(omega, float)
     return response(inv, B, A, omega) * np.exp(1j * omega * inv.delay)
 
@@ -153,8 +283,23 @@ OMEGA = np.linspace(1e-3, np.pi, 512)
 
 def ideal_response(B, A, settings) -> np.ndarray:
     """Noise-free response of the model ``B/A`` to its own inverse (eq. 9), N samples:
-    ``settings`` a :class:`.seeks.SeekSettings` (its ``kf``, ``d``, ``inverse_method``,
-    ``taylor_order``)."""
+    ``settings`` a :class:`~adaptive_inverse.stw.seeks.SeekSettings` (its ``kf``, ``d``,
+    ``inverse_method``,
+    ``taylor_order``).
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``).
+    settings : SeekSettings
+        Its ``kf`` (``N = kf + 1`` samples), ``d`` (the trajectory of eq. 1),
+        ``inverse_method`` and ``taylor_order`` (the inverse).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The model's output (tracks) for the one-track command ``y_d``.
+    """
     from .trajectory import desired_trajectory
 
     N = settings.kf + 1
@@ -169,7 +314,21 @@ def ideal_response(B, A, settings) -> np.ndarray:
 def compared(B, A, settings):
     """Each :data:`COMPARED` method on the noise-free model ``B/A``, with ``settings``'
     trajectory and seek length: ``(method, order, label, inverse, ideal response y,
-    lagless T on OMEGA)``."""
+    lagless T on OMEGA)``.
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``).
+    settings : SeekSettings
+        Its ``kf`` and ``d`` (its ``inverse_method`` and ``taylor_order`` are replaced by each
+        compared method's).
+
+    Yields
+    ------
+    tuple
+        ``(method, order, label, inverse, y, T)``, one per :data:`COMPARED` row.
+    """
     from dataclasses import replace
 
     for method, order, label in COMPARED:
@@ -182,7 +341,23 @@ def noise_free_metrics(B, A, settings) -> list[dict]:
     """Each compared method on the noise-free model ``B/A`` (its own inverse):
     ideal settling time (band ``settings.window``), peak and error at k_f, the
     inverse's delay (the preview it needs), its largest |r| (effort) and the
-    response's worst magnitude and phase error over frequency."""
+    response's worst magnitude and phase error over frequency.
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model's numerator and denominator (descending powers of ``z``).
+    settings : SeekSettings
+        Its ``kf``, ``d`` and ``window`` (the settling band, tracks).
+
+    Returns
+    -------
+    list of dict
+        One row per :data:`COMPARED` method: ``method``, ``taylor_order``, ``label``,
+        ``ideal_settling`` (samples), ``peak`` and ``final_error`` (tracks), ``delay``
+        (samples), ``max_abs_r`` (tracks), ``max_magnitude_error`` and
+        ``max_phase_error_rad`` (over :data:`OMEGA`).
+    """
     from scipy import signal
 
     from .settling import settling_time
@@ -221,6 +396,27 @@ def comparison_table(
     config's ``taylor_order``) and ``order_sweep`` of ``inverse.taylor_order`` (run
     with the config's ``method``: used only if that is ``taylor``); either may be
     ``None``.
+
+    Parameters
+    ----------
+    noise_free : list of dict
+        The rows of :func:`noise_free_metrics`.
+    method_sweep : pandas.DataFrame, optional
+        The summary of the ``inverse.method`` sweep (columns ``variant``, ``value``,
+        ``startup_mean``, ``steady_mean``).
+    order_sweep : pandas.DataFrame, optional
+        The summary of the ``inverse.taylor_order`` sweep (the same columns).
+    method : str
+        The config's ``inverse.method``.
+    taylor_order : int
+        The config's ``inverse.taylor_order``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``noise_free``'s columns and ``fixed_startup``, ``fixed_steady``,
+        ``adaptive_startup``, ``adaptive_steady`` (mean settling times, samples; NaN where no
+        sweep ran the method).
     """
     import pandas as pd
 

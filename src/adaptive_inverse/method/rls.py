@@ -36,10 +36,37 @@ import numpy as np
 from scipy import linalg
 from scipy.linalg import lapack
 
+__all__ = [
+    "covariance",
+    "covariance_trace",
+    "fixed_gain_block",
+    "fixed_gain_step",
+    "regressors",
+    "rls_reference",
+    "rls_seek_update",
+    "rls_step",
+    "rls_ud",
+    "sqrt_information",
+    "stacked_regressors",
+    "ud_step",
+    "unity_gain_theta",
+]
+
 
 def unity_gain_theta(n: int, m: int) -> np.ndarray:
     """``theta0 = [0_n, 1, 0_m]``: the extremely poor initial estimate of V-A,
-    ``y(j) = r(j - p)`` for relative degree ``p = n - m``."""
+    ``y(j) = r(j - p)`` for relative degree ``p = n - m``.
+
+    Parameters
+    ----------
+    n, m : int
+        Model orders: degrees of ``A`` and ``B`` (eq. 3, 6).
+
+    Returns
+    -------
+    ndarray, shape (n + m + 1,)
+        ``theta0`` (eq. 13): ``b_0 = 1``, every other parameter 0.
+    """
     th = np.zeros(n + m + 1)
     th[n] = 1.0
     return th
@@ -77,6 +104,12 @@ def regressors(r, y, n: int, m: int, start: int | None = None):
     Phi : ndarray, shape (N - start, n + m + 1)
         Row ``j - start`` is ``phi(j)^T``.
     Y : ndarray, shape (N - start,)
+        The targets ``y(j)``, ``j = start .. N-1``.
+
+    Raises
+    ------
+    ValueError
+        If ``start < n``, or ``r`` and ``y`` differ in length.
     """
     r = np.asarray(r)
     y = np.asarray(y)
@@ -93,14 +126,54 @@ def regressors(r, y, n: int, m: int, start: int | None = None):
 
 def stacked_regressors(yr, N: int, n: int, m: int, start: int | None = None):
     """:func:`regressors` from ``concat(y, r)`` (length ``2N``; or ``(D, 2N)`` for a stack
-    of drives), without checks."""
+    of drives), without checks.
+
+    Parameters
+    ----------
+    yr : ndarray, shape (2N,) or (D, 2N)
+        ``y`` then ``r`` of one seek, samples ``0..N-1`` each.
+    N : int
+        Samples of the seek.
+    n, m : int
+        Model orders (``n >= m``).
+    start : int, optional
+        First sample used; default ``n`` (not checked: see :func:`regressors`).
+
+    Returns
+    -------
+    Phi : ndarray, shape (..., N - start, n + m + 1)
+        Row ``j - start`` is ``phi(j)^T`` (eq. 12).
+    Y : ndarray, shape (..., N - start)
+        The targets ``y(j)``, ``j = start .. N-1`` (a copy).
+    """
     start = n if start is None else start
     idx, sign = _regressor_index(N, n, m, start)
     return yr[..., idx] * sign, yr[..., start:N].copy()
 
 
 def rls_step(theta, P, phi, y, forgetting: float = 1.0):
-    """One RLS step, eq. (14)-(16).  Returns new ``(theta, P)``."""
+    """One RLS step, eq. (14)-(16).  Returns new ``(theta, P)``.
+
+    Parameters
+    ----------
+    theta : ndarray, shape (q,)
+        The estimate before the sample (eq. 13), ``q = n + m + 1``.
+    P : ndarray, shape (q, q)
+        The covariance matrix before the sample, units ``1/phi^2``.
+    phi : ndarray, shape (q,)
+        The regressor ``phi(j)`` (eq. 12).
+    y : float
+        The output ``y(j)``.
+    forgetting : float
+        Forgetting factor ``lambda`` in (0, 1]; 1 is none.
+
+    Returns
+    -------
+    theta : ndarray, shape (q,)
+        Eq. (14) with the gain of eq. (15).
+    P : ndarray, shape (q, q)
+        Eq. (16), symmetrised (``(P + P^T) / 2``).
+    """
     Pphi = P @ phi
     denom = forgetting + phi @ Pphi
     L = Pphi / denom  # eq. (15)
@@ -118,7 +191,27 @@ def _float_dtype(a) -> np.dtype:
 
 def rls_reference(theta, P, Phi, Y, forgetting: float = 1.0):
     """RLS over a block of samples, one :func:`rls_step` per row, in ``P``'s floating dtype
-    (float64 for any other: float32 and long double stay what they are)."""
+    (float64 for any other: float32 and long double stay what they are).
+
+    Parameters
+    ----------
+    theta : array_like, shape (q,)
+        The estimate before the block.
+    P : array_like, shape (q, q)
+        The covariance matrix before the block; its dtype sets the arithmetic.
+    Phi : array_like, shape (N, q)
+        The regressors, one row per sample (:func:`regressors`).
+    Y : array_like, shape (N,)
+        The targets.
+    forgetting : float
+        Forgetting factor ``lambda`` in (0, 1].
+
+    Returns
+    -------
+    theta, P : ndarray
+        The estimate and covariance matrix after the block (copies; the inputs are not
+        changed).
+    """
     dtype = _float_dtype(P)
     theta = np.array(theta, dtype)
     P = np.array(P, dtype)
@@ -132,7 +225,26 @@ def fixed_gain_step(theta, P, phi, y, forgetting: float = 1.0):
     """Eq. (14)-(15) with ``P`` held, one sample, on the trailing axes (a stack of drives
     (D, q), (D, q, q), (D, q), (D,) or one drive): the gain ``P phi / (lambda + phi^T P phi)``
     and ``theta + gain (y - phi^T theta)``, every product summed over the last axis (the same
-    sums for one drive and for a stack)."""
+    sums for one drive and for a stack).
+
+    Parameters
+    ----------
+    theta : ndarray, shape (q,) or (D, q)
+        The estimate before the sample.
+    P : ndarray, shape (q, q) or (D, q, q)
+        The fixed covariance matrix (not updated).
+    phi : ndarray, shape (q,) or (D, q)
+        The regressor ``phi(j)``.
+    y : float or ndarray, shape (D,)
+        The output ``y(j)``.
+    forgetting : float
+        ``lambda`` in the gain's denominator.
+
+    Returns
+    -------
+    ndarray, shape of ``theta``
+        The new estimate.
+    """
     Pphi = np.sum(P * phi[..., None, :], axis=-1)
     e = y - np.sum(phi * theta, axis=-1)
     return theta + Pphi * (e / (forgetting + np.sum(phi * Pphi, axis=-1)))[..., None]
@@ -141,7 +253,27 @@ def fixed_gain_step(theta, P, phi, y, forgetting: float = 1.0):
 def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
     """Eq. (14)-(15) over a block with ``P`` held (the paper's "fixed covariance matrices",
     Section VI): :func:`fixed_gain_step` per row, no eq. (16) -- the per-sample cost drops from
-    ``~1.5 p^2`` to ``p^2`` MAC (``adaptive_inverse.studies.dsp``).  ``Phi`` (N, q) or (D, N, q)."""
+    ``~1.5 p^2`` to ``p^2`` MAC (``adaptive_inverse.studies.dsp``).
+
+    Parameters
+    ----------
+    theta : array_like, shape (q,) or (D, q)
+        The estimate before the block.
+    P : array_like, shape (q, q) or (D, q, q)
+        The fixed covariance matrix; its floating dtype (float64 for any other) sets the
+        dtype of ``theta``, ``Phi`` and ``Y``.
+    Phi : array_like, shape (N, q) or (D, N, q)
+        The regressors, one row per sample.
+    Y : array_like, shape (N,) or (D, N)
+        The targets.
+    forgetting : float
+        ``lambda`` in the gain's denominator.
+
+    Returns
+    -------
+    ndarray, shape of ``theta``
+        The estimate after the block.
+    """
     P = np.asarray(P)
     dtype = _float_dtype(P)
     theta = np.array(theta, dtype)
@@ -156,7 +288,28 @@ def ud_step(U, D, theta, phi, y, forgetting: float = 1.0):
     triangular): Bierman's measurement update (G. J. Bierman, *Factorization Methods for
     Discrete Sequential Estimation*, 1977), square-root-free, with the measurement variance
     ``lambda`` and ``P / lambda`` after it for forgetting.  Returns new ``(U, D, theta)``;
-    ``U D U^T`` equals :func:`rls_step`'s ``P`` up to round-off."""
+    ``U D U^T`` equals :func:`rls_step`'s ``P`` up to round-off.
+
+    Parameters
+    ----------
+    U : ndarray, shape (q, q)
+        Unit upper-triangular factor of ``P`` before the sample (not changed).
+    D : ndarray, shape (q,)
+        Diagonal factor of ``P`` before the sample (not changed).
+    theta : ndarray, shape (q,)
+        The estimate before the sample.
+    phi : ndarray, shape (q,)
+        The regressor ``phi(j)``.
+    y : float
+        The output ``y(j)``.
+    forgetting : float
+        Forgetting factor ``lambda`` in (0, 1].
+
+    Returns
+    -------
+    U, D, theta : ndarray
+        The factors and the estimate after the sample.
+    """
     U, D = U.copy(), D.copy()
     f = U.T @ phi
     v = D * f
@@ -182,7 +335,29 @@ def ud_step(U, D, theta, phi, y, forgetting: float = 1.0):
 
 def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0):
     """RLS over a block on the stacked factors ``UD = [U | D]`` (``q x (q + 1)``), one
-    :func:`ud_step` per row, in ``UD``'s floating dtype."""
+    :func:`ud_step` per row, in ``UD``'s floating dtype.
+
+    Parameters
+    ----------
+    theta : array_like, shape (q,)
+        The estimate before the block.
+    UD : array_like, shape (q, q + 1)
+        ``U`` (unit upper triangular) with ``D`` as its last column, ``P = U diag(D) U^T``;
+        its floating dtype (float64 for any other) sets the arithmetic.
+    Phi : array_like, shape (N, q)
+        The regressors, one row per sample.
+    Y : array_like, shape (N,)
+        The targets.
+    forgetting : float
+        Forgetting factor ``lambda`` in (0, 1].
+
+    Returns
+    -------
+    theta : ndarray, shape (q,)
+        The estimate after the block.
+    UD : ndarray, shape (q, q + 1)
+        The stacked factors after the block.
+    """
     dtype = _float_dtype(UD)
     UD = np.asarray(UD, dtype)
     q = UD.shape[0]
@@ -203,8 +378,15 @@ def _upper_mask(n: int) -> np.ndarray:
 def covariance_trace(R):
     """``trace(P) = ||R^{-1}||_F^2`` from square-root information factor(s).
 
-    ``R`` is (q, q) or a stack (S, q, q) of upper-triangular factors; returns a
-    float or an (S,) array.
+    Parameters
+    ----------
+    R : array_like, shape (q, q) or (S, q, q)
+        Upper-triangular factor(s) with ``R^T R = P^{-1}``.
+
+    Returns
+    -------
+    float or ndarray, shape (S,)
+        ``trace(P)``, one per factor of a stack.
     """
     R = np.asarray(R, float)
     Rinv = np.linalg.inv(R)
@@ -212,7 +394,24 @@ def covariance_trace(R):
 
 
 def sqrt_information(P) -> np.ndarray:
-    """Upper-triangular ``R`` with ``R^T R = P^{-1}`` (square-root information)."""
+    """Upper-triangular ``R`` with ``R^T R = P^{-1}`` (square-root information).
+
+    Parameters
+    ----------
+    P : array_like, shape (q, q)
+        A symmetric positive definite covariance matrix.
+
+    Returns
+    -------
+    ndarray, shape (q, q)
+        ``R``, from the QR of the inverse Cholesky factor of ``P`` (its diagonal's signs are
+        QR's, not forced positive).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If ``P`` is not positive definite (the Cholesky factorisation fails).
+    """
     P = np.asarray(P, float)
     # P = L L^T, so P^-1 = L^-T L^-1 = (L^-1)^T (L^-1); the QR of L^-1 gives an
     # upper-triangular R with R^T R = P^-1, without ever forming P^-1.
@@ -221,7 +420,19 @@ def sqrt_information(P) -> np.ndarray:
 
 
 def covariance(R) -> np.ndarray:
-    """``P = (R^T R)^{-1}`` from a square-root information factor."""
+    """``P = (R^T R)^{-1}`` from a square-root information factor.
+
+    Parameters
+    ----------
+    R : ndarray, shape (q, q)
+        Upper-triangular factor with ``R^T R = P^{-1}`` (an array: its ``shape`` is read
+        before conversion).
+
+    Returns
+    -------
+    ndarray, shape (q, q)
+        ``P = R^{-1} R^{-T}``, symmetrised.
+    """
     Rinv = linalg.solve_triangular(np.asarray(R, float), np.eye(R.shape[0]))
     P = Rinv @ Rinv.T
     return 0.5 * (P + P.T)
@@ -239,18 +450,34 @@ def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0, dtype=np.float64)
 
     Parameters
     ----------
-    theta : (q,) ndarray
-    R : (q, q) ndarray, upper triangular
-    Phi : (N, q) ndarray
-    Y : (N,) ndarray
-    forgetting : float in (0, 1]
+    theta : ndarray, shape (q,)
+        The estimate before the block (eq. 13).
+    R : ndarray, shape (q, q)
+        Upper-triangular square-root information factor before the block.
+    Phi : ndarray, shape (N, q)
+        The regressors, one row per sample (:func:`regressors`).
+    Y : ndarray, shape (N,)
+        The targets.
+    forgetting : float
+        Forgetting factor ``lambda`` in (0, 1]; 1 is none.
     dtype : ``np.float64`` or ``np.float32``
         The arithmetic of the QR and the back substitution (LAPACK's d- or s-routines).
 
     Returns
     -------
-    theta, R : the estimate and factor after the block; equal, up to
-        round-off, to :func:`rls_reference` from ``P = covariance(R)``.
+    theta : ndarray, shape (q,)
+        The estimate after the block.
+    R : ndarray, shape (q, q)
+        The factor after the block.  Both equal, up to round-off, :func:`rls_reference`'s
+        from ``P = covariance(R)``; for ``N = 0`` the inputs, as copies in ``dtype``.
+
+    Raises
+    ------
+    ValueError
+        If ``dtype`` is neither float64 nor float32.
+    numpy.linalg.LinAlgError
+        If the QR fails, or the new factor is singular (no data and no prior in some
+        direction).
     """
     dtype = np.dtype(dtype)
     if dtype not in (np.float64, np.float32):

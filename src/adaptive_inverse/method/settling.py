@@ -6,6 +6,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+__all__ = [
+    "Settling",
+    "periodic_amplitude",
+    "periodicity_peak_ratio",
+    "settling_time",
+    "summarise",
+]
+
 
 @dataclass(frozen=True)
 class Settling:
@@ -42,6 +50,13 @@ def settling_time(y, target=1.0, window: float = 0.05) -> Settling:
     Returns
     -------
     Settling
+        ``samples`` and ``censored`` of shape ``y.shape[:-1]``.  A NaN sample counts as
+        outside the band.
+
+    Raises
+    ------
+    ValueError
+        If ``window <= 0`` (or NaN), or ``y`` is a scalar or has no samples.
     """
     if not window > 0:
         raise ValueError(f"settling window must be > 0, got {window}")
@@ -63,8 +78,23 @@ def settling_time(y, target=1.0, window: float = 0.05) -> Settling:
 def periodic_amplitude(x, period: float, axis: int = -1) -> np.ndarray:
     """Amplitude of the sinusoid of the given period (in samples) in ``x``.
 
-    Least-squares fit of ``c + a cos(2 pi k/period) + b sin(2 pi k/period)``;
-    returns ``sqrt(a^2 + b^2)``.
+    Least-squares fit of ``c + a cos(2 pi k/period) + b sin(2 pi k/period)``
+    (``k = 0, 1, ..`` along ``axis``); returns ``sqrt(a^2 + b^2)``.
+
+    Parameters
+    ----------
+    x : array_like
+        The signal(s), sampled along ``axis``.
+    period : float
+        The sinusoid's period, samples.
+    axis : int
+        The axis of ``x`` along which it is sampled.
+
+    Returns
+    -------
+    ndarray
+        The amplitude, in the units of ``x``, of each signal: ``x``'s shape without ``axis``
+        (a 0-d array for a 1-D ``x``).
     """
     x = np.moveaxis(np.asarray(x, float), axis, -1)
     k = np.arange(x.shape[-1])
@@ -79,7 +109,20 @@ def periodicity_peak_ratio(x, period: float) -> float:
     """Power at ``1/period`` cycles/sample over the median power of the others.
 
     ``x`` is demeaned, and its periodogram is evaluated on the FFT grid of
-    the record plus the exact frequency ``1/period``.
+    the record plus the exact frequency ``1/period``.  "The others" are the FFT grid's
+    nonzero frequencies more than ``1.5 / N`` cycles/sample from ``1/period``.
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        The signal, one record.
+    period : float
+        The period tested, samples.
+
+    Returns
+    -------
+    float
+        The ratio (dimensionless); large when ``x`` holds a sinusoid of that period.
     """
     x = np.asarray(x, float)
     x = x - x.mean()
@@ -99,6 +142,25 @@ def summarise(settling, censored) -> dict:
     ``std`` is the sample standard deviation (``ddof = 1``).  Censored seeks
     (not settled within the record) enter with their lower bound and are
     counted in ``censored``.
+
+    Parameters
+    ----------
+    settling : array_like of int
+        Settling time ``t_s`` of each seek, samples (:attr:`Settling.samples`).
+    censored : array_like of bool
+        Which seeks did not settle within the record (:attr:`Settling.censored`).
+
+    Returns
+    -------
+    dict
+        ``n_seeks``, ``mean``, ``std`` (NaN for a single seek), ``median``, ``p90`` (the 90th
+        percentile), ``max`` (int), ``censored`` (the count) and ``fraction_above_40`` (the
+        fraction of seeks with ``t_s > 40`` samples).
+
+    Raises
+    ------
+    ValueError
+        If there are no settling times.
     """
     ts = np.asarray(settling, float)
     if ts.size == 0:

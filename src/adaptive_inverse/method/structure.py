@@ -29,10 +29,18 @@ import numpy as np
 from .inversion import _roots
 from .polynomials import UNIT_CIRCLE_TOL, is_nmp, trim_leading_zeros
 
+__all__ = [
+    "CANCELLATION",
+    "Monitor",
+    "Structure",
+    "changed_percent",
+    "monitor_run",
+    "stacked_roots",
+]
+
 #: The distance (in the z-plane) below which a zero and a pole count as cancelled
 #: (the default of ``rls.guard_cancellation``).
 CANCELLATION = 1e-3
-#: As :func:`.inversion.taylor_inverse`: a zero is NMP when ``|z| > 1 - UNIT_CIRCLE_TOL``.
 
 
 @dataclass(frozen=True)
@@ -41,9 +49,13 @@ class Structure:
 
     Attributes
     ----------
-    n_nmp : int -- zeros outside (or on) the unit circle
-    cancelled_pairs : int -- zeros within ``cancellation`` of a pole
-    max_pole : float -- the largest pole modulus
+    n_nmp : int
+        Zeros outside (or on) the unit circle: ``|z| > 1 - UNIT_CIRCLE_TOL`` (``m_n`` of
+        eq. 2).
+    cancelled_pairs : int
+        Zeros within ``cancellation`` of a pole (the Newton-step distance, module doc).
+    max_pole : float
+        The largest pole modulus (0 for a constant ``A``).
     """
 
     n_nmp: int
@@ -52,6 +64,19 @@ class Structure:
 
     @classmethod
     def of(cls, B, A, cancellation: float = CANCELLATION) -> Structure:
+        """The structure of the model ``B/A``.
+
+        Parameters
+        ----------
+        B, A : array_like
+            Numerator and denominator, descending powers of ``z`` (leading zeros trimmed).
+        cancellation : float
+            Distance in the z-plane below which a zero and a pole count as cancelled.
+
+        Returns
+        -------
+        Structure
+        """
         A = trim_leading_zeros(np.asarray(A, float))
         z = _roots(trim_leading_zeros(np.asarray(B, float)))
         p = _roots(A)
@@ -63,7 +88,21 @@ class Structure:
 
     def differs(self, n_nmp, cancelled_pairs):
         """Where a model with ``n_nmp`` NMP zeros and ``cancelled_pairs`` pairs has a changed
-        structure against this one (elementwise)."""
+        structure against this one (elementwise).
+
+        Parameters
+        ----------
+        n_nmp : int or array_like of int
+            NMP zero counts of the model(s) compared.
+        cancelled_pairs : int or array_like of int
+            Their nearly cancelled pairs.
+
+        Returns
+        -------
+        bool or ndarray of bool
+            True where ``n_nmp`` differs from this structure's or ``cancelled_pairs`` exceeds
+            it.
+        """
         return (np.asarray(n_nmp) != self.n_nmp) | (
             np.asarray(cancelled_pairs) > self.cancelled_pairs
         )
@@ -92,8 +131,20 @@ def stacked_roots(P) -> np.ndarray:
     """Roots of each row of ``P`` (S, L) (descending coefficients): (S, L - 1) complex.
 
     The stacked companion eigenvalues of every row at once; a row whose leading coefficient is
-    exactly zero (or that is not finite) is done alone by :func:`.inversion._roots` after its
-    leading zeros are trimmed, and padded with ``inf`` (a root at infinity is NMP)."""
+    exactly zero is done alone by :func:`.inversion._roots` after its leading zeros are
+    trimmed, and padded with ``inf`` (a root at infinity is NMP).  A row that is not finite,
+    or is all zero, has only ``inf`` roots.
+
+    Parameters
+    ----------
+    P : array_like, shape (S, L)
+        One polynomial per row, descending powers (e.g. the ``B`` of each estimate).
+
+    Returns
+    -------
+    ndarray of complex, shape (S, L - 1)
+        The roots of each row, in no particular order, ``inf`` where the degree is lower.
+    """
     P = np.asarray(P, float)
     S, L = P.shape
     deg = L - 1
@@ -122,11 +173,15 @@ class Monitor:
 
     Attributes
     ----------
-    cancelled_pairs : (S,) int -- of the model held in each seek
-    estimate_nmp : (S,) int -- NMP zeros of the estimate after each seek (-1: no estimate)
-    structure_changed : (S,) bool -- the held model's structure differs from the reference's
-        (all False when there is no reference)
+    cancelled_pairs : ndarray of int, shape (S,)
+        Nearly cancelled pairs of the model held in each seek.
+    estimate_nmp : ndarray of int, shape (S,)
+        NMP zeros of the estimate after each seek (-1: no estimate).
+    structure_changed : ndarray of bool, shape (S,)
+        The held model's structure differs from the reference's (:meth:`Structure.differs`;
+        all False when there is no reference).
     reference : Structure or None
+        The structure of the identified (fitted) model, if one was given.
     """
 
     cancelled_pairs: np.ndarray
@@ -149,12 +204,25 @@ def monitor_run(
 
     Parameters
     ----------
-    n_nmp_held : (S,) int -- ``m_n`` of the inverse held in each seek (the loop's count)
-    held_index : (S,) int -- which estimate each seek held: the row of ``thetas`` made after
-        that seek, or -1 for ``initial_model`` (the fixed model, or ``theta0``'s)
-    thetas : (S, n + m + 1) -- the estimates after each seek (NaN rows: nonadaptive)
-    initial_model : (B, A)
-    reference : (B, A) or None -- the identified (fitted) model
+    n_nmp_held : array_like of int, shape (S,)
+        ``m_n`` of the inverse held in each seek (the loop's count).
+    held_index : array_like of int, shape (S,)
+        Which estimate each seek held: the row of ``thetas`` made after that seek, or -1 for
+        ``initial_model`` (the fixed model, or ``theta0``'s).
+    thetas : array_like, shape (S, n + m + 1)
+        The estimates ``theta`` (eq. 13) after each seek (NaN rows: nonadaptive).
+    initial_model : tuple (B, A)
+        The model held before the first estimate, descending powers of ``z``.
+    n, m : int
+        Model orders: degrees of ``A`` and ``B`` (the layout of ``thetas``' rows).
+    reference : tuple (B, A) or None
+        The identified (fitted) model; None: no seek counts as changed.
+    cancellation : float
+        Distance in the z-plane below which a zero and a pole count as cancelled.
+
+    Returns
+    -------
+    Monitor
     """
     n_nmp_held = np.asarray(n_nmp_held, int)
     held_index = np.asarray(held_index, int)
@@ -185,6 +253,19 @@ def monitor_run(
 
 
 def changed_percent(structure_changed, has_reference: bool = True) -> float:
-    """Percentage of seeks with a changed structure (NaN without a reference)."""
+    """Percentage of seeks with a changed structure (NaN without a reference).
+
+    Parameters
+    ----------
+    structure_changed : array_like of bool
+        :attr:`Monitor.structure_changed` of the seeks counted.
+    has_reference : bool
+        Whether the run had a reference model; False gives NaN.
+
+    Returns
+    -------
+    float
+        The percentage, 0 to 100; NaN without a reference or without seeks.
+    """
     s = np.asarray(structure_changed, bool)
     return float(100.0 * s.mean()) if has_reference and s.size else float("nan")

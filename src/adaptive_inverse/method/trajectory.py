@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["desired_trajectory"]
+
 
 def desired_trajectory(d: int, length: int | None = None) -> np.ndarray:
     """Samples of the desired single-track trajectory ``y_d(k)`` of eq. (1).
@@ -15,7 +17,8 @@ def desired_trajectory(d: int, length: int | None = None) -> np.ndarray:
     Parameters
     ----------
     d : int
-        Half-duration of the pulse in samples (``d >= 1``); the paper uses 3.
+        Half-duration of the pulse in samples (``d >= 1``, taken as ``int(d)``); the paper
+        uses 3.
     length : int, optional
         Number of samples returned, ``k = 0 .. length-1``; default ``2d+1``.
         Samples from ``k = 2d`` on are exactly 1.
@@ -25,6 +28,11 @@ def desired_trajectory(d: int, length: int | None = None) -> np.ndarray:
     ndarray, shape (length,)
         ``y_d(k)`` in tracks; ``y_d(0) = 0`` is the command sample.
         For ``d = 3``: ``18 y_d = 0, 1, 4, 9, 14, 17, 18, 18, ...``.
+
+    Raises
+    ------
+    ValueError
+        If ``d < 1`` or ``length < 1``.
     """
     d = int(d)
     if d < 1:

@@ -23,6 +23,8 @@ from pathlib import Path
 from ..config.variants import VARIANTS
 from ..config.version import DISTRIBUTION, package_version
 
+__all__ = ["main"]
+
 
 def _prog() -> str:
     """How the command was called: the console script by its name, else ``python -m``."""
@@ -68,6 +70,29 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """Run the command line (``python -m adaptive_inverse``, the ``adaptive-inverse`` script).
+
+    ``run`` computes the study (:func:`adaptive_inverse.pipeline.study.run_study`) on the
+    given config files and variants, prints its settling summary on stdout (numbers to 10
+    significant digits) and, with ``--tables DIR``, writes the tables under ``DIR``
+    (naming each file written on stderr, as with the progress lines, unless ``--quiet``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program's name; default ``sys.argv[1:]`` (argparse's).
+
+    Returns
+    -------
+    int
+        The exit status: 0 on success; 2 when ``--tables`` names something that exists and
+        is not a directory (checked before the study is computed), or when the config, the
+        loop file or the study is bad (:class:`~.validation.ConfigError`,
+        :class:`~adaptive_inverse.stw.loop.LoopFileError`,
+        :class:`~adaptive_inverse.errors.StudyError`: their message is printed on stderr).
+        Bad command-line arguments, ``--help`` and ``--version`` end in argparse's
+        ``SystemExit`` instead.
+    """
     args = _parser().parse_args(argv)
     from ..errors import StudyError
     from ..stw.loop import LoopFileError

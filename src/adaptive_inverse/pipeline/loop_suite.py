@@ -2,7 +2,8 @@
 
 ``data/loop_suite.yaml`` lists the loops: eq. (10) itself (a ``model_file``) and loops built
 from physical parameters (:func:`build_loop`: actuator, compensator, computation delay,
-discretised with ZOH, as :mod:`.hdd_loop`).  On each loop, with and without the paper
+discretised with ZOH, as :mod:`~adaptive_inverse.stw.hdd_loop`).  On each loop, with and without
+the paper
 drive's STW effects (its Dahl pivot friction and its unmodelled structural mode,
 ``plant.calibration: paper`` against ``generic``), and on each of ``loop_suite.seeds``
 (identification and seek noise), :func:`run_loop` identifies the loop, fits a model of the
@@ -22,6 +23,28 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SuiteError
+
+__all__ = [
+    "BUILD_KEYS",
+    "FIT_KEYS",
+    "LOOP_NAME",
+    "MODE_NYQUIST_FRACTION",
+    "RUN_SECTIONS",
+    "STW_NAMES",
+    "SuiteError",
+    "SuiteLoop",
+    "build_loop",
+    "corner_label",
+    "load_suite",
+    "loop_structure",
+    "read_suite_run",
+    "run_loop",
+    "run_rows",
+    "safe_against_fixed",
+    "selected_loops",
+    "suite_config",
+    "suite_table",
+]
 
 #: ``loop_suite.stw_effects`` values and how the files and tables name them.
 STW_NAMES = {False: "stw_off", True: "stw_on"}
@@ -46,7 +69,32 @@ MODE_NYQUIST_FRACTION = 0.95
 
 @dataclass(frozen=True)
 class SuiteLoop:
-    """One entry of the suite file."""
+    """One entry of the suite file.
+
+    Attributes
+    ----------
+    name : str
+        The loop's name (letters, digits and ``_``, starting with a letter: :data:`LOOP_NAME`);
+        it names the loop's results folder.
+    description : str
+        A line describing the loop (:func:`load_suite`: the file's ``description``, else
+        the name).
+    why : str
+        Why the loop is in the suite (the file's ``why``, whitespace collapsed).
+    expect : dict
+        The structure the loop must have: ``poles``, ``zeros``, ``relative_degree`` and
+        ``nmp_zeros`` (as :func:`loop_structure` gives them).
+    model_file : str or None
+        The loop's model file, for a loop given as one; None for a loop built from physical
+        parameters (:func:`build_loop`).
+    build : dict
+        A built loop's parameters, the keys :data:`BUILD_KEYS` (``dt`` in s, ``crossover_hz``
+        and ``amplifier_hz`` in Hz, ``modes`` as ``[frequency Hz, damping, residue]``,
+        ``delay_samples`` in samples); empty for a ``model_file`` loop.
+    fit : dict
+        The fit keys this loop needs (of :data:`FIT_KEYS`: ``max_iterations``,
+        ``tolerance``), as a user would set them.
+    """
 
     name: str
     description: str
@@ -59,11 +107,34 @@ class SuiteLoop:
 
     @property
     def built(self) -> bool:
+        """Whether the loop is built from physical parameters (it has no ``model_file``)."""
         return self.model_file is None
 
 
 def load_suite(path) -> list[SuiteLoop]:
-    """The loops of a suite file, checked: every problem named with the entry and key."""
+    """The loops of a suite file, checked: every problem named with the entry and key.
+
+    Parameters
+    ----------
+    path : str or Path
+        The suite file (YAML with a non-empty list ``loops``, as ``data/loop_suite.yaml``).
+
+    Returns
+    -------
+    list of SuiteLoop
+        The entries, in the file's order.
+
+    Raises
+    ------
+    SuiteError
+        When the file cannot be read or parsed, has no non-empty ``loops``, or any entry is
+        bad (all problems in one message): no ``name`` or one that is not :data:`LOOP_NAME`,
+        a name used twice, ``expect`` without exactly its four keys, a ``model_file`` entry
+        with build keys, a built entry missing one of :data:`BUILD_KEYS`, ``dt`` outside
+        [1e-6, 1e-3] s, ``crossover_hz`` outside (0, Nyquist/2) Hz, ``delay_samples`` not an
+        integer 0..4, a mode that is not a list of three, or ``fit`` keys besides
+        :data:`FIT_KEYS`.
+    """
     import yaml
 
     path = Path(path)
@@ -139,9 +210,31 @@ def load_suite(path) -> list[SuiteLoop]:
 
 def selected_loops(section: dict, root):
     """``(file, loops by name, names run)`` of the config's ``loop_suite`` section, the file
-    found as ``plant.model_file`` is (the working directory, then ``root``); a
-    :class:`.validation.ConfigError` naming the key for a missing file, a bad file or a name
-    the file does not hold."""
+    found as ``plant.model_file`` is (the working directory, then ``root``).
+
+    Parameters
+    ----------
+    section : dict
+        The config's ``loop_suite`` section: its ``file`` (the suite file) and ``loops``
+        (the names to run; empty runs every entry).
+    root : str or Path
+        The directory to look the suite file and the entries' model files up in when they
+        are not found from the working directory
+        (:func:`~adaptive_inverse.stw.loop.find_loop_file`).
+
+    Returns
+    -------
+    tuple of (str, dict, list of str)
+        The suite file's path, its loops by name (:class:`SuiteLoop`, every entry of the
+        file) and the names run (``section["loops"]``, or every entry's in the file's order).
+
+    Raises
+    ------
+    ConfigError
+        (:class:`.validation.ConfigError`) naming the key, for a missing suite file, a bad
+        one (:func:`load_suite`'s problems), a name the file does not hold, or a loop run
+        whose ``model_file`` is not found.
+    """
     from ..stw.loop import find_loop_file
     from .validation import ConfigError
 
@@ -168,7 +261,20 @@ def selected_loops(section: dict, root):
 
 
 def build_loop(loop: SuiteLoop):
-    """``(num, den, dt)`` of a built loop (:func:`.hdd_loop.hdd_closed_loop`)."""
+    """``(num, den, dt)`` of a built loop (:func:`~adaptive_inverse.stw.hdd_loop.hdd_closed_loop`).
+
+    Parameters
+    ----------
+    loop : SuiteLoop
+        A built entry: its ``build`` holds :data:`BUILD_KEYS`.
+
+    Returns
+    -------
+    num, den : ndarray
+        The discrete closed loop's numerator and (monic) denominator, descending powers of z.
+    dt : float
+        The sample time (s).
+    """
     from ..stw.hdd_loop import hdd_closed_loop
 
     b = loop.build
@@ -185,7 +291,21 @@ def build_loop(loop: SuiteLoop):
 
 
 def loop_structure(num, den) -> dict:
-    """The orders, relative degree and NMP zeros of a loop (the suite file's ``expect``)."""
+    """The orders, relative degree and NMP zeros of a loop (the suite file's ``expect``).
+
+    Parameters
+    ----------
+    num, den : array_like
+        The loop's numerator and denominator, descending powers of z (orders read from their
+        lengths, leading zeros included).
+
+    Returns
+    -------
+    dict
+        ``poles`` (``len(den) - 1``), ``zeros`` (``len(num) - 1``), ``relative_degree``
+        (their difference) and ``nmp_zeros`` (zeros strictly outside the unit circle,
+        :func:`~adaptive_inverse.method.polynomials.is_nmp`), all int.
+    """
     from ..method.inversion import _roots
     from ..method.polynomials import is_nmp
 
@@ -215,7 +335,19 @@ RUN_SECTIONS = (
 
 
 def corner_label(corner) -> str:
-    """A ``loop_suite.corners`` entry as its wildcard: ``study``, ``auto`` or the Hz."""
+    """A ``loop_suite.corners`` entry as its wildcard: ``study``, ``auto`` or the Hz.
+
+    Parameters
+    ----------
+    corner : str or float
+        The entry: a string (``study``, ``auto``) is returned as it is; a number, the
+        prefilter corner in Hz, as ``f"{corner:g}"``.
+
+    Returns
+    -------
+    str
+        The label.
+    """
     if isinstance(corner, str):
         return corner
     return f"{float(corner):g}"
@@ -235,8 +367,37 @@ def suite_config(
     identification and seek noise ``seed``, the paper's STW effects on or off (the
     structural mode off where the sampler cannot hold it); resolved for the loop
     (:func:`.scope.resolve`).  The sections a suite run does not read keep their defaults,
-    and no Fig. 5 example seeks.  ``corner``: a ``loop_suite.corners`` entry (``study``
-    keeps the study's ``prefilter.corner_hz``; ``auto`` is resolved for the loop)."""
+    and no Fig. 5 example seeks.
+
+    Parameters
+    ----------
+    base : dict
+        The study's config; only its :data:`RUN_SECTIONS` are taken (copied).
+    loop_file : str or Path
+        The loop's model file, set as ``plant.model_file``.
+    closed_loop : ClosedLoop
+        That loop (:class:`~adaptive_inverse.stw.loop.ClosedLoop`): its sample time, its
+        order (``fit.n_poles``) and its numerator's order (``fit.n_zeros``).
+    stw_effects : bool
+        The paper drive's STW effects on (``plant.calibration: paper``) or off
+        (``generic``).  On, the structural mode is turned off (``plant.mode_freq_hz = 0``)
+        when it or its zero is at or above :data:`MODE_NYQUIST_FRACTION` of the loop's
+        Nyquist frequency.
+    seed : int
+        The identification and seek-noise seed (``identification.seed``, ``seeks.seed``).
+    fit : dict, optional
+        The entry's fit keys (:attr:`SuiteLoop.fit`), set before the loop's orders.
+    corner : str or float
+        A ``loop_suite.corners`` entry: ``study`` keeps the study's
+        ``prefilter.corner_hz``; ``auto`` or a corner in Hz replaces it (``auto`` is then
+        resolved for the loop).
+
+    Returns
+    -------
+    dict
+        The config: the schema's defaults set for every section, resolved for the loop
+        (:func:`.scope.resolve`).
+    """
     from ..config.defaults import with_defaults
     from .scope import resolve
 
@@ -261,7 +422,29 @@ def suite_config(
 def run_rows(run, startup_seeks: int, ideal: int, **labels) -> dict:
     """One run of the suite measured: start-up and steady-state mean, steady-state p99,
     censored seeks, the structure monitor's changed percentage, the fixed inverse's share
-    (``adaptive_safe``)."""
+    (``adaptive_safe``).
+
+    Parameters
+    ----------
+    run : SeekRun
+        The run (:class:`~adaptive_inverse.stw.seeks.SeekRun`): its per-seek settling times
+        (samples), censored seeks, structure monitor and ``fixed_held`` flags.
+    startup_seeks : int
+        The start-up's seeks (``sweeps.startup_seeks``): the first ones, at most all but the
+        last, so that the steady state keeps at least one seek.
+    ideal : int
+        The model's ideal settling time (samples), recorded as the row's ``ideal``.
+    **labels
+        Columns put first in the row (the loop, STW setting, corner, seed ...).
+
+    Returns
+    -------
+    dict
+        ``labels`` and ``variant``, ``startup_mean`` (NaN with no start-up seeks),
+        ``steady_mean`` and ``steady_p99`` (samples), ``censored`` (a count),
+        ``structure_changed_percent``, ``fixed_held_percent`` (NaN unless the run has
+        ``meta["acceptance"]``) and ``ideal``.
+    """
     ts = np.asarray(run.settling, float)
     k = min(startup_seeks, ts.size - 1)
     steady = ts[k:]
@@ -292,10 +475,51 @@ def run_loop(
     corner="study",
 ) -> list[dict]:
     """Every seed's runs of ``variants`` on one loop of the suite, at the prefilter
-    ``corner`` (a ``loop_suite.corners`` entry): rows of :func:`run_rows`."""
+    ``corner`` (a ``loop_suite.corners`` entry): rows of :func:`run_rows`.
+
+    Each seed's config is :func:`suite_config`'s, checked (:func:`.validation.cross_problems`)
+    and run as a study (:func:`.study.run_resolved`).
+
+    Parameters
+    ----------
+    base : dict
+        The study's config (:func:`suite_config`); its ``plant.normalise_dc`` is used to load
+        the loop.
+    loop : SuiteLoop
+        The suite entry: its name labels the rows, its ``fit`` keys go into the config.
+    loop_file : str or Path
+        The loop's model file.
+    stw_effects : bool
+        The paper drive's STW effects on or off (:func:`suite_config`).
+    seeds : iterable of int
+        The identification and seek-noise seeds, one study each.
+    variants : iterable of str
+        The variants run on every seed.
+    startup_seeks : int
+        The start-up's seeks (:func:`run_rows`).
+    log : callable, optional
+        Called with one line per seed and variant (steady mean, censored seeks, changed
+        structure); None logs nothing.
+    corner : str or float
+        A ``loop_suite.corners`` entry (:func:`suite_config`).
+
+    Returns
+    -------
+    list of dict
+        One row per seed and variant, labelled ``loop``, ``stw_effects``
+        (:data:`STW_NAMES`), ``corner`` (:func:`corner_label`), ``corner_hz`` (the corner
+        run, Hz), ``seed`` and ``structural_mode`` (``on``/``off``).
+
+    Raises
+    ------
+    ConfigError
+        (:class:`.validation.ConfigError`) when a seed's config fails the cross checks,
+        naming the loop, STW setting, corner and seed.
+    """
     from ..config import params as step_params
     from ..stw.loop import load_closed_loop
-    from ..stw.seeks import ideal_settling_time, settings_from_params
+    from ..stw.run_config import settings_from_params
+    from ..stw.seeks import ideal_settling_time
     from .study import run_resolved
     from .validation import ConfigError, cross_problems
 
@@ -342,7 +566,32 @@ def run_loop(
 def read_suite_run(path, loop: str, stw: str, corner: str, seeds, variants):
     """One ``loop_suite_run`` CSV, checked whole: a row per seed and variant, all of the
     loop, STW setting and corner its path names.  A truncated or swapped file is refused
-    with its path and the remedy instead of being tabulated as the suite."""
+    with its path and the remedy instead of being tabulated as the suite.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV (rows of :func:`run_loop`).
+    loop, stw, corner : str
+        The loop's name, the STW setting (:data:`STW_NAMES`) and the corner label
+        (:func:`corner_label`) that every row must have.
+    seeds : sequence of int
+        The seeds expected, each once per variant.
+    variants : sequence of str
+        The variants expected, each once per seed.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The file's rows.
+
+    Raises
+    ------
+    CorruptFileError
+        (:func:`adaptive_inverse.io.corrupt_file`) when the file cannot be read, lacks a
+        column, or its rows are not exactly one per seed and variant of that loop, STW
+        setting and corner.
+    """
     from ..io import corrupt_file, read_csv_with
 
     frame = read_csv_with(path, {"loop", "stw_effects", "corner", "seed", "variant", "steady_mean"})
@@ -368,7 +617,26 @@ def suite_table(rows, loops: list[SuiteLoop], structures: dict):
     """``results/tables/loop_suite.csv``: per loop, STW setting and variant, the seeds'
     means (start-up, steady state, p99, changed structure, fixed inverse's share), the
     spread of the steady-state mean over the seeds, censored seeks summed over the seeds,
-    and the loop's structure (``structures[name]``: :func:`loop_structure`)."""
+    and the loop's structure (``structures[name]``: :func:`loop_structure`).
+
+    Parameters
+    ----------
+    rows : list of dict
+        Rows of :func:`run_loop` (of any number of loops, STW settings and corners); rows
+        without a ``corner`` are taken as the study's corner (``corner_hz`` NaN).
+    loops : list of SuiteLoop
+        The suite's loops: their order orders the table, their ``description`` is printed.
+    structures : dict
+        Per loop name, :func:`loop_structure`'s dict plus ``dt_us``, the sample time (us).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per loop, STW setting, corner and variant, ordered by ``loops`` and then by
+        STW setting (stably: corners and variants as first seen); ``steady_spread`` is the
+        sample standard deviation of the seeds' steady-state means (0 for one seed),
+        ``n_seeds`` the number of seeds.
+    """
     import pandas as pd
 
     frame = pd.DataFrame(rows)
@@ -413,7 +681,24 @@ def suite_table(rows, loops: list[SuiteLoop], structures: dict):
 def safe_against_fixed(table, slack: float = 0.2):
     """Per loop, STW setting and corner: ``adaptive_safe``'s steady-state mean and censored seeks
     against the fixed inverse's, and whether it holds (steady mean within ``slack`` samples
-    of the fixed inverse's or below, censored no more): the issue's acceptance check."""
+    of the fixed inverse's or below, censored no more): the issue's acceptance check.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`suite_table`'s table (without a ``corner`` column, one corner: ``study``).
+    slack : float
+        How far ``adaptive_safe``'s steady-state mean may exceed the fixed inverse's
+        (samples).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per loop, STW setting and corner that has both ``nonadaptive`` and
+        ``adaptive_safe``: ``fixed_steady``, ``safe_steady``, ``excess`` (their difference,
+        samples), ``fixed_censored``, ``safe_censored`` and ``holds``.  Empty (no columns)
+        when no group has both.
+    """
     import pandas as pd
 
     rows = []

@@ -30,6 +30,21 @@ from pathlib import Path
 
 from ..errors import PaperBuildError
 
+__all__ = [
+    "ASSETS",
+    "CONFIG_USED",
+    "READER",
+    "PaperBuildError",
+    "build_metadata",
+    "build_paper",
+    "execute_notebook",
+    "export_markdown",
+    "metadata_args",
+    "render",
+    "results_dir",
+    "version_line",
+]
+
 #: Lua filter, typst header, page metadata and HTML style sheet of the build.
 ASSETS = Path(__file__).resolve().parents[3] / "paper" / "build"
 #: pandoc's reader of the exported notebook: no raw HTML, TeX or typst -- what the notebook
@@ -46,7 +61,25 @@ def results_dir(start=None) -> Path:
     """The ``results/`` folder a notebook reads: ``PAPER_RESULTS`` if set (the paper
     rule sets it), else the first ``results/`` holding :data:`CONFIG_USED` in the
     working directory or above it, so that a notebook opens from the repository
-    root or from its own folder (where JupyterLab starts its kernel)."""
+    root or from its own folder (where JupyterLab starts its kernel).
+
+    Parameters
+    ----------
+    start : str or Path, optional
+        The directory to search from (it and its parents); default the working directory.
+        Not used when ``PAPER_RESULTS`` is set.
+
+    Returns
+    -------
+    Path
+        ``$PAPER_RESULTS`` as given (not checked), else the ``results/`` folder found.
+
+    Raises
+    ------
+    FileNotFoundError
+        When ``PAPER_RESULTS`` is not set and no ``results/`` with :data:`CONFIG_USED` is in
+        ``start`` or above it.
+    """
     if os.environ.get("PAPER_RESULTS"):
         return Path(os.environ["PAPER_RESULTS"])
     here = Path(start or Path.cwd()).resolve()
@@ -62,9 +95,34 @@ def results_dir(start=None) -> Path:
 def execute_notebook(source, results_dir, timeout: int = 600, claims_out=None):
     """Read a jupytext file and execute it; returns the executed notebook.
 
-    ``claims_out``: where the notebook writes its ledger of claims
-    (:mod:`adaptive_inverse.pipeline.claims`, ``$PAPER_CLAIMS``).  An asserted claim that does not
-    hold on the results stops the build with a :class:`PaperBuildError` naming it.
+    The notebook runs with ``PAPER_RESULTS`` (and ``$PAPER_CLAIMS`` when ``claims_out`` is
+    given) set in this process's environment, restored afterwards, in the ``python3``
+    kernel with the source's folder as its working directory.
+
+    Parameters
+    ----------
+    source : str or Path
+        The jupytext notebook (``paper/paper.md``).
+    results_dir : str or Path
+        The results folder the notebook reads (``PAPER_RESULTS``, made absolute).
+    timeout : int
+        nbclient's limit on each cell's execution (s).
+    claims_out : str or Path, optional
+        Where the notebook writes its ledger of claims
+        (:mod:`adaptive_inverse.pipeline.claims`, ``$PAPER_CLAIMS``, made absolute); None
+        sets no ``$PAPER_CLAIMS``.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The executed notebook.
+
+    Raises
+    ------
+    PaperBuildError
+        When an asserted claim does not hold on the results (a cell raised
+        :class:`~adaptive_inverse.errors.ClaimFailed`), naming it.  Any other failing cell
+        raises nbclient's ``CellExecutionError``.
     """
     import jupytext
     from nbclient import NotebookClient
@@ -101,7 +159,20 @@ def execute_notebook(source, results_dir, timeout: int = 600, claims_out=None):
 
 
 def export_markdown(nb, build_dir) -> Path:
-    """Executed notebook -> Markdown (inputs hidden) plus its output images."""
+    """Executed notebook -> Markdown (inputs hidden) plus its output images.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        The executed notebook (:func:`execute_notebook`).
+    build_dir : str or Path
+        The folder written: ``paper.md`` and the images under ``media/``.
+
+    Returns
+    -------
+    Path
+        ``build_dir / "paper.md"``.
+    """
     from nbconvert import MarkdownExporter
 
     exporter = MarkdownExporter(exclude_input=True)
@@ -130,7 +201,20 @@ def _pandoc(args, cwd):
 
 def version_line(info: dict | None = None) -> str:
     """``"Built with adaptive-inverse 0.1.0 at commit 5e57b22"`` (and ``"(uncommitted
-    changes)"`` after it when the working tree differed from that commit)."""
+    changes)"`` after it when the working tree differed from that commit).
+
+    Parameters
+    ----------
+    info : dict, optional
+        A :func:`~adaptive_inverse.config.version.version_info` record (``version``,
+        ``commit``, ``dirty``); default this checkout's, read now.
+
+    Returns
+    -------
+    str
+        ``"Built with "`` and :func:`~adaptive_inverse.config.version.describe`'s text
+        (``"(commit unknown)"`` without a commit).
+    """
     from ..config.version import describe, version_info
 
     return "Built with " + describe(version_info() if info is None else info)
@@ -138,14 +222,35 @@ def version_line(info: dict | None = None) -> str:
 
 def build_metadata(info: dict | None = None) -> dict[str, str]:
     """The pandoc metadata the build adds to the paper's own: the version line as
-    the ``subtitle`` (under the title, in the HTML and the PDF).  ``info``: a
-    :func:`~adaptive_inverse.config.version.version_info` record, by default this
-    checkout's."""
+    the ``subtitle`` (under the title, in the HTML and the PDF).
+
+    Parameters
+    ----------
+    info : dict, optional
+        A :func:`~adaptive_inverse.config.version.version_info` record, by default this
+        checkout's (:func:`version_line`).
+
+    Returns
+    -------
+    dict of str
+        ``{"subtitle": version_line(info)}``.
+    """
     return {"subtitle": version_line(info)}
 
 
 def metadata_args(metadata: dict[str, str]) -> list[str]:
-    """``metadata`` as pandoc options (``-M key=value``: literal text, not Markdown)."""
+    """``metadata`` as pandoc options (``-M key=value``: literal text, not Markdown).
+
+    Parameters
+    ----------
+    metadata : dict of str
+        Metadata key -> value.
+
+    Returns
+    -------
+    list of str
+        One ``--metadata=key=value`` option per item, in order.
+    """
     return [f"--metadata={key}={value}" for key, value in metadata.items()]
 
 
@@ -154,10 +259,29 @@ def render(
 ) -> None:
     """Markdown -> self-contained HTML (MathML) and typst -> PDF.
 
-    The notebook's own first heading becomes the document title, and
-    ``metadata`` (default :func:`build_metadata`: the version line) is added to
-    the document's.  Figures carry the paper's numbers in their captions, so
-    pandoc does not number them.
+    The notebook's own first heading becomes the document title.  Figures carry the
+    paper's numbers in their captions, so pandoc does not number them.  pandoc is read
+    with :data:`READER`; the PDF is compiled with typst's embedded fonts only and
+    timestamp 0 (the same bytes for the same inputs).
+
+    Parameters
+    ----------
+    md : Path
+        The exported Markdown (:func:`export_markdown`); its folder is pandoc's working
+        directory and resource path, and receives the typst markup (``md`` with ``.typ``).
+    html_out, pdf_out : str or Path
+        The HTML and the PDF to write.
+    assets : Path
+        The build's assets (:data:`ASSETS`): ``tables.lua``, ``paper.css``, ``meta.yaml``,
+        ``header.typ``.
+    metadata : dict, optional
+        pandoc metadata added to the document's (:func:`metadata_args`); default
+        :func:`build_metadata`, the version line.
+
+    Raises
+    ------
+    PaperBuildError
+        When pandoc fails or writes any warning, or typst fails or warns.
     """
     import typst
 
@@ -234,8 +358,32 @@ def build_paper(
 ):
     """The whole build: execute, export, render.  Outputs appear only on success.
 
-    ``metadata``: as in :func:`render` (default: the version line of this checkout).
-    ``claims_out``: the ledger of the paper's claims (``results/paper/claims.csv``).
+    The notebook is executed, exported and rendered in a temporary folder; the ledger, the
+    HTML and the PDF are then moved to their places and the executed notebook written.
+
+    Parameters
+    ----------
+    source : str or Path
+        The jupytext notebook (``paper/paper.md``).
+    results_dir : str or Path
+        The results folder the notebook reads (:func:`execute_notebook`).
+    html_out, pdf_out : str or Path
+        The paper's HTML and PDF.
+    notebook_out : str or Path
+        The executed notebook (``.ipynb``).
+    assets : Path
+        The build's assets, as in :func:`render`.
+    metadata : dict, optional
+        As in :func:`render` (default: the version line of this checkout).
+    claims_out : str or Path, optional
+        The ledger of the paper's claims (``results/paper/claims.csv``); None keeps no
+        ledger (the notebook still writes one, in the temporary folder).
+
+    Raises
+    ------
+    PaperBuildError
+        When a claim does not hold (:func:`execute_notebook`), pandoc or typst fails or
+        warns (:func:`render`), or ``claims_out`` is given and the notebook wrote no ledger.
     """
     import nbformat
 

@@ -23,6 +23,23 @@ from pathlib import Path
 
 from ..io import atomic_write
 
+__all__ = [
+    "DIGITS",
+    "MISSING",
+    "ZERO_ABSOLUTE",
+    "ZERO_RELATIVE",
+    "column_scale",
+    "format_column",
+    "format_frame",
+    "format_number",
+    "markdown_text",
+    "rst_text",
+    "scope_as_text",
+    "table_html",
+    "write_table_html",
+    "zero_level",
+]
+
 #: ASCII punctuation: what Markdown (pandoc) and reStructuredText may read as markup.
 _PUNCTUATION = frozenset("!\"#$%&'()*+,-./:;<=>?@[\\]^_`{|}~")
 
@@ -33,7 +50,18 @@ def markdown_text(value) -> str:
     breaks and other control characters as spaces, runs of white space as one space (four
     leading spaces would make a code block).  The one path by which a user's string
     (a loop's name, a suite loop's description, a scenario's name) reaches the paper: no
-    tag, link, image, emphasis or math of it is read as markup."""
+    tag, link, image, emphasis or math of it is read as markup.
+
+    Parameters
+    ----------
+    value
+        Any value; its ``str`` is escaped.
+
+    Returns
+    -------
+    str
+        The escaped text, stripped at both ends.
+    """
     out = []
     for ch in str(value):
         if ch in _PUNCTUATION:
@@ -47,13 +75,37 @@ def markdown_text(value) -> str:
 
 def rst_text(value) -> str:
     """``value`` as literal text in reStructuredText (the Snakemake report's description):
-    punctuation backslash-escaped, control characters as spaces."""
+    punctuation backslash-escaped, control characters as spaces (:func:`markdown_text`'s
+    text, runs of white space as one space).
+
+    Parameters
+    ----------
+    value
+        Any value; its ``str`` is escaped.
+
+    Returns
+    -------
+    str
+        The escaped text.
+    """
     return markdown_text(value)
 
 
 def scope_as_text(scope: dict) -> dict:
     """A study scope's record (:meth:`.scope.StudyScope.to_json`) for the report's
-    description: the loop's name and each note's words as reStructuredText text."""
+    description: the loop's name and each note's words as reStructuredText text.
+
+    Parameters
+    ----------
+    scope : dict
+        The record: ``loop_name``, ``notes`` (a list of dicts; none if absent) and the
+        other keys, which are kept as they are.
+
+    Returns
+    -------
+    dict
+        A copy with ``loop_name`` and every value of every note through :func:`rst_text`.
+    """
     out = dict(scope)
     out["loop_name"] = rst_text(scope["loop_name"])
     out["notes"] = [{k: rst_text(v) for k, v in note.items()} for note in scope.get("notes", [])]
@@ -110,31 +162,67 @@ def _is_missing(value) -> bool:
 
 
 def column_scale(values) -> float:
-    """The largest finite magnitude among the numbers of ``values`` (0 if none)."""
+    """The largest finite magnitude among the numbers of ``values`` (0 if none).
+
+    Parameters
+    ----------
+    values : iterable
+        A column's cells: numbers (Python or numpy) or CSV text; text that is not a number,
+        booleans, None, NaN and infinities are left out.
+
+    Returns
+    -------
+    float or int
+        The largest magnitude (an int when it is an integer cell's), ``0.0`` if none.
+    """
     mags = [abs(n) for n in map(_as_number, values) if n is not None and math.isfinite(n)]
     return max(mags, default=0.0)
 
 
 def zero_level(values) -> float:
     """The magnitude at or below which a number of ``values`` (a column) is round-off:
-    :data:`ZERO_RELATIVE` of the column's largest magnitude, at least :data:`ZERO_ABSOLUTE`."""
+    :data:`ZERO_RELATIVE` of the column's largest magnitude, at least :data:`ZERO_ABSOLUTE`.
+
+    Parameters
+    ----------
+    values : iterable
+        A column's cells, as for :func:`column_scale`.
+
+    Returns
+    -------
+    float
+        The round-off level.
+    """
     return max(ZERO_RELATIVE * column_scale(values), ZERO_ABSOLUTE)
 
 
 def format_number(value, digits: int = DIGITS, zero: float = 0.0) -> str:
     """One table cell as text, to meaningful digits.
 
-    ``value`` is a number (Python or numpy) or a CSV cell's text.  Integers
-    print in full (``12345``); other numbers to ``digits`` significant digits,
+    Integers print in full (``12345``); other numbers to ``digits`` significant digits,
     rounding half away from zero the number as written (``4.800265988`` ->
     ``4.8``, ``-1.1945`` -> ``-1.195``, ``0.000123456`` -> ``0.0001235``), to
     the unit below ``1e15`` when their integer part already has ``digits``
     digits or more (``123456.7`` -> ``123457``, never ``1.235e+05``); ``-0``
-    as ``0``.
-    A number of magnitude at most ``zero`` is round-off and prints ``0``
-    (:func:`format_column` passes its column's :func:`zero_level`, so that
-    ``6.95e-14`` in a column reaching ``4.8`` prints ``0``).  NaN, None and
-    empty text print :data:`MISSING`; other text and booleans print unchanged.
+    as ``0``; infinities as ``inf`` and ``-inf``.
+
+    Parameters
+    ----------
+    value
+        A number (Python or numpy) or a CSV cell's text (``"12"`` is an integer,
+        ``"12.0"`` a float).  NaN (also as text), None, pandas' NA and NaT and empty text
+        print :data:`MISSING`; other text and booleans print unchanged (as ``str``).
+    digits : int
+        Significant digits of a number that is not an integer.
+    zero : float
+        The round-off level: a number of magnitude at most ``zero`` prints ``0``
+        (:func:`format_column` passes its column's :func:`zero_level`, so that
+        ``6.95e-14`` in a column reaching ``4.8`` prints ``0``).
+
+    Returns
+    -------
+    str
+        The cell's text.
     """
     if _is_missing(value):
         return MISSING
@@ -162,7 +250,22 @@ def format_number(value, digits: int = DIGITS, zero: float = 0.0) -> str:
 
 def format_column(values, digits: int = DIGITS, zero: float | None = None) -> list[str]:
     """A column's cells as text (:func:`format_number`); round-off (magnitude at most
-    ``zero``, by default the column's own :func:`zero_level`) prints ``0``."""
+    ``zero``, by default the column's own :func:`zero_level`) prints ``0``.
+
+    Parameters
+    ----------
+    values : iterable
+        The column's cells (numbers or CSV text).
+    digits : int
+        Significant digits of the numbers that are not integers.
+    zero : float, optional
+        The round-off level; default the column's :func:`zero_level`.
+
+    Returns
+    -------
+    list of str
+        One text per cell, in order.
+    """
     values = list(values)
     zero = zero_level(values) if zero is None else zero
     return [format_number(v, digits, zero) for v in values]
@@ -172,13 +275,25 @@ def format_frame(frame, digits: int | dict = DIGITS, zero: float | dict | None =
     """A copy of a pandas DataFrame with its numbers as text, column by column
     (:func:`format_column`), for a table in a page or in the paper.
 
-    ``digits``: significant digits, for every column or per column name (a dict;
-    the columns it leaves out get :data:`DIGITS`).  ``zero``: the round-off level
-    (:func:`format_column`), likewise for every column or per column name (by
-    default, and for the columns a dict leaves out, each column's
-    :func:`zero_level`).  Missing values stay missing
-    (``None``) so that the caller's own missing-value mark applies (e.g.
-    ``to_markdown(missingval=...)``); the index is left as it is.
+    Missing values stay missing (``None``) so that the caller's own missing-value mark
+    applies (e.g. ``to_markdown(missingval=...)``); the index is left as it is.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The table (not changed).
+    digits : int or dict
+        Significant digits, for every column or per column name (a dict; the columns it
+        leaves out get :data:`DIGITS`).
+    zero : float or dict, optional
+        The round-off level (:func:`format_column`), likewise for every column or per
+        column name (by default, and for the columns a dict leaves out, each column's
+        :func:`zero_level`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The copy, of dtype object: text, and None for the missing values.
     """
     out = frame.astype(object).copy()
     for i, name in enumerate(frame.columns):
@@ -207,6 +322,27 @@ def table_html(csv_path, title: str, caption: str, digits: int = DIGITS) -> str:
 
     Numbers are shown by :func:`format_column` (each cell's tooltip holds the
     CSV's own text); the page says where the full values are.
+
+    Parameters
+    ----------
+    csv_path : str or Path
+        The table (its first row the header).
+    title : str
+        The page's title and heading (HTML-escaped).
+    caption : str
+        The paragraph under the heading (HTML-escaped).
+    digits : int
+        Significant digits of the numbers that are not integers.
+
+    Returns
+    -------
+    str
+        The page.
+
+    Raises
+    ------
+    ValueError
+        When the CSV has no rows at all (not even a header).
     """
     with open(csv_path, newline="") as fh:
         rows = list(csv.reader(fh))
@@ -246,7 +382,17 @@ def table_html(csv_path, title: str, caption: str, digits: int = DIGITS) -> str:
 
 
 def write_table_html(csv_path, out_path, title: str, caption: str) -> None:
-    """Write :func:`table_html` of ``csv_path`` to ``out_path`` (atomically)."""
+    """Write :func:`table_html` of ``csv_path`` to ``out_path`` (atomically).
+
+    Parameters
+    ----------
+    csv_path : str or Path
+        The table.
+    out_path : str or Path
+        The HTML page to write (:func:`adaptive_inverse.io.atomic_write`).
+    title, caption : str
+        As for :func:`table_html` (numbers to :data:`DIGITS` digits).
+    """
     text = table_html(csv_path, title, caption)
     with atomic_write(out_path) as tmp:
         Path(tmp).write_text(text)

@@ -42,6 +42,7 @@ from ..stw.loop import PACKAGE_DATA, ClosedLoop, load_closed_loop
 __all__ = [
     "CALIBRATED_PLANT_KEYS",
     "StudyScope",
+    "auto_corner_hz",
     "is_paper_loop",
     "resolve",
     "resolved_calibration",
@@ -83,13 +84,25 @@ class StudyScope:
     notes: tuple = field(default_factory=tuple)
 
     def stepped_aside(self, study: str) -> str | None:
-        """Why ``study`` stepped aside on this loop (None when it runs)."""
+        """Why ``study`` stepped aside on this loop (None when it runs).
+
+        Parameters
+        ----------
+        study : str
+            A note's ``study`` (``pivot friction``, ``mechanism``, ``fidelity`` ...).
+
+        Returns
+        -------
+        str or None
+            The first ``stepped aside`` note's ``why`` for it; None if there is none.
+        """
         for note in self.notes:
             if note["study"] == study and note["status"] == "stepped aside":
                 return note["why"]
         return None
 
     def to_json(self) -> dict:
+        """The scope as a JSON-ready dict: the four attributes, ``notes`` as a list."""
         return {
             "loop_name": self.loop_name,
             "paper_loop": self.paper_loop,
@@ -99,6 +112,13 @@ class StudyScope:
 
     @classmethod
     def from_json(cls, data: dict) -> StudyScope:
+        """The scope of a :meth:`to_json` record.
+
+        Parameters
+        ----------
+        data : dict
+            The record: ``loop_name``, ``paper_loop``, ``calibration`` and ``notes``.
+        """
         return cls(
             loop_name=str(data["loop_name"]),
             paper_loop=bool(data["paper_loop"]),
@@ -112,7 +132,19 @@ def _paper_loop() -> ClosedLoop:
 
 
 def is_paper_loop(loop: ClosedLoop) -> bool:
-    """Whether ``loop`` is eq. (10) as the study uses it (coefficients to 1e-9, same T)."""
+    """Whether ``loop`` is eq. (10) as the study uses it (coefficients to 1e-9, same T).
+
+    Parameters
+    ----------
+    loop : ClosedLoop
+        The loop: the same numerator and denominator orders as ``data/paper_model.json``,
+        coefficients equal to a relative 1e-9 (absolute 1e-12) and the sample time to a
+        relative 1e-9.
+
+    Returns
+    -------
+    bool
+    """
     ref = _paper_loop()
     return (
         loop.num.shape == ref.num.shape
@@ -124,7 +156,20 @@ def is_paper_loop(loop: ClosedLoop) -> bool:
 
 
 def resolved_calibration(plant: dict, loop: ClosedLoop) -> str:
-    """``plant.calibration`` resolved: ``auto`` is ``paper`` on eq. (10), else ``generic``."""
+    """``plant.calibration`` resolved: ``auto`` is ``paper`` on eq. (10), else ``generic``.
+
+    Parameters
+    ----------
+    plant : dict
+        The config's ``plant`` section; a missing ``calibration`` counts as ``auto``.
+    loop : ClosedLoop
+        The loop of ``plant.model_file`` (:func:`is_paper_loop`).
+
+    Returns
+    -------
+    str
+        ``paper`` or ``generic`` for ``auto``; any other value as given.
+    """
     choice = plant.get("calibration", "auto")
     if choice == "auto":
         return "paper" if is_paper_loop(loop) else "generic"
@@ -173,8 +218,27 @@ def _population(config: dict, loop: ClosedLoop, notes: list) -> None:
 
 def auto_corner_hz(fraction: float, loop: ClosedLoop) -> float:
     """``prefilter.corner_hz: auto``: ``fraction`` of the loop's -3 dB bandwidth (Hz, to
-    0.1 Hz).  :class:`.validation.ConfigError` when the loop has no -3 dB crossing below
-    its Nyquist frequency."""
+    0.1 Hz).
+
+    Parameters
+    ----------
+    fraction : float
+        The fraction of the bandwidth (``prefilter.auto_fraction``).
+    loop : ClosedLoop
+        The loop whose closed-loop -3 dB bandwidth
+        (:func:`~adaptive_inverse.method.polynomials.bandwidth_hz`) is taken.
+
+    Returns
+    -------
+    float
+        The corner (Hz), rounded to 0.1 Hz.
+
+    Raises
+    ------
+    ConfigError
+        (:class:`.validation.ConfigError`) when the loop has no -3 dB crossing below its
+        Nyquist frequency.
+    """
     from ..method.polynomials import bandwidth_hz
     from .validation import ConfigError
 
@@ -224,7 +288,32 @@ def resolve(config: dict, loop: ClosedLoop) -> tuple[dict, StudyScope]:
     sensitivity scenarios that change a calibrated plant key
     (:data:`CALIBRATED_PLANT_KEYS`) step aside.  On any loop the population's damping
     spread is capped so that every drive stays underdamped.  Off the paper's loop the
-    fidelity bands and the paper's numbers step aside.
+    fidelity bands and the paper's numbers step aside.  Without pivot friction (turned off
+    or configured off) the mechanism study steps aside.  ``prefilter.corner_hz: auto`` is
+    resolved (:func:`auto_corner_hz`), and ``plant.calibration`` is set to its resolved
+    value.
+
+    Parameters
+    ----------
+    config : dict
+        The study's config, its defaults set and its schema checked (not changed: a deep
+        copy is resolved).
+    loop : ClosedLoop
+        The loop of ``plant.model_file``.
+
+    Returns
+    -------
+    config : dict
+        The resolved copy.
+    scope : StudyScope
+        What was adapted and what stepped aside, and why.
+
+    Raises
+    ------
+    ConfigError
+        (:class:`.validation.ConfigError`) when ``prefilter.corner_hz`` is ``auto`` and the
+        loop has no -3 dB bandwidth, or the corner it gives passes too little of a step
+        within one seek (:data:`~adaptive_inverse.method.prefilter.MIN_SEEK_STEP`).
     """
     cfg = copy.deepcopy(config)
     plant = cfg["plant"]

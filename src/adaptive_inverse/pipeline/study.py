@@ -32,9 +32,13 @@ from ..stw.fitting import FitResult, fit_from_config
 from ..stw.identification import TrackFRFs, identify_from_config
 from ..stw.loop import PACKAGE_DATA, ClosedLoop, find_loop_file
 from ..stw.plant import plant_from_config
-from ..stw.seeks import SeekRun, run_seeks, run_setup_from_config, seek_table, settings_from_params
+from ..stw.run_config import run_setup_from_config, settings_from_params
+from ..stw.run_files import seek_table
+from ..stw.seeks import SeekRun, run_seeks
 from .scope import resolve
 from .validation import ConfigError, check_consistency, check_schema, load_loop
+
+__all__ = ["PAPER_REPORTED", "Study", "load_config", "run_resolved", "run_study"]
 
 #: The paper's reported numbers (the summary's ``paper_*`` columns).
 PAPER_REPORTED = PACKAGE_DATA / "paper_reported.csv"
@@ -45,11 +49,29 @@ def load_config(config=None) -> dict:
     Snakemake merges ``--configfile`` files (``None``: the defaults); completed with the
     schema's defaults and checked as the Snakefile checks it.
 
+    The steps: the files' YAML checked (:func:`.validation.configfile_problems`), the items
+    merged, the defaults set, the schema checked, the loop of ``plant.model_file`` loaded
+    (looked up in the working directory, then among the package's loops), the config
+    resolved for it (:func:`.scope.resolve`) and its keys' consistency checked.
+
+    Parameters
+    ----------
+    config : dict, str, Path, list of them, or None
+        A (partial) config or a YAML file's path; a list or tuple of them is merged in
+        order (a later item's keys over an earlier one's); None (or an empty list) for the
+        defaults.  An empty YAML file counts as ``{}``.
+
+    Returns
+    -------
+    dict
+        The complete config, resolved for its loop.
+
     Raises
     ------
     ConfigError
         Listing every problem: a missing or malformed file, a key out of range, an
-        unknown key, an inconsistent pair of keys, an unusable ``plant.model_file``.
+        unknown key, an inconsistent pair of keys, an unusable ``plant.model_file``; or
+        naming an item that is not a dict, a path or a string.
     """
     from .validation import configfile_problems
 
@@ -78,7 +100,24 @@ def load_config(config=None) -> dict:
 
 @dataclass
 class Study:
-    """The records of one study: the config used, the loop, the identification, fit and runs."""
+    """The records of one study: the config used, the loop, the identification, fit and runs.
+
+    Attributes
+    ----------
+    config : dict
+        The config used (complete, resolved for its loop: :func:`load_config`).
+    loop_file : str
+        The path of ``plant.model_file`` as found.
+    frf : TrackFRFs
+        The identification: the tracks' measured frequency responses
+        (:class:`~adaptive_inverse.stw.identification.TrackFRFs`).
+    fit : FitResult
+        The model fitted to them (:class:`~adaptive_inverse.stw.fitting.FitResult`: ``B``,
+        ``A``).
+    runs : dict of SeekRun
+        Per variant name, its seek run (:class:`~adaptive_inverse.stw.seeks.SeekRun`), in
+        the order run.
+    """
 
     config: dict
     loop_file: str
@@ -88,6 +127,7 @@ class Study:
 
     @property
     def loop(self) -> ClosedLoop:
+        """The closed loop of ``loop_file`` (loaded again, with ``plant.normalise_dc``)."""
         from ..stw.loop import load_closed_loop
 
         return load_closed_loop(self.loop_file, normalise_dc=self.config["plant"]["normalise_dc"])
@@ -100,7 +140,11 @@ class Study:
         return settling_summary(list(self.runs.values()), self.fit.B, self.fit.A, settings, paper)
 
     def summary(self) -> pd.DataFrame:
-        """The settling-time summary of the runs (``results/tables/settling_summary.csv``)."""
+        """The settling-time summary of the runs (``results/tables/settling_summary.csv``).
+
+        Its ``paper_*`` columns (the paper's reported numbers, :data:`PAPER_REPORTED`) are
+        filled on eq. (10) only.
+        """
         return self._tables()[0]
 
     def nmp_zeros(self) -> pd.DataFrame:
@@ -108,12 +152,35 @@ class Study:
         return self._tables()[1]
 
     def seeks(self, variant: str) -> pd.DataFrame:
-        """Per-seek results of one run (``results/seeks/{variant}.csv``)."""
+        """Per-seek results of one run (``results/seeks/{variant}.csv``).
+
+        Parameters
+        ----------
+        variant : str
+            A variant of :attr:`runs`.
+
+        Returns
+        -------
+        pandas.DataFrame
+            :func:`~adaptive_inverse.stw.run_files.seek_table` of its run.
+        """
         return seek_table(self.runs[variant])
 
     def write_tables(self, outdir) -> list[Path]:
         """Write the summary, the NMP-zero counts and each run's per-seek table under
-        ``outdir`` (``tables/`` and ``seeks/``, as in ``results/``); the paths written."""
+        ``outdir`` (``tables/`` and ``seeks/``, as in ``results/``); the paths written.
+
+        Parameters
+        ----------
+        outdir : str or Path
+            The folder: ``tables/settling_summary.csv``, ``tables/nmp_zeros.csv`` and
+            ``seeks/{variant}.csv`` are written under it.
+
+        Returns
+        -------
+        list of Path
+            The files written, in that order.
+        """
         from ..io import save_csv
 
         out = Path(outdir)
@@ -142,13 +209,20 @@ def run_study(
         A relative ``plant.model_file`` is looked up in the working directory,
         then among the loops shipped with the package (``data/paper_model.json``).
     variants : list of str, optional
-        Default: ``seeks.variants`` of the config (the paper's four).
+        The variants to run, in order.  Default: ``seeks.variants`` of the config (the
+        paper's four).
     progress : callable, optional
         Called with a line of text after each step.
 
     Returns
     -------
     Study
+
+    Raises
+    ------
+    ConfigError
+        For a bad config (:func:`load_config`) or bad ``variants``
+        (:func:`run_resolved`), before any work.
     """
     cfg = load_config(config)
     variants = list(cfg["seeks"]["variants"] if variants is None else variants)
@@ -158,8 +232,35 @@ def run_study(
 
 def run_resolved(cfg: dict, loop_file, variants, progress=None, where: str | None = None) -> Study:
     """:func:`run_study`'s steps on a config already completed, resolved for its loop
-    (:func:`.scope.resolve`) and checked, with ``plant.model_file`` found at ``loop_file``
-    (the loop suite's runs come in here); ``where`` names the run in a fit's failure."""
+    (:func:`.scope.resolve`) and checked (the loop suite's runs come in here).
+
+    Parameters
+    ----------
+    cfg : dict
+        The config: complete, resolved and checked.
+    loop_file : str or Path
+        ``plant.model_file`` as found.
+    variants : iterable of str
+        The variants to run, in order, on ``seeks.seed``.
+    progress : callable, optional
+        Called with a line of text after each step (the identification, the fit, each
+        run); None says nothing.
+    where : str, optional
+        Names the run in a fit's failure; default ``identification seed <seed>``.
+
+    Returns
+    -------
+    Study
+
+    Raises
+    ------
+    ConfigError
+        When ``variants`` is empty, names an unknown variant or one the config cannot run
+        (:func:`.validation.variant_problems`).
+    FitError
+        (:class:`~adaptive_inverse.stw.fitting.FitError`) when the fit fails, with a hint
+        naming the fit's keys and ``where``.
+    """
     from .validation import variant_problems
 
     problems = variant_problems(cfg, variants)

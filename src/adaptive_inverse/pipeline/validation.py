@@ -17,6 +17,36 @@ from ..config.params import SCENARIO_SECTIONS, scenario_section
 from ..config.schema_text import _allowed, _range
 from ..errors import ConfigError
 
+__all__ = [
+    "BAND_NOISE_SIGMAS",
+    "BASE_SCENARIOS",
+    "DC_TOL",
+    "MIN_MODE_HZ",
+    "RESETTING",
+    "SEEK_MAP_LIMIT",
+    "TRUTH_KEYS",
+    "ConfigError",
+    "UniqueKeyLoader",
+    "check_configfiles",
+    "check_consistency",
+    "check_results",
+    "check_schema",
+    "config_problems",
+    "configfile_problems",
+    "cross_problems",
+    "load_loop",
+    "main",
+    "nonfinite_problems",
+    "population_problems",
+    "remember_truth_verdicts",
+    "remembered",
+    "scenario_problems",
+    "schema_problems",
+    "sweep_problems",
+    "truth_problems",
+    "variant_problems",
+]
+
 _RULES = {
     "enum": lambda v: "one of " + ", ".join(map(str, v)),
     "type": lambda v: f"of type {v}",
@@ -35,6 +65,19 @@ def nonfinite_problems(config, path=()) -> list[str]:
 
     JSON-schema ranges are always satisfied by NaN (every comparison with it
     is false), so non-finite numbers are refused here, before the schema.
+
+    Parameters
+    ----------
+    config
+        A config, or any value in it: dicts and lists (and tuples) are searched
+        recursively; a float that is NaN or infinite is a problem.
+    path : tuple
+        The key path of ``config`` itself (keys and list indices), for the messages.
+
+    Returns
+    -------
+    list of str
+        One line per non-finite number: ``key.path = nan: must be a finite number``.
     """
     if isinstance(config, dict):
         return [line for k, v in config.items() for line in nonfinite_problems(v, (*path, k))]
@@ -46,7 +89,24 @@ def nonfinite_problems(config, path=()) -> list[str]:
 
 
 def schema_problems(config: dict, schema: dict) -> list[str]:
-    """One line per schema violation: key, value, allowed range (non-finite numbers first)."""
+    """One line per schema violation: key, value, allowed range (non-finite numbers first).
+
+    Parameters
+    ----------
+    config : dict
+        The config.
+    schema : dict
+        The JSON schema (``config.schema.yaml`` as loaded).  Each section is validated on
+        its own; a section equal to one validated before in this process is not validated
+        again.
+
+    Returns
+    -------
+    list of str
+        :func:`nonfinite_problems`' lines if there are any (the schema is then not
+        checked); else one line per violation, sorted by key path: unknown keys with the
+        allowed ones, a number outside its range, a value not of the allowed kinds.
+    """
     lines = nonfinite_problems(config)
     if lines:
         return lines
@@ -141,9 +201,28 @@ DC_TOL = 1e-6
 
 
 def load_loop(config: dict, *roots):
-    """The closed loop of ``plant.model_file`` (looked up as :func:`~.loop.find_loop_file`
-    does, in the working directory, then in ``roots``); :class:`ConfigError` naming the
-    file if unusable."""
+    """The closed loop of ``plant.model_file`` (looked up as
+    :func:`~adaptive_inverse.stw.loop.find_loop_file`
+    does, in the working directory, then in ``roots``).
+
+    Parameters
+    ----------
+    config : dict
+        The config: its ``plant.model_file`` and ``plant.normalise_dc`` (rescale the loop to
+        unity DC gain).
+    *roots : str or Path
+        The directories to look a relative ``plant.model_file`` up in, in turn.
+
+    Returns
+    -------
+    ClosedLoop
+        The loop (:func:`~adaptive_inverse.stw.loop.load_closed_loop`).
+
+    Raises
+    ------
+    ConfigError
+        Naming the file if it is unusable (a :class:`~adaptive_inverse.stw.loop.LoopFileError`).
+    """
     from ..stw.loop import LoopFileError, find_loop_file, load_closed_loop
 
     plant = config["plant"]
@@ -166,7 +245,22 @@ RESETTING = (
 def variant_problems(config: dict, variants) -> list[str]:
     """The variants a run is asked for (``seeks.variants``, the CLI's ``--variant``, the
     API's ``variants=``) against the config: at least one, each known, and a covariance
-    reset inside the run for those that reset."""
+    reset inside the run for those that reset.
+
+    Parameters
+    ----------
+    config : dict
+        The config: its ``covariance_reset.seek`` and ``seeks.n_seeks``.
+    variants : iterable of str
+        The variants asked for.
+
+    Returns
+    -------
+    list of str
+        At most one line: no variant; the unknown ones with the allowed ones; or, when a
+        variant of :data:`RESETTING` is asked for, ``covariance_reset.seek`` not below
+        ``seeks.n_seeks``.  Empty when they are fine.
+    """
     from ..config.variants import VARIANTS
 
     variants = list(variants)
@@ -199,8 +293,32 @@ MIN_MODE_HZ = 1.0
 def cross_problems(config: dict, loop=None) -> list[str]:
     """Checks that involve several keys (run after the schema passed).
 
-    ``loop`` (a :class:`.loop.ClosedLoop`) gives the sample time that every
-    frequency is checked against, and the DC gain the fit constraint needs.
+    Without a loop: the fit's orders, ``seeks.kf`` against them, the trajectory and the
+    largest ``online_d.d_values``, the identification band, the encoder gain's range, the
+    variants (:func:`variant_problems`), the example seeks, the identification amplitude
+    and the settling band against the noise and the quantisation, the RLS memory, leakage
+    and the long run's keys.  With one: every frequency below its Nyquist frequency and
+    the structural mode at least :data:`MIN_MODE_HZ`; when those hold, the synthetic STW's
+    stability (:func:`truth_problems`) and the prefilter's step within one seek; then the
+    identification's excited lines, the seek maps' memory (:data:`SEEK_MAP_LIMIT`) and the
+    DC gain against ``fit.dc_constraint`` (:data:`DC_TOL`).
+
+    Parameters
+    ----------
+    config : dict
+        The config (defaults set).  A ``prefilter.corner_hz`` of ``auto`` (not resolved
+        by :func:`.scope.resolve`: a sweep value's or a scenario's) is the one problem
+        reported.
+    loop : ClosedLoop, optional
+        The loop of ``plant.model_file`` (a :class:`~adaptive_inverse.stw.loop.ClosedLoop`): it
+        gives the sample
+        time that every frequency is checked against, and the DC gain the fit constraint
+        needs.  None skips the checks that need it.
+
+    Returns
+    -------
+    list of str
+        One line per problem, naming the keys; empty when the config is consistent.
     """
     lines = []
     fit, seeks, ident = config["fit"], config["seeks"], config["identification"]
@@ -399,7 +517,24 @@ def truth_problems(config: dict, loop) -> list[str]:
     Each distinct plant is checked once per process: the scenarios and sweep values
     that leave the plant as the study's have it (most of them) reuse its verdict.  With
     :func:`remember_truth_verdicts` the verdicts also persist between processes (the
-    workflow's DAG builds), keyed by the plant, the loop and the package's source."""
+    workflow's DAG builds), keyed by the plant, the identification amplitude, the loop and
+    the package's source.
+
+    Parameters
+    ----------
+    config : dict
+        The config: its ``plant`` section and ``identification.rms`` (tracks).
+    loop : ClosedLoop
+        The nominal closed loop the synthetic STW is built on.
+
+    Returns
+    -------
+    list of str
+        Empty if the truth is stable at the lowest, nominal and highest encoder gain
+        (during the seeks with ``plant.loop_gain_drift``); else one line naming the
+        :data:`TRUTH_KEYS` changed from their defaults and the closed-loop pole radius, or
+        the plant's own parameter error.
+    """
     payload = [config["plant"], float(config["identification"]["rms"])]
     return list(remembered("truth", payload, loop, lambda: _truth_problems(config, loop)))
 
@@ -407,7 +542,26 @@ def truth_problems(config: dict, loop) -> list[str]:
 def remembered(kind: str, payload, loop, compute):
     """``compute()``'s value for this ``kind``, ``payload`` (JSON-able), closed loop and
     package source: computed once per process, or read from the file of
-    :func:`remember_truth_verdicts`."""
+    :func:`remember_truth_verdicts`.
+
+    Parameters
+    ----------
+    kind : str
+        What is remembered (``truth``, ``seek_step``): part of the key.
+    payload
+        The inputs of ``compute`` besides the loop, JSON-able (non-JSON values as ``str``):
+        part of the key.
+    loop : ClosedLoop
+        The closed loop: its sample time, numerator and denominator are part of the key.
+    compute : callable
+        Called with no arguments when the key has no verdict yet; its value must be
+        JSON-able (a list or a float, to persist).
+
+    Returns
+    -------
+    object
+        The verdict (computed now, or remembered).
+    """
     import hashlib
     import json
 
@@ -435,7 +589,15 @@ def remember_truth_verdicts(path) -> None:
     """Keep the checks' verdicts (:func:`truth_problems`, the prefilter's passed step) in
     ``path`` (JSON) between processes: a no-op rerun of the workflow then neither simulates
     nor imports ``scipy.signal`` for them (about 3 s of each DAG build).  A missing or
-    unreadable file is a cold start."""
+    unreadable file is a cold start.
+
+    Parameters
+    ----------
+    path : str or Path
+        The JSON file.  Its verdicts (64-character keys with list or float values) are
+        read now; :func:`check_consistency` writes the new ones back (atomically; a file
+        that cannot be written is ignored).
+    """
     import json
     from pathlib import Path
 
@@ -545,14 +707,45 @@ def _seek_map_memory(config: dict, loop) -> list[str]:
 
 def config_problems(config: dict, loop=None) -> list[str]:
     """A whole config (defaults set) checked as the Snakefile checks it: the schema,
-    then the cross-key checks.  For the configs a scenario or a sweep value makes."""
+    then the cross-key checks.  For the configs a scenario or a sweep value makes.
+
+    Parameters
+    ----------
+    config : dict
+        The config.
+    loop : ClosedLoop, optional
+        The loop of ``plant.model_file`` (:func:`cross_problems`).
+
+    Returns
+    -------
+    list of str
+        The schema's problems (:func:`schema_problems`) if any, else
+        :func:`cross_problems`'.
+    """
     from ..config.defaults import schema
 
     return schema_problems(config, schema()) or cross_problems(config, loop)
 
 
 def population_problems(config: dict, loop=None) -> list[str]:
-    """The population study's keys against the seeks and the loop (see :mod:`.population`)."""
+    """The population study's keys against the seeks and the loop (see
+    :mod:`~adaptive_inverse.studies.population`).
+
+    Parameters
+    ----------
+    config : dict
+        The config: its ``population``, ``seeks`` and ``rls`` sections.
+    loop : ClosedLoop, optional
+        The loop: with it, the spread of the drives' dynamics is checked too
+        (:func:`~adaptive_inverse.studies.population.spread_problems`).
+
+    Returns
+    -------
+    list of str
+        One line per problem: a chunk's noise over :data:`SEEK_MAP_LIMIT` bytes, an
+        adaptive variant with ``rls.guard`` other than ``none`` or ``rls.form`` other than
+        ``square_root`` (all the batched drives implement), the spread's problems.
+    """
     pop = config["population"]
     lines = []
     need = (
@@ -592,7 +785,22 @@ BASE_SCENARIOS = ("calibrated (config)", "as configured")
 
 
 def scenario_problems(config: dict, loop=None) -> list[str]:
-    """Every sensitivity scenario's merged config checked like the config itself."""
+    """Every sensitivity scenario's merged config checked like the config itself.
+
+    Parameters
+    ----------
+    config : dict
+        The config (defaults set), its ``sensitivity.scenarios``.
+    loop : ClosedLoop, optional
+        The loop (:func:`config_problems`).
+
+    Returns
+    -------
+    list of str
+        One line per problem: a scenario's name (white space collapsed) used twice or by
+        one of :data:`BASE_SCENARIOS`, a name over 80 characters, and each merged config's
+        problems (:func:`config_problems`) prefixed with the scenario's index and name.
+    """
     lines, names = [], set()
     for k, sc in enumerate(config.get("sensitivity", {}).get("scenarios", [])):
         name = " ".join(str(sc.get("name", "")).split())
@@ -622,21 +830,56 @@ def _raise(problems):
 
 def check_configfiles(paths) -> None:
     """Raise :class:`ConfigError` naming every config file that is missing, not a mapping or
-    gives a key twice (Snakemake itself keeps the last of two equal keys silently)."""
+    gives a key twice (Snakemake itself keeps the last of two equal keys silently).
+
+    Parameters
+    ----------
+    paths : iterable of str or Path
+        The config files (:func:`configfile_problems`).
+
+    Raises
+    ------
+    ConfigError
+        Listing the problems, if any.
+    """
     problems = configfile_problems(paths)
     if problems:
         raise ConfigError("invalid config file:\n  " + "\n  ".join(problems))
 
 
 def check_schema(config: dict, schema_path) -> None:
-    """Raise :class:`ConfigError` listing every schema violation of ``config``."""
+    """Raise :class:`ConfigError` listing every schema violation of ``config``.
+
+    Parameters
+    ----------
+    config : dict
+        The config.
+    schema_path : str or Path
+        The JSON schema as YAML (``config.schema.yaml``).
+
+    Raises
+    ------
+    ConfigError
+        Listing :func:`schema_problems`' lines, if any.
+    """
     with open(schema_path) as fh:
         schema = yaml.safe_load(fh)
     _raise(schema_problems(config, schema))
 
 
 def check_results(root) -> None:
-    """Raise :class:`ConfigError` naming every damaged intermediate under ``root``."""
+    """Raise :class:`ConfigError` naming every damaged intermediate under ``root``.
+
+    Parameters
+    ----------
+    root : str or Path
+        The results folder (:func:`adaptive_inverse.io.damaged_results`).
+
+    Raises
+    ------
+    ConfigError
+        Naming the damaged files, if any.
+    """
     from ..io import damaged_results
 
     damaged = damaged_results(root)
@@ -646,7 +889,25 @@ def check_results(root) -> None:
 
 def check_consistency(config: dict, loop=None) -> None:
     """Raise :class:`ConfigError` for inconsistent keys (config with defaults set), the
-    sensitivity scenarios' merged configs included."""
+    sensitivity scenarios' merged configs included.
+
+    The config's own :func:`cross_problems` first; only when it has none, the scenarios'
+    (:func:`scenario_problems`), the sweeps' (:func:`sweep_problems`) and the population's
+    (:func:`population_problems`).  The new verdicts are then written to the file of
+    :func:`remember_truth_verdicts`, if one is set.
+
+    Parameters
+    ----------
+    config : dict
+        The config (defaults set, resolved for its loop).
+    loop : ClosedLoop, optional
+        The loop of ``plant.model_file``.
+
+    Raises
+    ------
+    ConfigError
+        Listing every problem found.
+    """
     problems = cross_problems(config, loop)
     if not problems:
         problems = (
@@ -660,9 +921,18 @@ def check_consistency(config: dict, loop=None) -> None:
 
 class UniqueKeyLoader(yaml.SafeLoader):
     """``yaml.SafeLoader`` that refuses a mapping with a key twice (plain YAML keeps the
-    last one silently: ``n_seeks: 500`` then ``n_seeks: 1000`` would run 1000 seeks)."""
+    last one silently: ``n_seeks: 500`` then ``n_seeks: 1000`` would run 1000 seeks).
+
+    Parameters
+    ----------
+    stream : str or file
+        The YAML to read (``yaml.SafeLoader``'s); used as ``yaml.load(fh,
+        Loader=UniqueKeyLoader)``.
+    """
 
     def construct_mapping(self, node, deep=False):
+        """The mapping of ``node``; a ``yaml.constructor.ConstructorError`` naming both lines
+        when a key is given twice."""
         seen = {}
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
@@ -679,7 +949,20 @@ class UniqueKeyLoader(yaml.SafeLoader):
 
 def configfile_problems(paths) -> list[str]:
     """One line per config file that does not exist, is not a YAML mapping or gives a key
-    twice (with its line)."""
+    twice (with its line).
+
+    Parameters
+    ----------
+    paths : iterable of str or Path
+        The config files.  An empty file (YAML ``null``) is fine.
+
+    Returns
+    -------
+    list of str
+        One line per bad file, naming it: no such file, not valid YAML (with the line and
+        column, e.g. of a key given twice: :class:`UniqueKeyLoader`), not readable, or not
+        a mapping.
+    """
     lines = []
     for path in paths:
         try:
@@ -706,7 +989,20 @@ def configfile_problems(paths) -> list[str]:
 def main(argv=None) -> int:
     """``python -m adaptive_inverse.pipeline.validation [snakemake args]``: check the
     ``--configfile`` files
-    named in the arguments before Snakemake reads them (one line per problem, exit 2)."""
+    named in the arguments before Snakemake reads them (one line per problem, exit 2).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Snakemake's arguments; default ``sys.argv[1:]``.  Only ``--configfile`` (or
+        ``--configfiles``, repeatable) is read; every other argument is passed over.
+
+    Returns
+    -------
+    int
+        The exit status: 0 when every file is fine, 2 when any is not (each problem
+        printed on stderr after ``invalid configuration:``).
+    """
     import argparse
     import sys
 
@@ -733,13 +1029,25 @@ def main(argv=None) -> int:
     return 2 if problems else 0
 
 
-if __name__ == "__main__":
-    raise SystemExit(main())
-
-
 def sweep_problems(config: dict, loop=None) -> list[str]:
     """Every sweep checked: its key, and each value as the config itself is checked
-    (:mod:`.sweeps` names the keys and labels the values)."""
+    (:mod:`~adaptive_inverse.studies.sweeps` names the keys and labels the values).
+
+    Parameters
+    ----------
+    config : dict
+        The config (defaults set): its ``sweeps`` section and ``seeks.n_seeks``.
+    loop : ClosedLoop, optional
+        The loop (:func:`config_problems`).
+
+    Returns
+    -------
+    list of str
+        One line per problem: ``sweeps.startup_seeks`` not below ``seeks.n_seeks``; per
+        sweep, a name that is not a lowercase path segment or is used twice, its key's
+        problems (the values are then not checked), a value's label too long or repeated,
+        and each value's config's problems (:func:`config_problems`).
+    """
     from ..studies.sweeps import MAX_LABEL, NAME, key_problems, override, value_label
 
     sweeps = config.get("sweeps", {})
@@ -781,3 +1089,7 @@ def sweep_problems(config: dict, loop=None) -> list[str]:
                 f"{where}, value {value_label(value)}: {p}" for p in config_problems(merged, loop)
             ]
     return lines
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

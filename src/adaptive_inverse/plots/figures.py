@@ -6,29 +6,99 @@ notebook.  Axes carry units: tracks, samples, Hz, dB, degrees.
 
 from __future__ import annotations
 
-import matplotlib
+import functools
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import FancyArrowPatch, FancyBboxPatch  # noqa: E402
+import matplotlib.pyplot as plt
+import matplotlib.ticker
+import numpy as np
+from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
-from ..method.polynomials import freqresp  # noqa: E402
+from ..method.polynomials import freqresp
 
-plt.rcParams.update(
-    {
-        "figure.dpi": 100,
-        "axes.grid": True,
-        "grid.alpha": 0.3,
-        "font.size": 9,
-        "legend.fontsize": 8,
-        "svg.hashsalt": "adaptive-inverse",
-    }
-)
+__all__ = [
+    "SWEEP_AXES",
+    "fig1_block_diagram",
+    "fig2_frf",
+    "fig3_magnitude_vs_track",
+    "fig6_block_diagram",
+    "fig7_timing_diagram",
+    "fig_identified_vs_true",
+    "fig_longrun",
+    "fig_loop_suite",
+    "fig_mechanism",
+    "fig_nmp_tracking",
+    "fig_population",
+    "fig_settling_vs_seek",
+    "fig_sweep",
+    "fig_theta",
+    "fig_trajectories",
+    "STYLE",
+    "save_figure",
+    "styled",
+    "theta_labels",
+]
+
+#: The figures' style: applied while a figure is made (:func:`styled`) and while it is
+#: saved (:func:`save_figure`); importing this module changes no global state.
+STYLE = {
+    "figure.dpi": 100,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "font.size": 9,
+    "legend.fontsize": 8,
+    "svg.hashsalt": "adaptive-inverse",
+}
+
+
+def styled(make):
+    """Decorate a figure function: it draws in :data:`STYLE` (``matplotlib.rc_context``).
+
+    Parameters
+    ----------
+    make : callable
+        A function returning a ``Figure``.
+    """
+
+    @functools.wraps(make)
+    def in_style(*args, **kwargs):
+        with plt.rc_context(STYLE):
+            return make(*args, **kwargs)
+
+    return in_style
+
+
+def save_figure(fig, paths) -> None:
+    """:func:`adaptive_inverse.io.save_figure` in :data:`STYLE` (ticks and labels that
+    matplotlib makes only when it draws get the figure's style too).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to save.
+    paths : str, Path or iterable of them
+        One file or several (format from each suffix).
+    """
+    from ..io import save_figure as save
+
+    with plt.rc_context(STYLE):
+        save(fig, paths)
 
 
 def theta_labels(n: int, m: int) -> list[str]:
-    """Legend labels of ``theta = [a_1..a_n, b_0..b_m]`` (eq. 13)."""
+    """Legend labels of ``theta = [a_1..a_n, b_0..b_m]`` (eq. 13).
+
+    Parameters
+    ----------
+    n : int
+        Number of poles: the labels of ``a_1`` to ``a_n``.
+    m : int
+        Number of zeros: the labels of ``b_0`` to ``b_m``.
+
+    Returns
+    -------
+    list of str
+        ``n + m + 1`` mathtext labels (a hat over each symbol), in the order of ``theta``.
+    """
     return [f"$\\hat a_{{{i}}}$" for i in range(1, n + 1)] + [
         f"$\\hat b_{{{i}}}$" for i in range(m + 1)
     ]
@@ -78,8 +148,16 @@ def _diagram_axes(width, height):
     return fig, ax
 
 
+@styled
 def fig1_block_diagram():
-    """Fig. 1: trajectory generator -> inverse -> closed loop."""
+    """Fig. 1: trajectory generator -> inverse -> closed loop.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The block diagram: ``y_d`` into the inverse of the model, ``r`` into ``H_CL``,
+        ``y`` out.
+    """
     fig, ax = _diagram_axes(7.5, 1.6)
     _box(ax, (1.3, 0.5), "trajectory\ngenerator (d)", w=1.9)
     _box(ax, (4.0, 0.5), r"$\tilde H_{CL}^{-1}$")
@@ -92,8 +170,25 @@ def fig1_block_diagram():
     return fig
 
 
+@styled
 def fig7_timing_diagram(n: int, kf: int):
-    """Fig. 7: when phi(i, j) is measured and theta_hat, theta_hat_inv are updated (Section IV)."""
+    """Fig. 7: when phi(i, j) is measured and theta_hat, theta_hat_inv are updated (Section IV).
+
+    Parameters
+    ----------
+    n : int
+        The model's number of poles: the RLS updates ``theta_hat(i, j)`` from sample
+        ``j = n`` of the seek (marked, and labelled with its value).
+    kf : int
+        The seek's last sample ``k_f``: a seek spans samples ``0..k_f``, and ``n`` is drawn
+        at ``n / (k_f + 1)`` of its width.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two consecutive seeks, the RLS band over samples ``n..k_f`` of seek ``i`` and the
+        inverse of ``theta_hat(i, k_f)`` held over seek ``i + 1``.
+    """
     fig, ax = _diagram_axes(7.5, 2.8)
     w, xs = 3.6, (0.3, 4.3)
 
@@ -137,8 +232,16 @@ def fig7_timing_diagram(n: int, kf: int):
     return fig
 
 
+@styled
 def fig6_block_diagram():
-    """Fig. 6: indirect adaptive inversion (RLS on prefiltered r and y)."""
+    """Fig. 6: indirect adaptive inversion (RLS on prefiltered r and y).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The block diagram: ``y_d``, the inverse of ``theta_hat_inv``, the STW loop, the two
+        low-pass prefilters and the RLS and inversion (eq. 14-16, eq. 7-8).
+    """
     fig, ax = _diagram_axes(7.5, 3.0)
     _box(ax, (1.0, 2.0), r"$y_d$ (eq. 1)", w=1.4)
     _box(ax, (3.6, 2.0), r"$\tilde H_{CL}^{-1}(\hat\theta_{inv})$", w=2.0)
@@ -169,6 +272,7 @@ def fig6_block_diagram():
 # --- identification (Fig. 2, Fig. 3)
 
 
+@styled
 def fig2_frf(
     freqs_hz,
     H_tracks,
@@ -180,7 +284,34 @@ def fig2_frf(
     dt,
     reference_label="paper eq. (10)",
 ):
-    """Fig. 2: the identified FRF at every track, the fitted model and a reference model."""
+    """Fig. 2: the identified FRF at every track, the fitted model and a reference model.
+
+    Magnitude (dB, drawn from -40 to 15 dB) and wrapped phase (degrees) against frequency
+    (Hz, log): the identified responses in grey, the models on 800 log-spaced frequencies
+    from the lowest identified one to just below the Nyquist frequency.
+
+    Parameters
+    ----------
+    freqs_hz : ndarray, shape (F,)
+        Frequencies of the identified responses (Hz, positive).
+    H_tracks : ndarray of complex, shape (n_tracks, F)
+        The identified frequency response at each track.
+    fit_B, fit_A : array_like
+        Numerator and denominator coefficients of the fitted model (its number of poles
+        and zeros, ``len(fit_A) - 1`` and ``len(fit_B) - 1``, are in its legend label).
+    paper_B, paper_A : array_like or None
+        Numerator and denominator of the reference model (the pipeline passes the true
+        closed loop), drawn dashed; not drawn if ``paper_B`` is None (``paper_A`` is then
+        not used, and must be given when ``paper_B`` is).
+    dt : float
+        Sample time (seconds).
+    reference_label : str
+        The reference model's legend label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, (am, ap) = plt.subplots(2, 1, figsize=(6.5, 5.5), sharex=True)
     f_dense = np.logspace(np.log10(freqs_hz.min()), np.log10(0.5 / dt * 0.999), 800)
     for i, H in enumerate(H_tracks):
@@ -206,8 +337,25 @@ def fig2_frf(
     return fig
 
 
+@styled
 def fig3_magnitude_vs_track(tracks, mags, at_hz=(100, 1000, 3000)):
-    """Fig. 3: |H| at 100/1000/3000 Hz versus track, mean removed."""
+    """Fig. 3: |H| at 100/1000/3000 Hz versus track, mean removed.
+
+    Parameters
+    ----------
+    tracks : array_like, shape (n_tracks,)
+        The identified tracks (the x axis).
+    mags : ndarray, shape (n_tracks, K)
+        The magnitude at each frequency minus its mean over the tracks (dimensionless;
+        :func:`adaptive_inverse.stw.identification.magnitude_vs_track`).
+    at_hz : sequence of float, length K
+        The frequencies of the columns of ``mags`` (Hz): only the legend labels; the
+        pipeline passes the catalogue's :data:`~adaptive_inverse.config.catalogue.FIG3_AT_HZ`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, ax = plt.subplots(figsize=(6.5, 3.2))
     for j, f in enumerate(at_hz):
         ax.plot(tracks, mags[:, j], marker=".", ms=3, lw=0.8, label=f"{f:g} Hz")
@@ -221,9 +369,31 @@ def fig3_magnitude_vs_track(tracks, mags, at_hz=(100, 1000, 3000)):
 # --- seek runs
 
 
+@styled
 def fig_settling_vs_seek(settling, censored, title=None, ideal=None, ylim_max=None):
     """Settling time per seek (Figs. 4, 11, 13), simulated ideal drawn as a line, and
-    the distribution of t_s beside it (a histogram on the same axis)."""
+    the distribution of t_s beside it (a histogram on the same axis).
+
+    Parameters
+    ----------
+    settling : array_like of int, shape (S,)
+        Settling time ``t_s`` of each seek (samples); seek ``i`` is entry ``i - 1``. The
+        histogram has one bin per sample.
+    censored : array_like of bool, shape (S,)
+        Seeks that did not settle within the seek, marked with a cross.
+    title : str or None
+        A title above the seeks' axes (wrapped); None: none (the pipeline's figures).
+    ideal : int or None
+        The ideal model's settling time (samples), drawn dashed on both axes; None: not
+        drawn.
+    ylim_max : float or None
+        The top of the y axis (samples); None (or 0): ``max(10, max(settling) + 2)``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The seeks (left) and the histogram of ``t_s`` (right, seeks on a log axis).
+    """
     settling = np.asarray(settling)
     seeks = np.arange(1, settling.size + 1)
     fig, (ax, hx) = plt.subplots(
@@ -260,8 +430,34 @@ def fig_settling_vs_seek(settling, censored, title=None, ideal=None, ylim_max=No
     return fig
 
 
+@styled
 def fig_trajectories(y, ideal, window, title=None, highlight=None, show_all=True, *, dt):
-    """Output trajectories (Figs. 5, 8, 10): all seeks, their average, the ideal, the band."""
+    """Output trajectories (Figs. 5, 8, 10): all seeks, their average, the ideal, the band.
+
+    Parameters
+    ----------
+    y : array_like, shape (S, N)
+        The measured position of each seek over its samples ``k = 0..N-1`` (tracks,
+        relative to the seek's start track: the target is 1).
+    ideal : array_like, shape (N,)
+        The ideal model's response (eq. 9), drawn dashed.
+    window : float
+        The settling band's half-width (tracks), shaded around 1 track.
+    title : str or None
+        A title above the axes (wrapped); None: none (the pipeline's figures).
+    highlight : dict or None
+        ``{seek number: trajectory of shape (N,)}``: seeks drawn in colour, each labelled
+        with its number; None: none.
+    show_all : bool
+        Draw every seek in grey (one rasterised collection) under the average.
+    dt : float
+        Sample time (seconds), stated in the x label in microseconds.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Position (tracks, y from -0.1 to 1.35) against the sample.
+    """
     y = np.asarray(y)
     k = np.arange(y.shape[1])
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
@@ -302,8 +498,25 @@ def fig_trajectories(y, ideal, window, title=None, highlight=None, show_all=True
     return fig
 
 
+@styled
 def fig_theta(theta, n, title=None):
-    """Parameter estimates at the end of each seek (Figs. 9, 12); ``n`` poles."""
+    """Parameter estimates at the end of each seek (Figs. 9, 12); ``n`` poles.
+
+    Parameters
+    ----------
+    theta : array_like, shape (S, n + m + 1)
+        ``theta_hat(i, k_f)`` of each seek, ``[a_1..a_n, b_0..b_m]`` (eq. 13); the number
+        of zeros ``m`` is taken from its width.
+    n : int
+        Number of poles: the first ``n`` columns (the ``a_i``) are drawn on the top axes,
+        the rest (the ``b_i``) on the bottom axes.
+    title : str or None
+        A title above the top axes (wrapped); None: none (the pipeline's figures).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     theta = np.asarray(theta)
     m = theta.shape[1] - n - 1
     labels = theta_labels(n, m)
@@ -324,8 +537,26 @@ def fig_theta(theta, n, title=None):
     return fig
 
 
+@styled
 def fig_identified_vs_true(freqs_hz, H_true, models, title=None):
-    """Diagnostic: final RLS models of each variant vs the true closed loop."""
+    """Diagnostic: final RLS models of each variant vs the true closed loop.
+
+    Parameters
+    ----------
+    freqs_hz : array_like, shape (F,)
+        Frequencies (Hz, positive: a log axis).
+    H_true : array_like of complex, shape (F,)
+        The true closed loop's frequency response (labelled as that of the last track).
+    models : dict
+        ``{legend label: frequency response of shape (F,)}``, one per model.
+    title : str or None
+        A title above the magnitude axes (wrapped); None: none.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Magnitude (dB, drawn from -40 to 30 dB) and unwrapped phase (degrees).
+    """
     fig, (am, ap) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
     am.semilogx(freqs_hz, _db(H_true), "k", lw=2, label="true closed loop (last track)")
     ap.semilogx(freqs_hz, np.degrees(np.unwrap(np.angle(H_true))), "k", lw=2)
@@ -342,11 +573,27 @@ def fig_identified_vs_true(freqs_hz, H_true, models, title=None):
     return fig
 
 
+@styled
 def fig_longrun(blocks, ideal: int):
     """Long runs in blocks (Fig. S6): mean t_s (+- std) and the seeks slower than ideal + 1.
 
-    ``blocks`` is the long-run table (one row per run and block, ``variant``
-    naming the run: a variant, or a variant with ``_leak`` for leakage).
+    Parameters
+    ----------
+    blocks : pandas.DataFrame
+        The long-run table (:func:`adaptive_inverse.studies.fidelity.block_summary`'s
+        rows): one row per run and block, ``variant`` naming the run (a variant, or a
+        variant with ``_leak`` for leakage), ``first_seek``, ``last_seek`` (the block
+        is drawn at their midpoint), ``mean`` and ``std`` of ``t_s`` (samples) and
+        ``slower_than_ideal_plus_1`` (seeks).
+    ideal : int
+        The ideal settling time (samples), drawn dashed; the bottom axes' label states
+        ``ideal + 1``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Mean ``t_s`` per block with its std as error bars (top), and the count of seeks
+        slower than ``ideal + 1`` per block (bottom), one line per run.
     """
     from ..config.variants import VARIANT_LABELS
 
@@ -394,11 +641,35 @@ SWEEP_AXES = {
 }
 
 
+@styled
 def fig_sweep(table, key: str, values, startup_seeks: int, name: str = ""):
     """A sweep (Fig. W): mean t_s against the swept value, start-up and steady state.
 
-    ``table`` is :func:`adaptive_inverse.studies.sweeps.sweep_summary`'s table (in the
-    order of ``values``); error bars are the spread over the seeds.
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`adaptive_inverse.studies.sweeps.sweep_summary`'s table, in the order of
+        ``values``: ``value`` (the value's label), ``variant``, ``startup_mean``,
+        ``startup_spread``, ``steady_mean``, ``steady_spread`` (samples; the spreads, over
+        the seeds, are the error bars). A non-numeric sweep needs every variant at every
+        value.
+    key : str
+        The swept config key (``"prefilter.corner_hz"``): its axis label and scale are
+        :data:`SWEEP_AXES`'s (the key itself, linear, if not listed).
+    values : sequence
+        The swept values, one per distinct ``table["value"]`` in its order (another
+        count raises ``ValueError``). Numbers are placed at their value (on a log axis
+        where :data:`SWEEP_AXES` says so and all are positive); otherwise the values are
+        evenly spaced, labelled as text.
+    startup_seeks : int
+        Seeks ``1..startup_seeks`` are the start-up (named in the panels' titles only).
+    name : str
+        The sweep's name; not used (the figure does not show it).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels, start-up and steady state, one line per variant.
     """
     from ..config.variants import VARIANT_LABELS
 
@@ -445,9 +716,26 @@ def fig_sweep(table, key: str, values, startup_seeks: int, name: str = ""):
     return fig
 
 
+@styled
 def fig_nmp_tracking(tracks: dict, true_count: int):
     """Fig. S8: per seek, the NMP zeros of each adaptive estimate and how far the true NMP
-    zeros are from the estimate's nearest zeros."""
+    zeros are from the estimate's nearest zeros.
+
+    Parameters
+    ----------
+    tracks : dict
+        ``{variant: record}``, each record
+        :func:`adaptive_inverse.studies.fidelity.nmp_tracking`'s: arrays ``n_nmp`` (the
+        estimate's NMP zeros after each seek; drawn offset by 0.08 per variant so that
+        the variants do not hide one another) and ``distance`` (drawn on a log axis,
+        floored at 1e-6).
+    true_count : int
+        The true loop's number of NMP zeros, drawn dashed.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from ..config.variants import VARIANT_LABELS
 
     fig, (ac, ad) = plt.subplots(2, 1, figsize=(8.0, 5.6), sharex=True)
@@ -472,11 +760,35 @@ def fig_nmp_tracking(tracks: dict, true_count: int):
     return fig
 
 
+@styled
 def fig_population(table, variants, tracks_per_surface: int, startup_seeks: int):
     """Fig. S9: a population of drives -- the distribution over the drives of the mean
     settling time (all seeks; dashed: the steady state) and of the worst steady-state seek
     per variant (ECDFs), and of the servo-track-writer time each adaptive variant saves
-    per surface (histogram)."""
+    per surface (histogram).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The per-drive table (:func:`adaptive_inverse.studies.population.population_table`),
+        one row per drive: ``{v}_mean``, ``{v}_steady_mean``, ``{v}_steady_worst``
+        (samples) of each variant ``v`` and ``saved_s_per_surface_{v}`` (seconds) of each
+        variant but ``nonadaptive``.
+    variants : sequence of str
+        The variants to draw, in order (their colours); ``nonadaptive`` is left out of
+        the histogram.
+    tracks_per_surface : int
+        Seeks per surface: named in the histogram's x label only.
+    startup_seeks : int
+        Seeks ``1..startup_seeks`` are the start-up: named in the worst seek's x label
+        only.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels: the ECDFs of the mean and of the worst steady-state settling time,
+        and the histogram of the time saved.
+    """
     from ..config.variants import VARIANT_LABELS
 
     D = len(table)
@@ -531,10 +843,35 @@ def fig_population(table, variants, tracks_per_surface: int, startup_seeks: int)
     return fig
 
 
+@styled
 def fig_mechanism(freqs_hz, ratio, run, window: float, ideal: int, title: str | None = None):
     """Fig. S1: the seek loop over the identified loop (magnitude and phase), and the
     noise-free errors of one encoder period of fixed-inverse seeks, coloured by the
-    encoder gain, against the settling band."""
+    encoder gain, against the settling band.
+
+    Parameters
+    ----------
+    freqs_hz : array_like, shape (F,)
+        Frequencies (Hz, positive: a log axis).
+    ratio : array_like of complex, shape (F,)
+        ``L_seek / L_id`` at ``freqs_hz``
+        (:func:`adaptive_inverse.studies.mechanism.loop_ratio`): drawn as its magnitude's
+        deviation from 1 (percent) and its phase (degrees).
+    run : SeekRun
+        The noise-free seeks (:func:`adaptive_inverse.studies.mechanism.noise_free_period`):
+        its ``y`` (tracks) is drawn as the error ``y - 1``, coloured by its
+        ``encoder_gain``.
+    window : float
+        The settling band's half-width (tracks); the error axis spans ``+-3 window``.
+    ideal : int
+        The ideal settling time (samples), drawn dashed.
+    title : str or None
+        The figure's title; None: none.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.5, 3.6))
     a1.semilogx(freqs_hz, 100 * (np.abs(ratio) - 1), "C0", label="magnitude (%)")
     a1.semilogx(freqs_hz, np.degrees(np.angle(ratio)), "C1--", label="phase (deg)")
@@ -564,10 +901,27 @@ def fig_mechanism(freqs_hz, ratio, run, window: float, ideal: int, title: str | 
     return fig
 
 
+@styled
 def fig_loop_suite(table, ideal_label: str = "ideal $t_s$ of the fit"):
     """Fig. S10: the loop suite -- per loop, the steady-state mean settling time of each
     variant (bars; the whiskers: the spread over the seeds) against the ideal of the loop's
-    fit (a tick), without and with the paper drive's STW effects (one panel each)."""
+    fit (a tick), without and with the paper drive's STW effects (one panel each).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`adaptive_inverse.pipeline.loop_suite.suite_table`'s rows of one corner, one
+        per loop, STW setting and variant: ``loop``, ``stw_effects`` (``stw_off``,
+        ``stw_on``: a panel each, in order of appearance), ``variant``, ``steady_mean``,
+        ``steady_spread`` and ``ideal`` (samples; the ideal is read from the first
+        variant's row).
+    ideal_label : str
+        The legend label of the ideal's ticks.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from ..config.variants import VARIANT_LABELS
 
     settings = list(dict.fromkeys(table["stw_effects"]))

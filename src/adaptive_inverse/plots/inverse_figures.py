@@ -4,14 +4,38 @@ ideal response: a change there reruns only this figure)."""
 
 from __future__ import annotations
 
+import matplotlib.pyplot as plt
 import numpy as np
 
-from .figures import _title, plt  # noqa: F401  (the figure style)
+from .figures import styled
+
+__all__ = ["fig_inverse_comparison"]
 
 
+@styled
 def fig_inverse_comparison(B, A, dt: float, settings):
     """Fig. S7: each NMP inverse on the noise-free model: its ideal response (eq. 9 for
-    Taylor) and the magnitude and phase of ``T = H H_inv`` with its delay removed."""
+    Taylor) and the magnitude and phase of ``T = H H_inv`` with its delay removed.
+
+    Parameters
+    ----------
+    B, A : array_like
+        Numerator and denominator coefficients of the model (the fitted one, noise-free).
+    dt : float
+        Sample time (seconds): the frequencies of ``T`` are
+        :data:`adaptive_inverse.method.nmp_inverses.OMEGA` ``/ (2 pi dt)`` (Hz).
+    settings : SeekSettings
+        The seek settings (:class:`adaptive_inverse.stw.seeks.SeekSettings`): each method
+        is run with its trajectory (``d``) and seek length (``kf``); ``window`` is the
+        settling band drawn (tracks).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels: the ideal responses over samples 0..20 (tracks), the magnitude of
+        ``T`` and its phase (degrees), one line per method
+        (:func:`adaptive_inverse.method.nmp_inverses.compared`).
+    """
     from ..method.nmp_inverses import OMEGA, compared
 
     fig, (ay, am, ap) = plt.subplots(1, 3, figsize=(10.5, 3.4))

@@ -16,6 +16,27 @@ from ..method.settling import periodicity_peak_ratio, settling_time
 from ..method.structure import changed_percent
 from ..stw.seeks import SeekRun
 
+__all__ = [
+    "METRIC_RUNS",
+    "PAPER_EXAMPLE_SEEKS",
+    "MetricContext",
+    "block_summary",
+    "context_metrics",
+    "convergence_seek",
+    "fidelity_table",
+    "ideal_metrics",
+    "metric_run",
+    "nmp_tracking",
+    "nmp_tracking_summary",
+    "nmp_zero_distance",
+    "nmp_zeros",
+    "run_metrics",
+    "scenario_fit",
+    "scenario_metrics",
+    "structure_changed_percent",
+    "theta_periodic_amplitude",
+]
+
 #: The seeks Fig. 5 shows (1-based; Section III-B: "Both individual seeks show overshoot
 #: and undershoot that exceed the settling boundary").  A fact of the paper, not the
 #: figure's choice: ``figures.example_seeks`` picks what Fig. 5 draws and never changes
@@ -27,11 +48,18 @@ PAPER_EXAMPLE_SEEKS = (552, 572)
 class MetricContext:
     """What the start-up, steady-state and shape metrics need beyond the runs.
 
-    ideal : the ideal response of the fitted model (Fig. 5's simulation), (N,)
-    example_seeks : the seeks of the example metric (1-based; the paper's,
-        :data:`PAPER_EXAMPLE_SEEKS`; a test may pass others)
-    startup_seeks : seeks ``1..startup_seeks`` are the start-up (``sweeps.startup_seeks``)
-    B_true : numerator of the true loop (its NMP zeros)
+    Attributes
+    ----------
+    ideal : numpy.ndarray, shape (N,)
+        The ideal response of the fitted model (Fig. 5's simulation; tracks).
+    startup_seeks : int
+        Seeks ``1..startup_seeks`` are the start-up (config ``sweeps.startup_seeks``; no
+        default here: the schema holds it).
+    example_seeks : tuple of int
+        The seeks of the example metric (1-based; the paper's,
+        :data:`PAPER_EXAMPLE_SEEKS`; a test may pass others).
+    B_true : numpy.ndarray or None
+        Numerator of the true loop (its NMP zeros); None skips the NMP-tracking metrics.
     """
 
     ideal: np.ndarray
@@ -43,7 +71,25 @@ class MetricContext:
 def convergence_seek(ts, ideal: int, span: int = 10, slack: int = 1) -> float:
     """The first seek (1-based) from which the median t_s of ``span`` consecutive seeks
     is within ``slack`` samples of ``ideal`` (Fig. 11: "after only twenty seeks ...
-    converged"); NaN if it never is."""
+    converged"); NaN if it never is.
+
+    Parameters
+    ----------
+    ts : array_like
+        The run's settling times, seek by seek (samples).
+    ideal : int
+        The ideal settling time (samples).
+    span : int
+        The number of consecutive seeks whose median is taken (NaN if the run is shorter).
+    slack : int
+        The median may exceed ``ideal`` by at most this many samples.
+
+    Returns
+    -------
+    float
+        The 1-based seek that starts the first window whose median is at most
+        ``ideal + slack``, or NaN.
+    """
     ts = np.asarray(ts, float)
     if ts.size < span:
         return float("nan")
@@ -54,7 +100,21 @@ def convergence_seek(ts, ideal: int, span: int = 10, slack: int = 1) -> float:
 
 def theta_periodic_amplitude(theta, period: float) -> float:
     """Mean over components of the amplitude of the ``period``-seek sinusoid in
-    ``theta`` (S, q), after removing each component's mean and linear trend."""
+    ``theta`` (S, q), after removing each component's mean and linear trend.
+
+    Parameters
+    ----------
+    theta : array_like, shape (S, q)
+        The estimates ``theta_hat`` seek by seek.
+    period : float
+        The sinusoid's period (seeks; the encoder period in tracks).
+
+    Returns
+    -------
+    float
+        The mean over the ``q`` components of ``hypot(a, b)`` of the least-squares fit
+        ``c + t k/S + a cos(2 pi k/period) + b sin(2 pi k/period)``.
+    """
     theta = np.asarray(theta, float)
     k = np.arange(theta.shape[0])
     w = 2 * np.pi * k / period
@@ -70,7 +130,21 @@ def _blocks(n: int):
 
 
 def ideal_metrics(ideal_y, window: float) -> dict:
-    """Settling of the ideal response and the last sample not exactly on target."""
+    """Settling of the ideal response and the last sample not exactly on target.
+
+    Parameters
+    ----------
+    ideal_y : array_like
+        The ideal response (tracks from the start track; target 1).
+    window : float
+        Half-width of the settling band (tracks).
+
+    Returns
+    -------
+    dict
+        ``ideal_settling``: its settling time (samples); ``ideal_exact_after``: the last
+        sample where ``|y - 1| > 1e-9`` (-1 if none).
+    """
     y = np.asarray(ideal_y, float)
     off = np.flatnonzero(np.abs(y - 1.0) > 1e-9)
     return {
@@ -85,6 +159,18 @@ def nmp_zero_distance(B_fit, B_true) -> float:
     The largest distance between paired zeros (optimal assignment); ``inf``
     when the fit has a different number of NMP zeros than the truth, 0 when
     neither has any.
+
+    Parameters
+    ----------
+    B_fit : array_like
+        Numerator of the fitted model (descending powers of ``z``).
+    B_true : array_like
+        Numerator of the true loop.
+
+    Returns
+    -------
+    float
+        The distance in the ``z`` plane.
     """
     from scipy.optimize import linear_sum_assignment
 
@@ -101,10 +187,29 @@ def nmp_zero_distance(B_fit, B_true) -> float:
 def run_metrics(
     runs: dict[str, SeekRun], window: float, period: float, context: MetricContext | None = None
 ) -> dict:
-    """The seek-run metrics of one noise seed (see ``data/fidelity_targets.csv``);
-    ``period`` is the encoder period in tracks (seeks).  With ``context``, also the
-    start-up and steady-state metrics of each variant and the shape claims
-    (:func:`context_metrics`)."""
+    """The seek-run metrics of one noise seed (see ``data/fidelity_targets.csv``).
+
+    With ``context``, also the start-up and steady-state metrics of each variant and the
+    shape claims (:func:`context_metrics`).
+
+    Parameters
+    ----------
+    runs : dict
+        ``{variant: SeekRun}`` of the seed; the metrics of a variant that is absent are
+        left out.
+    window : float
+        Half-width of the settling band (tracks); used by :func:`context_metrics` only.
+    period : float
+        The encoder period in tracks (seeks).
+    context : MetricContext, optional
+        What the context metrics need; None leaves them out.
+
+    Returns
+    -------
+    dict
+        ``{metric: value}``, the names of ``data/fidelity_targets.csv`` and
+        ``{variant}_structure_changed_percent`` for every run.
+    """
     m = {}
     for name, run in runs.items():
         m[f"{name}_structure_changed_percent"] = structure_changed_percent(run)
@@ -169,7 +274,25 @@ def run_metrics(
 def context_metrics(runs: dict[str, SeekRun], window: float, c: MetricContext) -> dict:
     """Start-up (seeks ``1..startup_seeks``) and steady state (the rest) of every variant,
     and the shape claims: Fig. 5's example seeks leave the band, Fig. 10's average within
-    2 % of the ideal, the start-up's length (Fig. 11, 13), the NMP zeros of the estimates."""
+    2 % of the ideal, the start-up's length (Fig. 11, 13), the NMP zeros of the estimates.
+
+    Parameters
+    ----------
+    runs : dict
+        ``{variant: SeekRun}`` of one noise seed.
+    window : float
+        Half-width of the settling band (tracks): the ideal response's settling time is
+        measured with it.
+    c : MetricContext
+        The ideal response, the start-up's length, the example seeks and the true loop's
+        numerator (the NMP metrics only when it is given).
+
+    Returns
+    -------
+    dict
+        ``{metric: value}``; ``nonadaptive_examples_leave_band`` is NaN when the run is too
+        short to hold every example seek.
+    """
     m = {}
     k = c.startup_seeks
     ideal = ideal_metrics(c.ideal, window)["ideal_settling"]  # 8 for eq. (10), d = 3
@@ -213,7 +336,21 @@ def context_metrics(runs: dict[str, SeekRun], window: float, c: MetricContext) -
 
 def structure_changed_percent(run: SeekRun, seeks=slice(None)) -> float:
     """Percentage of a run's seeks (``seeks``) whose held model's structure differs from the
-    identified model's (:mod:`.structure`); NaN when the run had no reference."""
+    identified model's (:mod:`~adaptive_inverse.method.structure`); NaN when the run had no
+    reference.
+
+    Parameters
+    ----------
+    run : SeekRun
+        The run (its ``structure_changed`` and ``meta["structure_reference"]``).
+    seeks : slice or array_like
+        The seeks counted (an index of ``run.structure_changed``; default all).
+
+    Returns
+    -------
+    float
+        The percentage (0-100), NaN without a reference or without seeks.
+    """
     return changed_percent(run.structure_changed[seeks], run.meta.get("structure_reference"))
 
 
@@ -230,7 +367,18 @@ METRIC_RUNS = (
 
 
 def metric_run(metric: str) -> str | None:
-    """The variant whose run a fidelity metric measures (None: the fit or the ideal)."""
+    """The variant whose run a fidelity metric measures (None: the fit or the ideal).
+
+    Parameters
+    ----------
+    metric : str
+        The metric's name; the first prefix of :data:`METRIC_RUNS` it starts with decides.
+
+    Returns
+    -------
+    str or None
+        The variant, or None when no prefix matches.
+    """
     return next((run for prefix, run in METRIC_RUNS if metric.startswith(prefix)), None)
 
 
@@ -247,6 +395,9 @@ def fidelity_table(per_seed, targets, not_applicable: str | None = None):
         One row per seed, column ``seed`` plus one column per metric.
     targets : pandas.DataFrame
         ``data/fidelity_targets.csv``: metric, paper, band_low, band_high, ...
+    not_applicable : str, optional
+        Why the paper's values do not apply (the study's loop is not the paper's); None:
+        they do.
 
     Returns
     -------
@@ -305,7 +456,34 @@ def fidelity_table(per_seed, targets, not_applicable: str | None = None):
 
 def scenario_fit(truth, identification: dict, fit: dict, id_seed: int, where: str = ""):
     """Identification and fit of one scenario's plant: ``(B, A, nmp_zero_distance)``;
-    a failed fit names ``where`` (the scenario) and the keys to change."""
+    a failed fit names ``where`` (the scenario) and the keys to change.
+
+    Parameters
+    ----------
+    truth : Plant
+        The scenario's plant.
+    identification : dict
+        The config's ``identification`` section
+        (:func:`adaptive_inverse.stw.identification.identify_from_config`).
+    fit : dict
+        The config's ``fit`` section (:func:`adaptive_inverse.stw.fitting.fit_from_config`).
+    id_seed : int
+        The identification's noise seed.
+    where : str
+        The scenario, named in the message of a failed fit.
+
+    Returns
+    -------
+    B, A : numpy.ndarray
+        The fitted model.
+    nmp_zero_distance : float
+        :func:`nmp_zero_distance` of the fit from the truth's nominal loop.
+
+    Raises
+    ------
+    FitError
+        If the fit fails (its message names ``where`` and the fit's keys).
+    """
     from ..stw.fitting import fit_from_config
     from ..stw.identification import identify_from_config
 
@@ -324,7 +502,28 @@ def scenario_metrics(
     period: float,
     context: MetricContext | None = None,
 ) -> dict:
-    """One row of a scenario: the seed, the fit's NMP-zero distance and :func:`run_metrics`."""
+    """One row of a scenario: the seed, the fit's NMP-zero distance and :func:`run_metrics`.
+
+    Parameters
+    ----------
+    runs : dict
+        ``{variant: SeekRun}`` of the seed.
+    seed : int
+        The noise seed (the row's ``seed``).
+    distance : float
+        The fit's NMP-zero distance (:func:`scenario_fit`).
+    window : float
+        Half-width of the settling band (tracks).
+    period : float
+        The encoder period in tracks (seeks).
+    context : MetricContext, optional
+        For the context metrics (:func:`context_metrics`).
+
+    Returns
+    -------
+    dict
+        ``seed``, ``nmp_zero_distance`` and the metrics of :func:`run_metrics`.
+    """
     return {
         "seed": int(seed),
         "nmp_zero_distance": distance,
@@ -338,9 +537,34 @@ def block_summary(run: SeekRun, block: int, ideal: int, period: float) -> list[d
     Per block: mean and std of t_s, seeks slower than ``ideal + 1``, censored
     seeks, the fraction of seeks whose inverse had the most common NMP-zero
     count of the first block, the percentage whose held model's structure differs
-    from the identified model's (:mod:`.structure`), the distance of the block's mean theta from the
-    first block's, and the mean amplitude of the ``period``-seek sinusoid in
+    from the identified model's (:mod:`~adaptive_inverse.method.structure`), the distance of the
+    block's mean theta
+    from the first block's, and the mean amplitude of the ``period``-seek sinusoid in
     theta (tracking of the encoder variation).
+
+    Parameters
+    ----------
+    run : SeekRun
+        The long run.
+    block : int
+        Seeks per block; the seeks after the last whole block are left out.
+    ideal : int
+        The ideal settling time (samples).
+    period : float
+        The encoder period in tracks (seeks).
+
+    Returns
+    -------
+    list of dict
+        One row per block: ``variant`` (``meta["label"]`` if set), ``block``,
+        ``first_seek``, ``last_seek``, ``mean``, ``std``, ``slower_than_ideal_plus_1``,
+        ``censored``, ``usual_nmp_zeros``, ``fraction_usual_nmp_zeros``,
+        ``structure_changed_percent``, ``theta_drift`` and ``theta_amplitude_56``.
+
+    Raises
+    ------
+    ValueError
+        If ``block`` is longer than the run.
     """
     ts = np.asarray(run.settling, float)
     n_blocks = ts.size // block
@@ -383,6 +607,18 @@ def nmp_tracking(run: SeekRun, B_true) -> dict:
     modulus of the estimate's NMP zeros beyond the true ones' count that lie nearest
     the unit circle (NaN if none): a zero just outside it adds a sample of delay to
     the Taylor inverse (``k_p = p + m_n``).
+
+    Parameters
+    ----------
+    run : SeekRun
+        The adaptive run (its ``theta`` and ``meta["n"]``, ``meta["m"]``).
+    B_true : array_like
+        Numerator of the true loop.
+
+    Returns
+    -------
+    dict
+        ``n_nmp``, ``distance`` and ``spurious_modulus``, each a (S,) array.
     """
     from ..method.polynomials import theta_to_polys
 
@@ -405,7 +641,23 @@ def nmp_tracking(run: SeekRun, B_true) -> dict:
 def nmp_tracking_summary(tracks: dict, true_count: int) -> list[dict]:
     """Per variant (``{variant: nmp_tracking(...)}``): the seeks whose estimate has the
     true number of NMP zeros, more, fewer; the median and worst distance of the true
-    NMP zeros; the median modulus of the spurious ones."""
+    NMP zeros; the median modulus of the spurious ones.
+
+    Parameters
+    ----------
+    tracks : dict
+        ``{variant: nmp_tracking(run, B_true)}``.
+    true_count : int
+        The true loop's number of NMP zeros.
+
+    Returns
+    -------
+    list of dict
+        One row per variant: ``variant``, ``seeks``, ``true_nmp_zeros``,
+        ``seeks_with_true_count``, ``seeks_with_more``, ``seeks_with_fewer``,
+        ``median_distance``, ``worst_distance`` and ``median_spurious_modulus`` (NaN
+        without spurious zeros).
+    """
     rows = []
     for variant, t in tracks.items():
         spurious = t["spurious_modulus"][np.isfinite(t["spurious_modulus"])]

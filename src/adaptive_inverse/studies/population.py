@@ -24,7 +24,7 @@ nominal drive's identification (what a production line does: identify one
 reference unit, design once), and the adaptive runs, each starting from the
 paper's unity-gain estimate.  Drive ``i`` uses the noise seed
 ``noise_seed + i`` in every run.  All drives of a run are simulated at once
-(:mod:`.batched`).
+(:mod:`~adaptive_inverse.stw.batched`).
 """
 
 from __future__ import annotations
@@ -40,6 +40,25 @@ from ..stw.loop import ClosedLoop
 if TYPE_CHECKING:
     from ..stw.plant import Plant
 
+__all__ = [
+    "CLIP_SIGMA",
+    "DRAWN",
+    "DRIVE_COLUMNS",
+    "PopulationSpread",
+    "chunk_bounds",
+    "damping_spread_limit",
+    "dominant_pair",
+    "draw_drives",
+    "drive_plants",
+    "drive_statistics",
+    "move_pole_pair",
+    "pole_frequency",
+    "population_summary",
+    "population_table",
+    "simulate_chunk",
+    "spread_problems",
+]
+
 #: The drive parameters a population draws, in the order of the random draws.
 DRAWN = ("dominant_freq", "dominant_damping", "mode_freq", "loop_gain")
 #: Clip of the standard-normal draws: no drive beyond 3 sigma.
@@ -50,11 +69,30 @@ CLIP_SIGMA = 3.0
 class PopulationSpread:
     """How the drives differ from the nominal one (config section ``population``).
 
-    Relative standard deviations (normal draws clipped at :data:`CLIP_SIGMA`) of the
-    dominant pair's natural frequency and damping, the structural mode's frequency and
-    the loop gain; ``ripple_amplitude``: the ripple amplitude is uniform in
-    ``delta (1 +- ripple_amplitude)``; ``random_ripple_phase``: the ripple's phase is
-    uniform in [0, 360) degrees (else every drive has the plant's)."""
+    ``dominant_freq``, ``dominant_damping``, ``mode_freq`` and ``loop_gain`` are relative
+    standard deviations (normal draws clipped at :data:`CLIP_SIGMA`).
+
+    Attributes
+    ----------
+    n_drives : int
+        Number of drives, the nominal drive 0 included.
+    seed : int
+        Seed of the draws (``numpy.random.default_rng``); not the noise seed.
+    dominant_freq : float
+        Relative std of the dominant pair's natural frequency.
+    dominant_damping : float
+        Relative std of the dominant pair's damping ratio.
+    mode_freq : float
+        Relative std of the structural mode's frequency (its antiresonance scaled with it).
+    ripple_amplitude : float
+        The encoder ripple's amplitude is uniform in ``delta (1 +- ripple_amplitude)``,
+        ``delta`` the plant's ``encoder_gain_variation``.
+    random_ripple_phase : bool
+        The ripple's phase is uniform in [0, 360) degrees (else every drive has the
+        plant's ``encoder_phase_deg``).
+    loop_gain : float
+        Relative std of the loop gain.
+    """
 
     n_drives: int
     seed: int
@@ -67,6 +105,8 @@ class PopulationSpread:
 
     @classmethod
     def from_config(cls, population: dict) -> PopulationSpread:
+        """The spread of the config's ``population`` section (``n_drives``, ``seed`` and the
+        keys of its ``spread``)."""
         s = population["spread"]
         return cls(
             n_drives=int(population["n_drives"]),
@@ -81,7 +121,22 @@ class PopulationSpread:
 
 
 def pole_frequency(p, dt: float) -> tuple[float, float]:
-    """Natural frequency (Hz) and damping ratio of a discrete pole (``s = ln(p)/T``)."""
+    """Natural frequency (Hz) and damping ratio of a discrete pole (``s = ln(p)/T``).
+
+    Parameters
+    ----------
+    p : complex
+        The pole in the ``z`` plane.
+    dt : float
+        The sample time ``T`` (seconds).
+
+    Returns
+    -------
+    freq_hz : float
+        ``|s| / (2 pi)``.
+    damping : float
+        ``-Re(s) / |s|``.
+    """
     s = np.log(complex(p)) / dt
     wn = abs(s)
     return wn / (2 * np.pi), -s.real / wn
@@ -90,7 +145,21 @@ def pole_frequency(p, dt: float) -> tuple[float, float]:
 def dominant_pair(B, A, dt: float) -> complex | None:
     """The upper pole of the complex pair of ``A`` whose natural frequency is nearest
     the closed-loop bandwidth: the loop's dominant second-order dynamics (None if the
-    loop has no complex pole pair)."""
+    loop has no complex pole pair).
+
+    Parameters
+    ----------
+    B, A : array_like
+        Numerator and denominator of the closed loop (descending powers of ``z``).
+    dt : float
+        The sample time (seconds).
+
+    Returns
+    -------
+    complex or None
+        The pole with positive imaginary part whose natural frequency is nearest the
+        -3 dB bandwidth (the Nyquist frequency if ``|H|`` never falls 3 dB).
+    """
     poles = np.roots(A)
     upper = poles[poles.imag > 1e-12]
     if upper.size == 0:
@@ -106,7 +175,31 @@ def move_pole_pair(B, A, dt: float, pair: complex, freq_scale: float, damping_sc
     """``(B', A')``: the pole pair ``pair, conj(pair)`` of ``A`` moved to natural frequency
     ``freq_scale`` times and damping ``damping_scale`` times its own (matched
     ``z = exp(sT)``), the other poles and the zeros kept, ``B`` rescaled so that the DC
-    gain is unchanged."""
+    gain is unchanged.
+
+    Parameters
+    ----------
+    B, A : array_like
+        Numerator and denominator of the closed loop (descending powers of ``z``).
+    dt : float
+        The sample time (seconds).
+    pair : complex
+        One pole of the pair (e.g. :func:`dominant_pair`).
+    freq_scale : float
+        The moved pair's natural frequency over the pair's own.
+    damping_scale : float
+        The moved pair's damping ratio over the pair's own.
+
+    Returns
+    -------
+    B2, A2 : numpy.ndarray
+        The moved loop.
+
+    Raises
+    ------
+    ValueError
+        If the moved damping is not in (0, 1), or the pair is not a factor of ``A``.
+    """
     fn, zeta = pole_frequency(pair, dt)
     wn = 2 * np.pi * fn * freq_scale
     zeta = zeta * damping_scale
@@ -130,7 +223,23 @@ def draw_drives(base: Plant, spread: PopulationSpread):
     ``dominant_damping``, ``mode_freq_hz``, ``mode_zero_freq_hz``,
     ``encoder_gain_variation``, ``encoder_phase_deg``, ``loop_gain``.  Drive 0 is
     ``base`` itself; the others draw from ``numpy.random.default_rng(spread.seed)``
-    in a fixed order, so adding drives keeps the first ones."""
+    in a fixed order, so adding drives keeps the first ones.
+
+    Parameters
+    ----------
+    base : Plant
+        The nominal drive (:class:`adaptive_inverse.stw.plant.Plant`): its nominal loop's
+        dominant pair and its parameters are the centres of the draws.
+    spread : PopulationSpread
+        How the drives differ, and how many there are.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per drive, the columns above (frequencies in Hz, phase in degrees);
+        ``dominant_freq_hz`` and ``dominant_damping`` are NaN if the loop has no complex
+        pole pair.
+    """
     import pandas as pd
 
     D = spread.n_drives
@@ -169,7 +278,23 @@ def draw_drives(base: Plant, spread: PopulationSpread):
 
 
 def drive_plants(base: Plant, drives) -> list[Plant]:
-    """One :class:`.plant.Plant` per row of :func:`draw_drives` (row 0: ``base`` itself)."""
+    """One :class:`~adaptive_inverse.stw.plant.Plant` per row of :func:`draw_drives` (row 0:
+    ``base`` itself).
+
+    Parameters
+    ----------
+    base : Plant
+        The nominal drive.
+    drives : pandas.DataFrame
+        Rows of :func:`draw_drives`: each drive's dominant pair is moved there
+        (:func:`move_pole_pair`; kept if the loop has no complex pair) and its mode, ripple
+        and loop gain set.
+
+    Returns
+    -------
+    list of Plant
+        One per row, in order.
+    """
     from ..stw.plant import Plant
 
     B, A = base.nominal_polys
@@ -203,18 +328,48 @@ def drive_plants(base: Plant, drives) -> list[Plant]:
 
 def damping_spread_limit(zeta: float) -> float:
     """The largest relative spread of a damping ratio ``zeta`` (to 3 decimals, rounded
-    down) that keeps ``zeta (1 +- CLIP_SIGMA spread)`` in (0, 1)."""
+    down) that keeps ``zeta (1 +- CLIP_SIGMA spread)`` in (0, 1).
+
+    Parameters
+    ----------
+    zeta : float
+        The dominant pair's damping ratio, in (0, 1).
+
+    Returns
+    -------
+    float
+        ``floor(1000 min(1/zeta - 1, 1) / CLIP_SIGMA) / 1000``.
+    """
     return float(np.floor(1e3 * min(1 / zeta - 1, 1) / CLIP_SIGMA) / 1e3)
 
 
 def spread_problems(loop, plant: dict, spread: PopulationSpread, where="population") -> list[str]:
     """Why the spread would give drives that are not drives (checked before any work).
 
-    ``loop`` is the nominal closed loop (a :class:`.loop.ClosedLoop`), ``plant`` the
+    ``loop`` is the nominal closed loop (a :class:`~adaptive_inverse.stw.loop.ClosedLoop`),
+    ``plant`` the
     config's ``plant`` section.  Refused: a moved dominant pair whose damping leaves
     (0, 1) or whose frequency reaches Nyquist, a structural mode that reaches Nyquist, a
     ripple as large as the encoder gain, a loop gain outside (0, 2] -- each at the
-    :data:`CLIP_SIGMA` extremes of the draws."""
+    :data:`CLIP_SIGMA` extremes of the draws (the ripple at its uniform draw's extreme).
+
+    Parameters
+    ----------
+    loop : ClosedLoop
+        The nominal closed loop (its ``num``, ``den`` and ``dt``).
+    plant : dict
+        The config's ``plant`` section (``loop_gain``, ``encoder_gain_variation``,
+        ``encoder_gain_offset``, ``mode_freq_hz``, ``mode_zero_freq_hz``).
+    spread : PopulationSpread
+        The spread to check.
+    where : str
+        The config section the messages name (``{where}.spread.{key}``).
+
+    Returns
+    -------
+    list of str
+        One message per refused spread key; empty if the spread is usable.
+    """
     dt = loop.dt
     nyq = 0.5 / dt
     k = CLIP_SIGMA
@@ -273,7 +428,20 @@ def spread_problems(loop, plant: dict, spread: PopulationSpread, where="populati
 
 
 def chunk_bounds(n_drives: int, chunk_drives: int) -> list[tuple[int, int]]:
-    """``(first, stop)`` of every chunk of drives (the last one may be shorter)."""
+    """``(first, stop)`` of every chunk of drives (the last one may be shorter).
+
+    Parameters
+    ----------
+    n_drives : int
+        Number of drives.
+    chunk_drives : int
+        Drives per chunk.
+
+    Returns
+    -------
+    list of tuple of int
+        ``(first, stop)``, ``stop`` exclusive, covering ``0..n_drives-1`` in order.
+    """
     return [(a, min(a + chunk_drives, n_drives)) for a in range(0, n_drives, chunk_drives)]
 
 
@@ -282,7 +450,33 @@ def simulate_chunk(
 ):
     """Drives ``first..stop-1`` of the population of ``base`` (config section
     ``population``) run as ``variant``, all at once: ``(drives, run)``, the drives'
-    parameters (:func:`draw_drives`) and the :class:`.batched.BatchedRun`."""
+    parameters (:func:`draw_drives`) and the :class:`~adaptive_inverse.stw.batched.BatchedRun`.
+
+    Parameters
+    ----------
+    base : Plant
+        The nominal drive.
+    population : dict
+        The config's ``population`` section (``seed``, ``spread``, ``noise_seed``; its
+        ``n_drives`` is replaced by ``stop``, so the chunk's drives are those of the whole
+        population).
+    variant : Variant
+        The run's variant (:class:`adaptive_inverse.stw.seeks.Variant`).
+    settings : SeekSettings
+        The seek settings.
+    first, stop : int
+        The chunk's drives, ``first..stop-1``.
+    model : tuple, optional
+        The fitted model ``(B, A)`` of the fixed inverse, the same for every drive
+        (nonadaptive).
+
+    Returns
+    -------
+    drives : pandas.DataFrame
+        The chunk's rows of :func:`draw_drives`, reindexed from 0.
+    run : BatchedRun
+        The batched run; drive ``i`` has the noise seed ``noise_seed + i``.
+    """
     from ..stw.batched import DriveBatch, run_batched
 
     spread = PopulationSpread.from_config({**population, "n_drives": stop})
@@ -300,7 +494,26 @@ def drive_statistics(settling, censored, startup_seeks: int, n_nmp=None, referen
     ``censored`` (count); with the held inverses' NMP-zero counts ``n_nmp`` (D, S) and the
     fitted model's ``reference_nmp``, ``structure_changed_percent``: the seeks whose held
     inverse has another number of NMP zeros (the batched loop's part of the structure
-    monitor, :mod:`.structure`: it does not count cancelled pairs)."""
+    monitor, :mod:`~adaptive_inverse.method.structure`: it does not count cancelled pairs).
+
+    Parameters
+    ----------
+    settling : array_like, shape (D, S)
+        Settling times (samples) of ``D`` drives over ``S`` seeks.
+    censored : array_like, shape (D, S)
+        Whether each seek was censored (not settled within the record).
+    startup_seeks : int
+        Seeks ``1..startup_seeks`` are the start-up, left out of the ``steady_*`` columns.
+    n_nmp : array_like, shape (D, S), optional
+        NMP-zero counts of the held inverses; None leaves ``structure_changed_percent`` out.
+    reference_nmp : int, optional
+        The fitted model's NMP-zero count (needed with ``n_nmp``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per drive; ``std`` (``ddof = 1``) is NaN with a single seek.
+    """
     import pandas as pd
 
     ts = np.asarray(settling, float)
@@ -347,7 +560,32 @@ def population_table(
     ``tracks_per_surface`` single-track seeks (``saved_s_per_surface_{variant}``):
     the difference of the mean settling times over all seeks (start-up included) times
     the seek count and the sample time.  Only the settling time counts: the write
-    itself takes the same time with either inverse."""
+    itself takes the same time with either inverse.
+
+    Parameters
+    ----------
+    drives : pandas.DataFrame
+        The drives' parameters (:func:`draw_drives`; the :data:`DRIVE_COLUMNS` are kept).
+    stats : dict
+        ``{variant: drive_statistics(...)}``, rows in the order of ``drives``; must hold
+        ``nonadaptive``.
+    failures : dict
+        ``{variant: per-drive count of inverse failures}``.
+    sample_time : float
+        The sample time (seconds).
+    tracks_per_surface : int
+        Single-track seeks per surface.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per drive.
+
+    Raises
+    ------
+    ValueError
+        If ``stats`` has no ``nonadaptive`` run.
+    """
     import pandas as pd
 
     if "nonadaptive" not in stats:
@@ -370,7 +608,24 @@ def population_table(
 def population_summary(table, variants, tracks_per_surface: int):
     """The distribution over the drives of each variant's per-drive statistics and of the
     time saved: one row per (quantity, variant) with the mean over the drives, the 10th,
-    50th and 90th percentiles, the worst drive and the nominal drive (drive 0)."""
+    50th and 90th percentiles, the worst drive and the nominal drive (drive 0).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`population_table`'s table.
+    variants : iterable of str
+        The variants to summarise (the time saved for all but ``nonadaptive``).
+    tracks_per_surface : int
+        Single-track seeks per surface (named in the time-saved quantity).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``quantity``, ``variant``, ``drives``, ``mean``, ``p10``, ``median``,
+        ``p90``, ``worst_drive`` (the largest settling time, the smallest time saved) and
+        ``nominal_drive`` (NaN without drive 0).
+    """
     import pandas as pd
 
     rows = []

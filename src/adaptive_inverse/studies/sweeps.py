@@ -18,6 +18,21 @@ import re
 
 from ..config.variants import VARIANT_SECTIONS, VARIANTS
 
+__all__ = [
+    "COMMON_SECTIONS",
+    "MAX_LABEL",
+    "NAME",
+    "SWEEPABLE_SECTIONS",
+    "SWEEPABLE_SEEKS_KEYS",
+    "key_problems",
+    "override",
+    "point_rows",
+    "read_point",
+    "sweep_summary",
+    "swept_variants",
+    "value_label",
+]
+
 #: Sections every variant's runs read; a key there concerns every variant.
 COMMON_SECTIONS = ("trajectory", "inverse", "settling")
 #: Sections a sweep may change (the seeks' own; not the plant, identification or fit).
@@ -28,7 +43,19 @@ SWEEPABLE_SEEKS_KEYS = ("kf",)
 
 
 def value_label(value) -> str:
-    """A swept value as it appears in paths and tables (``25``, ``0.995``)."""
+    """A swept value as it appears in paths and tables (``25``, ``0.995``).
+
+    Parameters
+    ----------
+    value : bool, int, float or str
+        One value of the sweep (config ``sweeps.studies[].values``).
+
+    Returns
+    -------
+    str
+        ``true``/``false`` for a bool, an integral float below ``1e15`` without its
+        ``.0`` (``25.0`` -> ``25``), anything else as ``str(value)``.
+    """
     if isinstance(value, bool):
         return str(value).lower()
     if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
@@ -37,7 +64,22 @@ def value_label(value) -> str:
 
 
 def override(config: dict, key: str, value) -> dict:
-    """A copy of ``config`` with the dotted ``key`` (``section.name``) set to ``value``."""
+    """A copy of ``config`` with the dotted ``key`` (``section.name``) set to ``value``.
+
+    Parameters
+    ----------
+    config : dict
+        The run's config (sections of keys); not modified (deep-copied).
+    key : str
+        The swept key, ``section.name`` (split at its first dot).
+    value : object
+        The value it takes.
+
+    Returns
+    -------
+    dict
+        The copy, its ``section`` a new dict with ``name`` set to ``value``.
+    """
     section, name = key.split(".", 1)
     out = copy.deepcopy(config)
     out[section] = {**out[section], name: value}
@@ -45,7 +87,22 @@ def override(config: dict, key: str, value) -> dict:
 
 
 def swept_variants(key: str, variants) -> list[str]:
-    """The variants whose runs read ``key`` (all of them for a common section)."""
+    """The variants whose runs read ``key`` (all of them for a common section).
+
+    Parameters
+    ----------
+    key : str
+        The swept key, ``section.name``.
+    variants : iterable of str
+        The candidate variants (config ``seeks.variants``), in their order.
+
+    Returns
+    -------
+    list of str
+        All of ``variants`` when the section is one of :data:`COMMON_SECTIONS` or ``seeks``,
+        else those whose sections (:data:`adaptive_inverse.config.variants.VARIANT_SECTIONS`)
+        include it, in the order of ``variants``.
+    """
     section = key.split(".", 1)[0]
     if section in COMMON_SECTIONS or section == "seeks":
         return list(variants)
@@ -53,7 +110,26 @@ def swept_variants(key: str, variants) -> list[str]:
 
 
 def key_problems(config: dict, where: str, key) -> list[str]:
-    """Why ``key`` cannot be swept (empty if it can)."""
+    """Why ``key`` cannot be swept (empty if it can).
+
+    Parameters
+    ----------
+    config : dict
+        The config (its ``seeks.variants`` decide whether any variant reads ``key``).
+    where : str
+        Where the key sits in the config, prefixed to every message
+        (e.g. ``sweeps.studies[0] (name)``).
+    key : object
+        The study's ``key``: must be a str ``section.name`` with exactly one dot.
+
+    Returns
+    -------
+    list of str
+        At most one message: the key is not ``section.name``, its section is not one of
+        :data:`SWEEPABLE_SECTIONS`, it is a ``seeks`` key other than
+        :data:`SWEEPABLE_SEEKS_KEYS`, the schema has no such key, or no variant of
+        ``seeks.variants`` reads it; empty if it can be swept.
+    """
     from ..config.defaults import schema
 
     if not isinstance(key, str) or key.count(".") != 1:
@@ -85,7 +161,19 @@ NAME = re.compile(r"[a-z][a-z0-9_]*")
 
 
 def point_rows(runs) -> list[dict]:
-    """Per-seek rows of a sweep point's runs (``variant``, ``seed``, ``seek``, t_s, ...)."""
+    """Per-seek rows of a sweep point's runs (``variant``, ``seed``, ``seek``, t_s, ...).
+
+    Parameters
+    ----------
+    runs : iterable of SeekRun
+        The point's runs (one per variant and seed), each with ``meta["seed"]``.
+
+    Returns
+    -------
+    list of dict
+        One row per run and seek: ``variant``, ``seed``, ``seek`` (1-based),
+        ``settling_time`` (samples), ``censored``, ``nmp_zeros`` and ``structure_changed``.
+    """
     rows = []
     for run in runs:
         seed = int(run.meta["seed"])
@@ -111,7 +199,32 @@ def read_point(path, variants, seeds, n_seeks: int):
     """One sweep point's per-seek CSV, checked whole: every variant on every seed, seeks
     ``1..n_seeks`` each.  A truncated file (its modification time restored, so Snakemake
     trusts it) is refused with its path and the remedy instead of being summarised as if
-    it held the study."""
+    it held the study.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The point's CSV (``results/sweeps/{sweep}/{value}.csv``, :func:`point_rows`).
+    variants : sequence of str
+        The variants the point must hold.
+    seeds : sequence of int
+        The noise seeds each variant must have been run on.
+    n_seeks : int
+        The seeks per run: each (variant, seed) must hold ``n_seeks`` rows, seeks
+        ``1..n_seeks``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The file as read.
+
+    Raises
+    ------
+    CorruptFileError
+        If the file cannot be read, lacks one of the columns ``variant``, ``seed``, ``seek``,
+        ``settling_time``, ``censored``, or does not hold exactly
+        ``len(variants) * len(seeds) * n_seeks`` rows of those variants and seeds.
+    """
     from ..io import corrupt_file, read_csv_with
 
     frame = read_csv_with(path, {"variant", "seed", "seek", "settling_time", "censored"})
@@ -141,8 +254,28 @@ def sweep_summary(points: dict, startup_seeks: int, order=VARIANTS):
     (``1..startup_seeks``), over the steady state (the rest) and over all
     seeks, each the mean over the seeds with its spread (sample std over the
     seeds, 0 for one seed), the worst seek, the percentage of steady-state seeks whose
-    held model's structure differs from the fitted model's (:mod:`.structure`; mean over
+    held model's structure differs from the fitted model's
+    (:mod:`~adaptive_inverse.method.structure`; mean over
     the seeds) and the seeds' count.
+
+    Parameters
+    ----------
+    points : dict
+        ``{value label: per-seek DataFrame}`` (:func:`value_label`, :func:`read_point`), in
+        the sweep's order; the rows keep it.
+    startup_seeks : int
+        Seeks ``1..startup_seeks`` are the start-up (config ``sweeps.startup_seeks``).
+    order : sequence of str
+        The order of the variants within a value (default: every variant's, those absent
+        from a point skipped).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``value``, ``variant``, ``startup_mean``, ``startup_spread``,
+        ``steady_mean``, ``steady_spread``, ``mean``, ``spread`` (samples), ``worst``
+        (samples), ``steady_structure_changed_percent`` (NaN without a
+        ``structure_changed`` column) and ``n_seeds``.
     """
     import pandas as pd
 

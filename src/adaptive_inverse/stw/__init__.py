@@ -13,5 +13,7 @@ plant           the synthetic STW: the truth loop with friction, noise and runou
 identification  frequency-response identification at 100 tracks (Section III-A)
 fitting         the weighted least-squares model fit (Section III-A)
 seeks           consecutive single-track seek runs, nonadaptive and adaptive (III-B, IV, V)
+run_config      a run from the config: its settings, variant and plant
+run_files       a run's per-seek table and its ``.npz``
 batched         the seek loop vectorised across drives, bit-identical to :mod:`.seeks`
 """

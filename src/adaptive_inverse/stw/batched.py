@@ -13,13 +13,14 @@ single-drive loop and keeps its arithmetic:
 * :class:`BatchedCommand` -- :class:`.seeks.SeekCommand`: each drive's
   inverse held over a seek, its contribution carried for ``tail_seeks``
   seeks, computed as the single-drive loop computes it
-  (:func:`.filtering.step_contributions`);
-* the prefilters are :class:`.prefilter.ButterworthPrefilter` itself, with one
+  (:func:`~adaptive_inverse.method.filtering.step_contributions`);
+* the prefilters are :class:`~adaptive_inverse.method.prefilter.ButterworthPrefilter` itself, with
+one
   state per drive (``n_drives``);
-* :class:`BatchedRLS` -- :class:`.estimators.FastRLS`: one square-root
+* :class:`BatchedRLS` -- :class:`~adaptive_inverse.method.estimators.FastRLS`: one square-root
   least-squares update per seek (a stacked QR), covariance resetting
   (Section V-C), forgetting, leakage;
-* :func:`batched_inverse` -- :func:`.nmp_inverses.nmp_inverse`: the zeros of
+* :func:`batched_inverse` -- :func:`~adaptive_inverse.method.nmp_inverses.nmp_inverse`: the zeros of
   every estimate (stacked companion eigenvalues), the split into minimum-
   and nonminimum-phase factors (eq. 2), and each method's inverse with the
   fixed coefficient count of its method (padded with trailing zeros, which
@@ -53,7 +54,25 @@ from ..method.rls import fixed_gain_block, rls_reference, stacked_regressors, un
 from ..method.settling import settling_time
 from .seeks import MAX_INVERSE_FAILURES, RunError, SeekCommand, SeekSettings, Variant
 
-#: Inverse methods :func:`batched_inverse` implements (all of :data:`.nmp_inverses.METHODS`).
+__all__ = [
+    "BATCHED_FORMS",
+    "BATCHED_GUARDS",
+    "BATCHED_METHODS",
+    "BatchError",
+    "BatchedCommand",
+    "BatchedFixedCovarianceRLS",
+    "BatchedInverse",
+    "BatchedPlantLoop",
+    "BatchedRLS",
+    "BatchedRun",
+    "DriveBatch",
+    "batched_inverse",
+    "inverse_length",
+    "run_batched",
+]
+
+#: Inverse methods :func:`batched_inverse` implements (all of
+# :data:`~adaptive_inverse.method.nmp_inverses.METHODS`).
 BATCHED_METHODS = ("taylor", "zpetc", "zmetc", "npz_ignore")
 #: Estimator guards the batched loop implements.
 BATCHED_GUARDS = ("none",)
@@ -63,14 +82,22 @@ BATCHED_GUARDS = ("none",)
 class DriveBatch:
     """``D`` drives as arrays: each one's loop realisation, seek gains and noise.
 
+    Build it with :meth:`from_plants` to get what :func:`.seeks.run_seeks` would use.
+
     Attributes
     ----------
-    F, g, h : (D, nx, nx), (D, nx), (D, nx) -- ``L' = h (zI - F)^-1 g`` per drive
-    gains : (D, S) -- the encoder gain of every seek (:meth:`.plant.Plant.seek_gain`)
-    noise : (D, S, N) -- sensor noise and disturbance (:meth:`.plant.Plant.noise`)
-    quantisation : float -- the encoder resolution, shared
+    F, g, h : (D, nx, nx), (D, nx), (D, nx) float
+        ``L' = h (zI - F)^-1 g`` per drive (:attr:`.plant.Plant.loop_ss`).
+    gains : (D, S) float
+        The encoder gain of every seek (:meth:`.plant.Plant.seek_gain`).
+    noise : (D, S, N) float
+        Sensor noise and disturbance (track; :meth:`.plant.Plant.noise`).
+    quantisation : float
+        The encoder resolution (track), shared; 0: no quantisation.
     sample_time : float
-    seeds : (D,) int -- the noise seed of each drive
+        The sample time (seconds), shared.
+    seeds : (D,) int
+        The noise seed of each drive.
     """
 
     F: np.ndarray
@@ -89,7 +116,27 @@ class DriveBatch:
     @classmethod
     def from_plants(cls, plants, settings: SeekSettings, seeds) -> DriveBatch:
         """The drives ``plants`` (:class:`.plant.Plant`) with noise seeds ``seeds``: what
-        :func:`.seeks.run_seeks` would use for each (same gains, same noise stream)."""
+        :func:`.seeks.run_seeks` would use for each (same gains, same noise stream).
+
+        Parameters
+        ----------
+        plants : sequence of Plant
+            The drives; each is used as :meth:`.plant.Plant.seeking` of it.
+        settings : SeekSettings
+            Its ``n_seeks``, ``kf`` and ``first_track`` (the seeks' tracks and lengths).
+        seeds : array_like of int
+            One noise seed per drive (``numpy.random.default_rng``).
+
+        Returns
+        -------
+        DriveBatch
+
+        Raises
+        ------
+        BatchError
+            If there is not one seed per drive (or no drive), or the drives differ in
+            sample time, encoder resolution or the loop's state dimension.
+        """
         plants = [p.seeking() for p in plants]  # as run_seeks: the loop during seeks
         seeds = np.asarray(seeds, int)
         if not plants or seeds.shape != (len(plants),):
@@ -123,7 +170,16 @@ class DriveBatch:
 
 
 class BatchedPlantLoop:
-    """:class:`.seeks.PlantLoop` for ``D`` drives: the loop state carried from seek to seek."""
+    """:class:`.seeks.PlantLoop` for ``D`` drives: the loop state carried from seek to seek.
+
+    The state starts at rest (zero); the closed-loop matrices of up to 256 distinct gain
+    columns are cached.
+
+    Parameters
+    ----------
+    batch : DriveBatch
+        The drives: their ``F``, ``g``, ``h`` and the shared ``quantisation``.
+    """
 
     def __init__(self, batch: DriveBatch):
         self.F, self.g, self.h = batch.F, batch.g, batch.h
@@ -166,7 +222,19 @@ class BatchedPlantLoop:
 
 class BatchedCommand(SeekCommand):
     """:class:`.seeks.SeekCommand` for ``D`` drives, each holding its own inverse (one row of
-    the carried tail per drive; the same :meth:`~.seeks.SeekCommand.next_seek`)."""
+    the carried tail per drive; the same :meth:`~.seeks.SeekCommand.next_seek`).
+
+    Every drive starts on the trajectory of ``settings.d``; ``d`` is a (D,) array that the
+    caller may change per drive before the next :meth:`hold`.  No inverse is held (zero
+    contribution, DC gain 0) until :meth:`hold` is called.
+
+    Parameters
+    ----------
+    settings : SeekSettings
+        Its ``kf``, ``tail_seeks`` and ``d`` (as :class:`.seeks.SeekCommand`).
+    n_drives : int
+        Number of drives ``D``.
+    """
 
     def __init__(self, settings: SeekSettings, n_drives: int):
         super().__init__(settings)
@@ -179,7 +247,19 @@ class BatchedCommand(SeekCommand):
 
     def hold(self, num, den, dc_gain, n_nmp, which=None) -> None:
         """Hold the inverses ``num/den`` (D', L) from the next seek on, for the drives
-        ``which`` (a boolean mask, default all), each on its own trajectory (:meth:`use_d`)."""
+        ``which`` (a boolean mask, default all), each on its own trajectory (``d``).
+
+        Parameters
+        ----------
+        num, den : (D', L) ndarray
+            The inverses' coefficients in powers of ``z^-1``, one row per drive held.
+        dc_gain : (D',) array_like
+            Their DC gains: each drive's final value of ``r`` for a unit ``y_d``.
+        n_nmp : (D',) ndarray of int
+            Their NMP-zero counts.
+        which : (D,) ndarray of bool, optional
+            The drives the rows belong to (``D'`` of them); default all.
+        """
         ds = self.d if which is None else self.d[which]
         if np.all(ds == self.settings_d):
             contrib = step_contributions(num, den, self._steps, self.K)
@@ -202,9 +282,30 @@ class BatchedCommand(SeekCommand):
 
 
 class BatchedRLS(_RLS):
-    """:class:`.estimators.FastRLS` for ``D`` drives: the same covariance resetting and
-    leakage (:class:`.estimators._RLS`, elementwise on the (D, q) estimates), the seek's
-    square-root update as one stacked QR (``state``: the (D, q, q) factors ``R``)."""
+    """:class:`~adaptive_inverse.method.estimators.FastRLS` for ``D`` drives: the same covariance
+    resetting and
+    leakage (:class:`~adaptive_inverse.method.estimators._RLS`, elementwise on the (D, q)
+    estimates), the seek's
+    square-root update as one stacked QR (``state``: the (D, q, q) factors ``R``).
+
+    Parameters
+    ----------
+    n, m : int
+        Orders of the estimate, poles and zeros (``q = n + m + 1`` parameters, eq. 13).
+    n_drives : int
+        Number of drives ``D``.
+    p0 : float
+        ``P0 = p0 I`` (regressor units): every drive starts from ``R = I / sqrt(p0)``.
+    theta0 : (q,) array_like, optional
+        Initial estimate, the same for every drive; default unity gain.
+    forgetting : float
+        ``lambda`` (eq. 15-16).
+    reset_seek : int or None
+        Covariance resetting (Section V-C): the seek whose final factor later seeks start
+        from; None disables it.
+    **leak
+        ``leak``, ``leak_seeks``, ``leak_start``: leakage (:class:`.seeks.Variant`).
+    """
 
     def __init__(self, n, m, n_drives, p0, theta0=None, forgetting=1.0, reset_seek=None, **leak):
         super().__init__(n, m, theta0, forgetting, reset_seek, **leak)
@@ -229,10 +330,36 @@ class BatchedRLS(_RLS):
 
 
 class BatchedFixedCovarianceRLS(_RLS):
-    """:class:`.estimators.FixedCovarianceRLS` for ``D`` drives: up to the covariance-reset
-    seek each drive's eq. (14)-(16) as that class runs it (:func:`.rls.rls_reference`, drive by
+    """:class:`~adaptive_inverse.method.estimators.FixedCovarianceRLS` for ``D`` drives: up to the
+    covariance-reset
+    seek each drive's eq. (14)-(16) as that class runs it
+    (:func:`~adaptive_inverse.method.rls.rls_reference`, drive by
     drive), then ``P(reset_seek, k_f)`` held and eq. (14)-(15) for all drives at once
-    (:func:`.rls.fixed_gain_block` on the stack: the same sums as for one drive)."""
+    (:func:`~adaptive_inverse.method.rls.fixed_gain_block` on the stack: the same sums as for one
+    drive).
+
+    Parameters
+    ----------
+    n, m : int
+        Orders of the estimate, poles and zeros (``q = n + m + 1`` parameters, eq. 13).
+    n_drives : int
+        Number of drives ``D``.
+    p0 : float
+        ``P0 = p0 I`` (regressor units), the same for every drive.
+    theta0 : (q,) array_like, optional
+        Initial estimate, the same for every drive; default unity gain.
+    forgetting : float
+        ``lambda`` (eq. 15-16).
+    reset_seek : int
+        The seek whose final ``P`` is held from then on (required).
+    **leak
+        ``leak``, ``leak_seeks``, ``leak_start``: leakage (:class:`.seeks.Variant`).
+
+    Raises
+    ------
+    ValueError
+        If ``reset_seek`` is None.
+    """
 
     def __init__(self, n, m, n_drives, p0, theta0=None, forgetting=1.0, reset_seek=None, **leak):
         if reset_seek is None:
@@ -259,7 +386,8 @@ BATCHED_FORMS = {"square_root": BatchedRLS, "fixed_covariance": BatchedFixedCova
 
 def _zeros(B: np.ndarray) -> np.ndarray:
     """Zeros (D, m) of the polynomials ``B`` (D, m+1), leading coefficients nonzero, as
-    :func:`.inversion._roots` finds them (companion eigenvalues, LAPACK ``dgeev``)."""
+    :func:`~adaptive_inverse.method.inversion._roots` finds them (companion eigenvalues, LAPACK
+    ``dgeev``)."""
     D, m1 = B.shape
     deg = m1 - 1
     if deg == 0:
@@ -276,7 +404,8 @@ def _poly_left(zeros: np.ndarray, use: np.ndarray) -> np.ndarray:
     """Monic polynomials (D, m+1) of the zeros ``use`` marks, in descending powers and
     left-aligned (degree = the count; zeros after it), multiplied in the order given.
 
-    The arithmetic of :func:`.inversion._poly` operation by operation (the complex
+    The arithmetic of :func:`~adaptive_inverse.method.inversion._poly` operation by operation (the
+    complex
     products written out in real arithmetic, as Python evaluates them), so that both
     give the same bits."""
     D, m = zeros.shape
@@ -315,7 +444,20 @@ def _horner_at_one(p: np.ndarray) -> np.ndarray:
 @dataclass
 class BatchedInverse:
     """Inverses of ``D`` models: ``num``, ``den`` (D, L) in powers of ``z^-1``, their DC
-    gains and NMP-zero counts, and ``ok``: False where the model could not be inverted."""
+    gains and NMP-zero counts, and ``ok``: False where the model could not be inverted.
+
+    Attributes
+    ----------
+    num, den : (D, L) ndarray
+        The inverses' coefficients in powers of ``z^-1`` (``den[:, 0] = 1``), padded with
+        trailing zeros to :func:`inverse_length`.
+    dc_gain : (D,) ndarray
+        Each inverse's DC gain, ``sum(num) / sum(den)``.
+    n_nmp : (D,) ndarray of int
+        NMP zeros of each model.
+    ok : (D,) ndarray of bool
+        False where the model could not be inverted (its row is then not usable).
+    """
 
     num: np.ndarray
     den: np.ndarray
@@ -325,7 +467,22 @@ class BatchedInverse:
 
 
 def inverse_length(method: str, n: int, m: int, taylor_order: int) -> int:
-    """The coefficient count of every batched inverse of an ``n``-pole, ``m``-zero model."""
+    """The coefficient count of every batched inverse of an ``n``-pole, ``m``-zero model.
+
+    Parameters
+    ----------
+    method : str
+        The inverse method (:data:`BATCHED_METHODS`).
+    n, m : int
+        Poles and zeros of the model.
+    taylor_order : int
+        ``m_T`` of eq. (8) (``taylor`` only).
+
+    Returns
+    -------
+    int
+        ``n + m_T + 1`` (``taylor``), ``n + m + 1`` (``zpetc``), else ``n + 1``.
+    """
     return {"taylor": n + taylor_order, "zpetc": n + m}.get(method, n) + 1
 
 
@@ -338,11 +495,42 @@ def batched_inverse(
     unit_circle_tol: float = UNIT_CIRCLE_TOL,
     dc_tol: float = 1e-9,
 ) -> BatchedInverse:
-    """:func:`.nmp_inverses.nmp_inverse` of the RLS estimates ``theta`` (D, n+m+1) (eq. 13).
+    """:func:`~adaptive_inverse.method.nmp_inverses.nmp_inverse` of the RLS estimates ``theta``
+    (D, n+m+1) (eq. 13).
 
     Zeros with ``|z| > 1 - unit_circle_tol`` are NMP (eq. 2-5); ``ok`` is False where
     the estimate is not finite, ``b_0 = 0``, or the DC normalisation is undefined
-    (the single-drive code's :class:`.inversion.InversionError`)."""
+    (the single-drive code's :class:`~adaptive_inverse.method.inversion.InversionError`).  The
+    rows that are not
+    ok are computed from the unity-gain estimate instead.
+
+    Parameters
+    ----------
+    theta : (D, n+m+1) array_like
+        The estimates ``[a_1..a_n, b_0..b_m]``, one row per drive.
+    n, m : int
+        Poles and zeros of the estimates.
+    method : str
+        The inverse method (:data:`BATCHED_METHODS`; the paper's: ``taylor``).
+    taylor_order : int
+        ``m_T`` of eq. (8) (``taylor`` only).
+    unit_circle_tol : float
+        Zeros with ``|z| > 1 - unit_circle_tol`` count as NMP.
+    dc_tol : float
+        The DC normalisation is undefined where ``|B_u(1) sum(alpha)|`` is below
+        ``dc_tol`` times the largest ``|B_u|`` coefficient (``taylor``), or ``|B_u(1)|``
+        below ``dc_tol`` (the others).
+
+    Returns
+    -------
+    BatchedInverse
+        Coefficients padded to :func:`inverse_length`.
+
+    Raises
+    ------
+    InversionError
+        If ``method`` is unknown.
+    """
     theta = np.asarray(theta, float)
     D = theta.shape[0]
     ok = np.all(np.isfinite(theta), axis=1) & (theta[:, n] != 0.0)
@@ -400,7 +588,8 @@ def batched_inverse(
 
 
 def _padded(inv, L: int):
-    """A single :class:`.inversion.Inverse`'s ``num``, ``den`` padded to ``L`` coefficients."""
+    """A single :class:`~adaptive_inverse.method.inversion.Inverse`'s ``num``, ``den`` padded to
+    ``L`` coefficients."""
     num, den = np.zeros(L), np.zeros(L)
     num[: inv.num.size], den[: inv.den.size] = inv.num, inv.den
     return num, den
@@ -410,10 +599,23 @@ def _padded(inv, L: int):
 class BatchedRun:
     """Per-drive, per-seek results of one variant over ``D`` drives (``S`` seeks).
 
-    ``settling``, ``censored``, ``n_nmp``, ``inverse_failed`` (D, S) as in
-    :class:`.seeks.SeekRun`; ``run_failed`` (D,): more than
-    :data:`.seeks.MAX_INVERSE_FAILURES` of the drive's estimates could not be
-    inverted; ``y``, ``r`` (D, S, N) and ``theta`` (D, S, q) if recorded."""
+    Attributes
+    ----------
+    variant : str
+        The variant's name.
+    settling, censored, n_nmp, inverse_failed : (D, S) int, bool, int, bool
+        As in :class:`.seeks.SeekRun`: settling time (samples), not settled by the last
+        sample, NMP zeros of the inverse used, estimate not invertible after the
+        previous seek (the previous inverse kept).
+    run_failed : (D,) bool
+        More than :data:`.seeks.MAX_INVERSE_FAILURES` of the drive's estimates could not
+        be inverted.
+    y, r : (D, S, N) ndarray or None
+        Measured position and closed-loop input relative to each seek's start track
+        (tracks), if recorded.
+    theta : (D, S, q) ndarray or None
+        The estimate after every seek (NaN if nonadaptive), if recorded.
+    """
 
     variant: str
     settling: np.ndarray
@@ -436,9 +638,41 @@ def run_batched(
 ) -> BatchedRun:
     """:func:`.seeks.run_seeks` (``rls="fast"``) on every drive of ``batch`` at once.
 
-    ``model`` (B, A): the fixed inverse's model, the same for every drive
-    (nonadaptive).  ``record``: keep ``y``, ``r`` and ``theta`` of every seek
-    (memory ``D S N``), for tests and figures.
+    Parameters
+    ----------
+    batch : DriveBatch
+        The drives, their gains and noise for ``settings``' seeks.
+    variant : Variant
+        What every drive does.  Its ``rls_form`` picks the estimator of
+        :data:`BATCHED_FORMS` (``square_root``: :class:`BatchedRLS`, ``rls="fast"``;
+        ``fixed_covariance``: :class:`BatchedFixedCovarianceRLS`, ``rls="fixed"``); its
+        ``guard`` must be in :data:`BATCHED_GUARDS`; it has no ``acceptance`` rule.
+    settings : SeekSettings, optional
+        Default ``SeekSettings()``; its ``inverse_method`` must be in
+        :data:`BATCHED_METHODS`.
+    model : (B, A), optional
+        The fixed inverse's model, the same for every drive (nonadaptive; required there).
+    theta0 : array_like, optional
+        Initial estimate (adaptive), the same for every drive; default unity gain.
+    record : bool
+        Keep ``y``, ``r`` and ``theta`` of every seek (memory ``D S N``), for tests and
+        figures.
+
+    Returns
+    -------
+    BatchedRun
+
+    Raises
+    ------
+    BatchError
+        If the variant's guard, RLS form, acceptance rule or the inverse method is not
+        implemented for batched drives, or the batch's noise and gains do not match the settings.
+    ValueError
+        If the nonadaptive run has no ``model``.
+    InversionError
+        If the first seek's model cannot be inverted.
+    RunError
+        If a drive's measured position or RLS estimate is not finite.
     """
     s = settings = SeekSettings() if settings is None else settings
     if variant.guard not in BATCHED_GUARDS:
@@ -453,6 +687,11 @@ def run_batched(
         )
     if s.inverse_method not in BATCHED_METHODS:
         raise BatchError(f"inverse.method {s.inverse_method!r}: allowed {BATCHED_METHODS}")
+    if variant.acceptance is not None:  # it would run as plain adaptive, silently
+        raise BatchError(
+            f"{variant.name}: the acceptance supervisor (adaptive_safe) is not implemented "
+            "for batched drives; run it drive by drive (run_seeks)"
+        )
     D, S, N = batch.n_drives, s.n_seeks, s.kf + 1
     if batch.noise.shape != (D, S, N) or batch.gains.shape != (D, S):
         raise BatchError(

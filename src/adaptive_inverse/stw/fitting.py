@@ -53,6 +53,21 @@ _F = DEFAULTS["fit"]
 if TYPE_CHECKING:  # python-control only where a TransferFunction is made
     import control
 
+__all__ = [
+    "STALL_CHANGE",
+    "STALL_ITERATIONS",
+    "WEIGHTINGS",
+    "FitError",
+    "FitResult",
+    "average_frf",
+    "compile_tracks",
+    "factored_form",
+    "fit_frf",
+    "fit_from_config",
+    "fit_report",
+    "model_comparison",
+]
+
 
 @dataclass(frozen=True)
 class FitResult:
@@ -92,6 +107,7 @@ def average_frf(H, weights=None) -> tuple[np.ndarray, np.ndarray]:
     Parameters
     ----------
     H : array_like of complex, shape (n_sets, F)
+        The frequency responses (a 1-D ``H`` is one set).
     weights : array_like, shape (n_sets, F), optional
         Inverse variances; uniform if omitted.
 
@@ -122,8 +138,9 @@ def compile_tracks(H, variance, weighting: str = "track_scatter") -> tuple[np.nd
     Parameters
     ----------
     H : array_like of complex, shape (n_tracks, F)
+        The frequency response of each track.
     variance : array_like, shape (n_tracks, F)
-        Measurement variance of each track's estimate.
+        Measurement variance of each track's estimate (used by ``measurement`` only).
     weighting : {"track_scatter", "measurement", "uniform"}
         * ``track_scatter`` (default): the mean over tracks, weighted per
           line by the inverse of the tracks' scatter about it.  The scatter
@@ -137,7 +154,16 @@ def compile_tracks(H, variance, weighting: str = "track_scatter") -> tuple[np.nd
     Returns
     -------
     H_avg : ndarray of complex, shape (F,)
+        The compiled frequency response.
     weights : ndarray, shape (F,)
+        Its fit weights: for ``track_scatter`` the inverse of
+        ``mean_s |H_s - H_avg|^2 / n_tracks``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``weighting`` (not one of :data:`WEIGHTINGS`), or
+        ``track_scatter`` with fewer than 2 tracks.
     """
     H = np.atleast_2d(np.asarray(H, complex))
     if weighting == "track_scatter":
@@ -351,6 +377,14 @@ def _check_iterate(B, A, z, H, w, it, costs, max_pole_radius, cost_growth, cost_
 def factored_form(B, A, tol: float = 1e-9) -> dict:
     """``B/A`` as in eq. (10): gain times first-order and quadratic factors.
 
+    Parameters
+    ----------
+    B, A : array_like
+        Numerator and denominator, descending powers of ``z``.
+    tol : float
+        A root is one of a complex pair when ``|Im| > tol max(|root|, 1)``; the other
+        roots are taken as real (their imaginary part dropped).
+
     Returns
     -------
     dict
@@ -390,12 +424,15 @@ def fit_report(result: FitResult, freqs_hz, H_tracks, reference, nmp_tol: float 
     Parameters
     ----------
     result : FitResult
+        The fit.
     freqs_hz : array_like, shape (F,)
         The excited lines (Hz); relative errors are taken over them.
     H_tracks : array_like of complex, shape (n_tracks, F) or (F,)
         Measured frequency response of every track.
     reference : control.TransferFunction or (B, A)
-        The model the fit is compared with (the truth loop).
+        The model the fit is compared with (the truth loop); anything with a ``num``
+        attribute is read as a transfer function
+        (:func:`~adaptive_inverse.method.polynomials.tf_polys`).
     nmp_tol : float
         Zeros with ``|z| > 1 + nmp_tol`` are marked nonminimum phase.
 
@@ -405,7 +442,8 @@ def fit_report(result: FitResult, freqs_hz, H_tracks, reference, nmp_tol: float 
         ``gain``, ``numerator_factors``, ``denominator_factors`` (see
         :func:`factored_form`); ``poles``, ``zeros`` (complex arrays),
         ``zero_is_nmp`` (bool array), ``nmp_zeros``; ``max_pole_radius``;
-        ``dc_gain``; ``bandwidth_hz`` (-3 dB, :func:`model.bandwidth_hz`);
+        ``dc_gain``; ``bandwidth_hz`` (-3 dB,
+        :func:`~adaptive_inverse.method.polynomials.bandwidth_hz`);
         ``rel_error_tracks`` (per-track max relative error, shape
         (n_tracks,)), ``max_rel_error_tracks``, ``median_rel_error_tracks``
         (over all tracks and lines), ``max_rel_error_average``
@@ -443,11 +481,29 @@ def model_comparison(result: FitResult, printed, normalised) -> dict:
     """The fit next to the truth loop: a long table
     ``quantity, fitted, loop_as_written, loop_used``.
 
-    ``printed`` is the loop as written in its file (eq. 10 as printed, by
-    default), ``normalised`` the loop the synthetic STW uses (after any DC
-    rescaling); each a ``(B, A)`` pair or a transfer function.  Poles and zeros of
-    the fit are paired with the nearest ones of the loop (optimal assignment), so
-    the rows line up root by root.
+    Poles and zeros of the fit are paired with the nearest ones of the loop as
+    written (optimal assignment, ordered by the angle of the loop's roots), so the
+    rows line up root by root; with different numbers of roots each list is sorted
+    and the shorter padded with NaN.
+
+    Parameters
+    ----------
+    result : FitResult
+        The fit.
+    printed : (B, A) or control.TransferFunction
+        The loop as written in its file (eq. 10 as printed, by default).
+    normalised : (B, A) or control.TransferFunction
+        The loop the synthetic STW uses (after any DC rescaling).  Its leading gain,
+        DC gain and bandwidth fill ``loop_used``; its roots are taken to be those of
+        ``printed`` (a DC rescaling does not move them): the root rows of
+        ``loop_used`` repeat ``loop_as_written``.
+
+    Returns
+    -------
+    dict of list
+        Columns ``quantity`` (``leading_gain_b0``, ``dc_gain``, ``bandwidth_hz``, then
+        ``zero_<k>_real``/``_imag``/``_modulus`` and the same for ``pole_<k>``),
+        ``fitted``, ``loop_as_written``, ``loop_used`` (floats).
     """
     from scipy.optimize import linear_sum_assignment
 
@@ -514,8 +570,41 @@ def fit_from_config(
 ) -> FitResult:
     """:func:`fit_frf` as configured by the pipeline's ``fit`` section, at sample time ``dt``.
 
-    A :class:`FitError` is raised again with :func:`fit_hint`: the fit's keys, ``where``
-    (the seed or scenario), and the orders of ``loop`` (the loop file) when it is given.
+    ``method: pooled`` fits every track as separate rows with weights ``1/variance``;
+    otherwise the tracks are compiled into one FRF first (:func:`compile_tracks` with
+    ``fit.weighting``).
+
+    Parameters
+    ----------
+    freqs_hz : array_like, shape (F,)
+        The excited lines (Hz).
+    H_tracks : array_like of complex, shape (n_tracks, F)
+        Measured frequency response of every track.
+    variance : array_like, shape (n_tracks, F)
+        Its measurement variance.
+    fit : dict
+        The config's ``fit`` section: ``method``, ``weighting``, ``n_poles``,
+        ``n_zeros``, ``dc_constraint``, ``max_iterations``, ``tolerance``.
+    dt : float
+        Sample time (s).
+    loop : ClosedLoop, optional
+        The loop file's loop, keyword only: its orders are suggested in the error
+        message when the fit fails.
+    where : str
+        What is being fitted (the seed or scenario), keyword only: prefixes the
+        error message's hint.
+
+    Returns
+    -------
+    FitResult
+
+    Raises
+    ------
+    FitError
+        As :func:`fit_frf`'s, raised again with :func:`fit_hint`: the fit's keys,
+        ``where`` and the orders of ``loop`` when it is given.
+    ValueError
+        On inconsistent inputs (:func:`fit_frf`, :func:`compile_tracks`).
     """
     try:
         return _fit_from_config(freqs_hz, H_tracks, variance, fit, dt)

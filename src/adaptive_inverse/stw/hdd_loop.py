@@ -19,13 +19,33 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["DEFAULT_MODES", "actuator", "compensator", "hdd_closed_loop", "main"]
+
 #: (frequency Hz, damping ratio, residue relative to the rigid body)
 DEFAULT_MODES = ((4200.0, 0.02, 0.35), (7800.0, 0.015, -0.25))
 
 
 def actuator(gain: float = 6.4e7, modes=DEFAULT_MODES, amplifier_hz: float | None = 9000.0):
     """Continuous-time actuator ``P(s)`` (track per unit input); ``amplifier_hz`` None: no
-    amplifier pole."""
+    amplifier pole.
+
+    Parameters
+    ----------
+    gain : float
+        ``K``, the rigid body's gain: ``P(s) = K/s^2`` without modes and amplifier
+        (track/s^2 per unit input).
+    modes : sequence of (float, float, float)
+        Structural modes ``(f_i, zeta_i, r_i)``: frequency (Hz), damping ratio and
+        residue relative to the rigid body; each adds ``K r_i/(s^2 + 2 zeta_i w_i s +
+        w_i^2)``.  Default :data:`DEFAULT_MODES`.
+    amplifier_hz : float or None
+        Corner of the first-order power-amplifier/coil pole ``1/(s/w_a + 1)`` (Hz).
+
+    Returns
+    -------
+    control.TransferFunction
+        Continuous-time, after ``control.minreal``.
+    """
     import control  # here, not at the top: ``--help`` need not wait for python-control
 
     s = control.tf("s")
@@ -42,7 +62,28 @@ def compensator(
     kc: float, crossover_hz: float, integrator_ratio: float | None = 10.0, lead_ratio: float = 4.0
 ):
     """Lead around ``crossover_hz`` (zero at ``w_c/lead_ratio``, pole at ``lead_ratio w_c``),
-    with an integrator whose zero is at ``w_c/integrator_ratio`` (None: no integrator)."""
+    with an integrator whose zero is at ``w_c/integrator_ratio`` (None: no integrator).
+
+    ``C(s) = kc (1 + w_c/(integrator_ratio s)) (s/(w_c/lead_ratio) + 1)/(s/(lead_ratio w_c) + 1)``,
+    ``w_c = 2 pi crossover_hz``.
+
+    Parameters
+    ----------
+    kc : float
+        ``K_c``, the compensator's gain (:func:`hdd_closed_loop` sets it for a unit
+        loop gain at the crossover).
+    crossover_hz : float
+        ``f_c``, the frequency the lead is centred on (Hz).
+    integrator_ratio : float or None
+        ``w_c`` over the integrator's zero; None: no integrator.
+    lead_ratio : float
+        ``w_c`` over the lead's zero, and the lead's pole over ``w_c``.
+
+    Returns
+    -------
+    control.TransferFunction
+        Continuous-time.
+    """
     import control
 
     s = control.tf("s")
@@ -75,9 +116,26 @@ def _discrete_loop(
 def hdd_closed_loop(dt: float = 37.9e-6, crossover_hz: float = 600.0, **loop_kw):
     """``(num, den)`` of the discrete closed loop ``H = L/(1 + L)``.
 
-    Descending powers of z; ``den`` is monic.  ``loop_kw``: the compensator's
-    ``integrator_ratio`` and ``lead_ratio``, a computation delay ``delay_samples`` and the
-    actuator's ``gain``, ``modes``, ``amplifier_hz`` (defaults: the HDD-like loop above).
+    The actuator and the compensator are discretised with ZOH at ``dt``, and the
+    compensator's gain ``K_c`` is set so that ``|L| = 1`` at ``crossover_hz``.
+
+    Parameters
+    ----------
+    dt : float
+        Sample time (s).
+    crossover_hz : float
+        Open-loop crossover frequency (Hz).
+    **loop_kw
+        The compensator's ``integrator_ratio`` and ``lead_ratio`` (:func:`compensator`),
+        a computation delay ``delay_samples`` (a ``z^-1`` per sample in ``L``) and the
+        actuator's ``gain``, ``modes``, ``amplifier_hz`` (:func:`actuator`); defaults:
+        the HDD-like loop above.
+
+    Returns
+    -------
+    num, den : ndarray
+        Descending powers of ``z``; ``den`` is monic.  Leading numerator coefficients
+        below ``1e-10`` of its largest are dropped.
     """
     L1 = _discrete_loop(dt, 1.0, crossover_hz, **loop_kw)
     kc = 1.0 / abs(complex(L1(np.exp(2j * np.pi * crossover_hz * dt))))
@@ -93,7 +151,13 @@ def hdd_closed_loop(dt: float = 37.9e-6, crossover_hz: float = 600.0, **loop_kw)
 def main(argv=None) -> None:
     """Write the loop as a model file.
 
-    ``python -m adaptive_inverse.stw.hdd_loop OUT.json [--dt SECONDS]``
+    ``python -m adaptive_inverse.stw.hdd_loop OUT.json [--dt SECONDS] [--crossover-hz HZ]``
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command-line arguments (without the program name); None reads
+        ``sys.argv``.
     """
     import argparse
 

@@ -31,6 +31,21 @@ from ..config.defaults import DEFAULTS
 if TYPE_CHECKING:  # the plant (scipy.signal) only where one is simulated: the DAG imports band_hz
     from .plant import Plant
 
+__all__ = [
+    "BAND_HIGH_NYQUIST_FRACTION",
+    "FRFEstimate",
+    "Multisine",
+    "TrackFRFs",
+    "band_hz",
+    "estimate_frf",
+    "excited_lines",
+    "identify_from_config",
+    "identify_tracks",
+    "magnitude_vs_track",
+    "multisine",
+    "nearest_lines",
+]
+
 _I = DEFAULTS["identification"]
 
 #: Fraction of the Nyquist frequency where the band ends when ``band_high_hz`` is null.
@@ -71,8 +86,9 @@ class FRFEstimate:
     Attributes
     ----------
     freqs_hz : ndarray, shape (F,)
+        Frequencies of the excited lines, ``k / (P dt)`` (Hz).
     H : ndarray of complex, shape (F,)
-        ``mean_p Y_p / R``.
+        ``mean_p Y_p / R`` (track/track).
     variance : ndarray, shape (F,)
         Variance of ``H`` (of its complex value, ``E|H - E H|^2``), from the
         period-to-period scatter.
@@ -90,9 +106,13 @@ class TrackFRFs:
     Attributes
     ----------
     tracks : ndarray, shape (n_tracks,)
+        Track of each experiment.
     freqs_hz : ndarray, shape (F,)
+        Frequencies of the excited lines (Hz).
     H : ndarray of complex, shape (n_tracks, F)
+        Each track's estimate (:attr:`FRFEstimate.H`).
     variance : ndarray, shape (n_tracks, F)
+        Its variance (:attr:`FRFEstimate.variance`).
     """
 
     tracks: np.ndarray
@@ -104,7 +124,19 @@ class TrackFRFs:
 def band_hz(identification: dict, dt: float) -> tuple[float, float]:
     """The excited band of the config's ``identification`` section at sample time ``dt``.
 
-    ``band_high_hz`` null means :data:`BAND_HIGH_NYQUIST_FRACTION` of Nyquist.
+    Parameters
+    ----------
+    identification : dict
+        The config's ``identification`` section: ``band_low_hz`` and ``band_high_hz``
+        (Hz); ``band_high_hz`` null or absent means :data:`BAND_HIGH_NYQUIST_FRACTION`
+        of Nyquist.
+    dt : float
+        Sample time (s).
+
+    Returns
+    -------
+    f_lo, f_hi : float
+        The band's edges (Hz), unchecked.
     """
     high = identification.get("band_high_hz")
     if high is None:
@@ -113,7 +145,22 @@ def band_hz(identification: dict, dt: float) -> tuple[float, float]:
 
 
 def excited_lines(period_samples: int, band_hz: tuple[float, float], dt: float) -> np.ndarray:
-    """FFT lines ``k`` with ``band_hz[0] <= k/(P dt) <= band_hz[1]``, excluding DC and Nyquist."""
+    """FFT lines ``k`` with ``band_hz[0] <= k/(P dt) <= band_hz[1]``, excluding DC and Nyquist.
+
+    Parameters
+    ----------
+    period_samples : int
+        ``P``, samples per period.
+    band_hz : (float, float)
+        ``[f_lo, f_hi]`` (Hz), both ends included.
+    dt : float
+        Sample time (s).
+
+    Returns
+    -------
+    ndarray of int
+        The lines ``k``, ascending, with ``0 < k < P/2`` (empty when none lies in the band).
+    """
     P = int(period_samples)
     k = np.arange(1, (P + 1) // 2)  # strictly between DC and Nyquist
     f = k / (P * dt)
@@ -157,6 +204,12 @@ def multisine(
     -------
     Multisine
         ``signal`` of shape (P,) with zero mean and the requested rms.
+
+    Raises
+    ------
+    ValueError
+        When ``period_samples < 4``, ``rms`` is not > 0, no FFT line lies in the band,
+        ``phases`` is neither choice, or ``phases="random"`` has no ``rng``.
     """
     if int(period_samples) < 4:
         raise ValueError(f"period_samples must be >= 4, got {period_samples}")
@@ -202,6 +255,14 @@ def estimate_frf(r_period, y, n_periods: int, n_transient: int, lines, dt: float
     Returns
     -------
     FRFEstimate
+        On the lines ``lines``: ``H`` the mean over the steady-state periods of
+        ``Y_p(k)/R(k)``, ``variance`` their sample variance (``ddof=1``) over
+        ``n_periods``.
+
+    Raises
+    ------
+    ValueError
+        When ``n_periods < 2``, ``n_transient < 0`` or ``y`` has another shape.
     """
     r_period = np.asarray(r_period, float)
     y = np.asarray(y, float)
@@ -242,6 +303,8 @@ def identify_tracks(
     Parameters
     ----------
     plant : Plant
+        The synthetic STW, simulated as given (not linearised at the injection's
+        amplitude: :func:`identify_from_config` does that).
     tracks : array_like, shape (n_tracks,)
         Track of each experiment.
     seed : int
@@ -275,7 +338,20 @@ def identify_tracks(
 
 
 def nearest_lines(freqs_hz, at_hz) -> np.ndarray:
-    """Index of the line of ``freqs_hz`` nearest to each frequency of ``at_hz``."""
+    """Index of the line of ``freqs_hz`` nearest to each frequency of ``at_hz``.
+
+    Parameters
+    ----------
+    freqs_hz : array_like, shape (F,)
+        Frequencies of the lines (Hz).
+    at_hz : array_like, shape (K,)
+        The frequencies wanted (Hz).
+
+    Returns
+    -------
+    ndarray of int, shape (K,)
+        Index into ``freqs_hz`` (the first of two equally near).
+    """
     freqs_hz = np.asarray(freqs_hz, float)
     return np.abs(freqs_hz[None, :] - np.asarray(at_hz, float)[:, None]).argmin(axis=1)
 
@@ -286,8 +362,12 @@ def magnitude_vs_track(freqs_hz, H, at_hz=(100.0, 1000.0, 3000.0)) -> np.ndarray
     Parameters
     ----------
     freqs_hz : array_like, shape (F,)
+        Frequencies of the lines of ``H`` (Hz).
     H : array_like of complex, shape (n_tracks, F)
+        Frequency response of each track.
     at_hz : sequence of float, length K
+        Frequencies (Hz) read at their nearest line (:func:`nearest_lines`); default
+        100 Hz, 1 kHz and 3 kHz.
 
     Returns
     -------
@@ -303,6 +383,22 @@ def identify_from_config(plant: Plant, identification: dict, seed: int) -> Track
 
     The plant is linearised at the injection's amplitude (pivot friction,
     :meth:`~adaptive_inverse.stw.plant.Plant.identifying`).
+
+    Parameters
+    ----------
+    plant : Plant
+        The synthetic STW (at its nominal amplitude).
+    identification : dict
+        The config's ``identification`` section: ``rms`` (track), ``period_samples``,
+        the band (:func:`band_hz`), ``phases``, ``first_track`` and ``n_tracks`` (the
+        tracks ``first_track, first_track + 1, ...``), ``n_periods``, ``n_transient``.
+    seed : int
+        Seeds both the random phases (``numpy.random.default_rng(seed)``, used only
+        for ``phases="random"``) and the noise of each track (:func:`identify_tracks`).
+
+    Returns
+    -------
+    TrackFRFs
     """
     cfg = identification
     plant = plant.identifying(float(cfg["rms"]))

@@ -38,23 +38,40 @@ import numpy as np
 from ..errors import LoopFileError
 from ..method.polynomials import is_nmp
 
+__all__ = [
+    "MAX_FILE_BYTES",
+    "MAX_NAME",
+    "MAX_ORDER",
+    "PACKAGE_DATA",
+    "STATED_DC_TOL",
+    "ClosedLoop",
+    "LoopFileError",
+    "find_loop_file",
+    "load_closed_loop",
+    "write_closed_loop",
+]
+
 
 @dataclass(frozen=True)
 class ClosedLoop:
     """A discrete-time SISO closed loop ``H = num/den``.
 
+    Made by :func:`load_closed_loop`, which checks the file; constructing one directly
+    checks nothing (``den`` is taken as given: monic, stable, strictly proper).
+
     Attributes
     ----------
     num, den : ndarray
-        Descending powers of ``z``; ``den`` monic, no leading zeros.
+        Coefficients in descending powers of ``z``; ``den`` monic, no leading zeros.
     dt : float
-        Sample time (s).
+        Sample time ``T`` (s).
     name : str
-        What the loop is (from the file's ``name``, else the file name).
+        What the loop is (from the file's ``name``, else the file name); default
+        ``"closed loop"``.
     dc_gain_file : float
-        ``H(1)`` of the coefficients as written in the file.
+        ``H(1)`` of the coefficients as written in the file (default 1).
     dc_scale : float
-        Factor applied to ``num`` (1 when the DC gain was kept).
+        Factor applied to ``num`` (1, the default, when the DC gain was kept).
     """
 
     num: np.ndarray
@@ -76,20 +93,25 @@ class ClosedLoop:
 
     @property
     def relative_degree(self) -> int:
+        """``n - m``, the delay of the loop's impulse response (samples)."""
         return self.order - self.n_zeros
 
     @property
     def nyquist_hz(self) -> float:
+        """``1/(2T)`` (Hz)."""
         return 0.5 / self.dt
 
     @property
     def dc_gain(self) -> float:
+        """``H(1)`` of the loop as used (after any rescaling)."""
         return float(np.polyval(self.num, 1.0) / np.polyval(self.den, 1.0))
 
     def poles(self) -> np.ndarray:
+        """Roots of ``den`` (of the expanded polynomial)."""
         return np.roots(self.den)
 
     def zeros(self) -> np.ndarray:
+        """Roots of ``num``."""
         return np.roots(self.num)
 
     def nmp_zeros(self) -> np.ndarray:
@@ -190,14 +212,27 @@ PACKAGE_DATA = Path(__file__).resolve().parents[1] / "data"
 def find_loop_file(path, *roots) -> str:
     """``plant.model_file`` as the path to read.
 
-    A relative path is looked up in the working directory first, then in each
-    of ``roots`` in turn: the workflow's own directory when it runs as a
-    Snakemake module from another directory (so that a deployed config's
-    ``data/paper_model.json`` names the loop shipped with the workflow), or
-    the package (:data:`PACKAGE_DATA`'s parent) for the API.  A path found
-    nowhere is returned as given, so that :func:`load_closed_loop` names it.
-    Inside the working directory the path stays relative (as the pipeline's
-    rules name it); elsewhere it is absolute.
+    Nothing is read or checked here: a path found nowhere is returned as given,
+    so that :func:`load_closed_loop` names it.
+
+    Parameters
+    ----------
+    path : path-like
+        The configured path.  An absolute path, or a relative one that exists
+        in the working directory, is returned unchanged.
+    *roots : path-like
+        Directories in which a relative path not in the working directory is
+        looked up, in turn: the workflow's own directory when it runs as a
+        Snakemake module from another directory (so that a deployed config's
+        ``data/paper_model.json`` names the loop shipped with the workflow),
+        or the package (:data:`PACKAGE_DATA`'s parent) for the API.
+
+    Returns
+    -------
+    str
+        The path to read.  A path found under a root stays relative when it
+        lies inside the working directory (as the pipeline's rules name it);
+        elsewhere it is absolute.
     """
     path = Path(path)
     if path.is_absolute() or path.exists():
@@ -218,17 +253,35 @@ def load_closed_loop(path, normalise_dc: bool = False, honour_stated: bool = Tru
     Parameters
     ----------
     path : path-like
+        The JSON file, in either layout (a regular file of at most
+        :data:`MAX_FILE_BYTES`, UTF-8 with an optional BOM).
     normalise_dc : bool
         Rescale the numerator so that ``H(1) = 1`` (otherwise the file's
         stated DC gain, if it states one, else the coefficients' own).
+        Takes precedence over ``stated.dc_gain``, which is then not checked
+        against :data:`STATED_DC_TOL`.
     honour_stated : bool
         False keeps the coefficients exactly as written even when the file
         states another DC gain (eq. 10 "as printed").
 
+    Returns
+    -------
+    ClosedLoop
+        ``num``, ``den`` divided by the denominator's leading coefficient
+        (``den`` monic), ``num`` rescaled to the target DC gain if there is
+        one; ``name`` the file's (whitespace collapsed) or the file's stem.
+
     Raises
     ------
     LoopFileError
-        With the file, what is wrong and how to fix it.
+        With the file, what is wrong and how to fix it: not a readable UTF-8
+        regular file, not JSON, keys of neither or both layouts, coefficients
+        that are not finite real numbers, a sample time not > 0, an all-zero
+        polynomial, more than :data:`MAX_ORDER` poles, not strictly proper,
+        unstable (as factored or as the expanded polynomial), a DC gain that
+        is zero, non-finite or negative, a ``stated.dc_gain`` that is not a
+        finite nonzero number or is more than :data:`STATED_DC_TOL` from
+        ``H(1)``, a name longer than :data:`MAX_NAME`.
     """
     path = Path(path)
     if path.exists() and not path.is_file():  # a FIFO blocks the read, a device never ends
@@ -368,7 +421,22 @@ def load_closed_loop(path, normalise_dc: bool = False, honour_stated: bool = Tru
 
 
 def write_closed_loop(path, num, den, dt: float, name: str | None = None) -> None:
-    """Write a loop in the ``num``/``den``/``dt`` layout (descending powers of ``z``)."""
+    """Write a loop in the ``num``/``den``/``dt`` layout (descending powers of ``z``).
+
+    Nothing is checked: :func:`load_closed_loop` checks the file when it is read.
+
+    Parameters
+    ----------
+    path : path-like
+        The JSON file to write (overwritten).
+    num, den : array_like
+        Numerator and denominator coefficients in descending powers of ``z``,
+        written as floats as given (not normalised).
+    dt : float
+        Sample time (s).
+    name : str, optional
+        The loop's ``name``; omitted from the file when None or empty.
+    """
     data = {
         "num": [float(c) for c in np.asarray(num, float)],
         "den": [float(c) for c in np.asarray(den, float)],

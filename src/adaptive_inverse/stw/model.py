@@ -16,13 +16,28 @@ from .loop import load_closed_loop
 if TYPE_CHECKING:  # python-control is imported only where a TransferFunction is made
     import control
 
+__all__ = ["DEFAULT_MODEL_FILE", "load_paper_model_data", "paper_model"]
+
 #: eq. (10) as printed, with its sample time: the package's copy of ``data/paper_model.json``
 #: (in a source checkout, a link to it).
 DEFAULT_MODEL_FILE = Path(__file__).resolve().parents[1] / "data" / "paper_model.json"
 
 
 def load_paper_model_data(path: str | Path = DEFAULT_MODEL_FILE) -> dict:
-    """Read eq. (10) as printed from ``data/paper_model.json``."""
+    """Read eq. (10) as printed from ``data/paper_model.json``.
+
+    Parameters
+    ----------
+    path : path-like
+        The JSON file (default :data:`DEFAULT_MODEL_FILE`).
+
+    Returns
+    -------
+    dict
+        The file's JSON object as read (``gain``, ``numerator_factors``,
+        ``denominator_factors``, ``sample_time_s``, ...), unchecked: use
+        :func:`~adaptive_inverse.stw.loop.load_closed_loop` for a checked loop.
+    """
     with open(path) as fh:
         return json.load(fh)
 
@@ -41,7 +56,10 @@ def paper_model(
         loop (the synthetic STW, the ideal response); the printed one is kept
         for comparison tables.
     path : path-like
-        The JSON file holding the printed factors and the sample time.
+        The JSON file holding the printed factors and the sample time
+        (default :data:`DEFAULT_MODEL_FILE`), read and checked by
+        :func:`~adaptive_inverse.stw.loop.load_closed_loop`; its
+        ``stated.dc_gain`` is not applied.
 
     Returns
     -------

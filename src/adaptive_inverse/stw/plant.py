@@ -50,6 +50,24 @@ from .model import DEFAULT_MODEL_FILE
 if TYPE_CHECKING:  # python-control only where a TransferFunction is returned
     import control
 
+__all__ = [
+    "LOOP_KEYS",
+    "SEEK_AMPLITUDE",
+    "SMALL_AMPLITUDE",
+    "Plant",
+    "PlantParams",
+    "SeekMaps",
+    "dahl_describing_function",
+    "encoder_gain",
+    "identification_amplitude",
+    "narrowband_disturbance",
+    "params_from_config",
+    "pivot_factor",
+    "pivot_resonance",
+    "plant_from_config",
+    "structural_mode",
+]
+
 _P = DEFAULTS["plant"]
 
 #: Config keys of the ``plant`` section that choose the loop rather than its variations.
@@ -105,6 +123,18 @@ class PlantParams:
 
     The frequencies are checked against the loop's Nyquist frequency by
     :class:`Plant`, which knows the sample time.
+
+    Raises
+    ------
+    ValueError
+        Naming every parameter out of range: ``k0 <= 0``, ``delta`` not in
+        ``[0, k0)``, ``encoder_period <= 0``, a non-finite phase, ``loop_gain``
+        not in ``(0, 2]``, negative ``sensor_noise``, ``quantisation``,
+        ``mode_freq_hz``, ``pivot_freq_hz`` or ``disturbance_rms``, ``mode_zero_freq_hz <= 0``
+        with the mode on, ``mode_damping <= 0``, ``pivot_breakaway <= 0``,
+        ``pivot_damping`` or ``disturbance_damping`` not in ``(0, 1)``,
+        ``pivot_reference_rms <= 0``, ``loop_gain_drift`` not in ``(-0.5, 0.5)``,
+        ``disturbance_freq_hz <= 0``.
     """
 
     encoder_gain_offset: float = _P["encoder_gain_offset"]
@@ -172,7 +202,18 @@ SEEK_AMPLITUDE = 0.5
 
 def identification_amplitude(rms: float) -> float:
     """Equivalent sinusoidal amplitude (track) of a multisine of ``rms`` track:
-    the amplitude of a sinusoid with the same rms, ``sqrt(2) rms``."""
+    the amplitude of a sinusoid with the same rms, ``sqrt(2) rms``.
+
+    Parameters
+    ----------
+    rms : float
+        Rms of the injected multisine (track).
+
+    Returns
+    -------
+    float
+        ``sqrt(2) rms`` (track).
+    """
     return float(np.sqrt(2.0) * rms)
 
 
@@ -188,10 +229,24 @@ def dahl_describing_function(a, n: int = 4096) -> tuple[np.ndarray, np.ndarray]:
     Dahl's model (rate-independent, exponent 1): ``dF/dx = sigma0 (1 - F sgn(dx)/F_c)``,
     ``x_b = F_c/sigma0``.  On the rising branch from ``(-A, -F_0)``,
     ``F = F_c - (F_c + F_0) exp(-(x + A)/x_b)``, and ``F_0 = F_c tanh(a)`` closes the
-    loop.  Returns ``(g, eta)``: the in-phase stiffness over ``sigma0`` and the loss
-    factor (quadrature over in-phase part) of the fundamental.  ``g -> 1``, ``eta -> 0``
-    as ``a -> 0`` (a spring; below :data:`SMALL_AMPLITUDE` the series); ``g eta -> 4/(pi a)``
-    as ``a -> inf`` (Coulomb friction).
+    loop.  ``g -> 1``, ``eta -> 0`` as ``a -> 0`` (a spring; below
+    :data:`SMALL_AMPLITUDE` the series); ``g eta -> 4/(pi a)`` as ``a -> inf``
+    (Coulomb friction).
+
+    Parameters
+    ----------
+    a : float or 1-D array_like
+        ``A/x_b``, the motion amplitude over the break-away displacement
+        (dimensionless, > 0).
+    n : int
+        Points of the midpoint quadrature over one cycle of ``theta`` (for ``a`` at or
+        above :data:`SMALL_AMPLITUDE`).
+
+    Returns
+    -------
+    g, eta : ndarray, shape (len(a),) (a float gives shape (1,))
+        The in-phase stiffness of the fundamental over ``sigma0``, and its loss
+        factor (quadrature over in-phase part).
     """
     a = np.atleast_1d(np.asarray(a, float))
     small = a < SMALL_AMPLITUDE  # the quadrature cancels there: the series is exact to O(a^4)
@@ -216,7 +271,21 @@ def dahl_describing_function(a, n: int = 4096) -> tuple[np.ndarray, np.ndarray]:
 def pivot_resonance(params: PlantParams, amplitude: float) -> tuple[float, float]:
     """``(f, zeta)`` of the pivot's pre-sliding resonance at a motion amplitude (track):
     ``f = f0 sqrt(g)``, ``zeta = pivot_damping + eta/2`` (the friction's hysteresis
-    loss as equivalent viscous damping at the resonance)."""
+    loss as equivalent viscous damping at the resonance).
+
+    Parameters
+    ----------
+    params : PlantParams
+        ``f0 = pivot_freq_hz``, ``pivot_breakaway`` and ``pivot_damping`` are used.
+    amplitude : float
+        ``A``, the motion's sinusoidal amplitude (track); ``(g, eta)`` are
+        :func:`dahl_describing_function` at ``A/pivot_breakaway``.
+
+    Returns
+    -------
+    f, zeta : float
+        Resonance frequency (Hz) and damping ratio.
+    """
     g, eta = dahl_describing_function(amplitude / params.pivot_breakaway)
     return float(params.pivot_freq_hz * np.sqrt(g[0])), float(params.pivot_damping + eta[0] / 2)
 
@@ -234,6 +303,23 @@ def pivot_factor(params: PlantParams, dt: float, amplitude: float | None):
     loop gain below the resonance, by about ``(w_r^2 - w_A^2)/w^2`` well above it.
     Tustin, prewarped at ``w_A``.  ``(1, 1)`` without friction, for ``amplitude``
     None and at the reference amplitude itself.
+
+    Parameters
+    ----------
+    params : PlantParams
+        The pivot's parameters (``pivot_freq_hz = 0``: no friction);
+        ``pivot_reference_rms`` gives the reference amplitude
+        (:func:`identification_amplitude`).
+    dt : float
+        Sample time (s).
+    amplitude : float or None
+        ``A``, the motion's sinusoidal amplitude (track).
+
+    Returns
+    -------
+    num, den : ndarray
+        Descending powers of ``z``, ``den`` monic; ``(array([1.]), array([1.]))``
+        in the three cases above.
     """
     one = (np.ones(1), np.ones(1))
     a_ref = identification_amplitude(params.pivot_reference_rms)
@@ -248,7 +334,24 @@ def pivot_factor(params: PlantParams, dt: float, amplitude: float | None):
 
 
 def encoder_gain(track, params: PlantParams) -> np.ndarray:
-    """``k(x) = k0 + delta sin(2 pi x / period + phase)`` at track(s) ``x``."""
+    """``k(x) = k0 + delta sin(2 pi x / period + phase)`` at track(s) ``x``.
+
+    The track is reduced modulo the period first, so that every visit of a track
+    phase gives bit-identical gains.
+
+    Parameters
+    ----------
+    track : float or array_like
+        ``x``, the track(s).
+    params : PlantParams
+        ``k0 = encoder_gain_offset``, ``delta = encoder_gain_variation``,
+        ``period = encoder_period`` (tracks), ``phase = encoder_phase_deg`` (degrees).
+
+    Returns
+    -------
+    ndarray
+        The encoder gain at each track (shape of ``track``).
+    """
     # reduce modulo the period first, so every visit of a track phase gives
     # bit-identical gains (seek runs cache one seek map per distinct gain)
     x = np.mod(np.asarray(track, float), params.encoder_period)
@@ -264,6 +367,22 @@ def structural_mode(params: PlantParams, dt: float) -> tuple[np.ndarray, np.ndar
     the warped sample time ``2 tan(w_p T/2)/w_p``, the arithmetic of
     ``control.sample_system(..., method="tustin", prewarp_frequency=w_p)``
     (tested equal), without importing python-control.  ``den`` is monic.
+
+    ``M(s) = (s^2/w_z^2 + 2 zeta s/w_z + 1)/(s^2/w_p^2 + 2 zeta s/w_p + 1)``.
+
+    Parameters
+    ----------
+    params : PlantParams
+        ``w_p = 2 pi mode_freq_hz``, ``w_z = 2 pi mode_zero_freq_hz``,
+        ``zeta = mode_damping`` (the same damping for poles and zeros).
+    dt : float
+        Sample time (s).
+
+    Returns
+    -------
+    num, den : ndarray
+        Descending powers of ``z``; ``(array([1.]), array([1.]))`` when
+        ``mode_freq_hz = 0`` (no mode).
     """
     if params.mode_freq_hz == 0:
         return np.ones(1), np.ones(1)
@@ -291,8 +410,16 @@ class SeekMaps:
     """Linear map of one seek of ``N`` samples at a fixed encoder gain.
 
     With ``u = [x0; r; v]`` (state, reference, noise; length ``nx + 2N``):
-    ``y = out @ u`` (N,) and ``x_N = end @ u`` (nx,).  ``equilibrium`` is the
-    state at rest with ``r = 1``.
+    ``y = out @ u`` (N,) and ``x_N = end @ u`` (nx,).  Made by :meth:`Plant.seek_maps`.
+
+    Attributes
+    ----------
+    out : ndarray, shape (N, nx + 2N)
+        Map from ``u`` to the measured positions ``y_m`` of the seek (track).
+    end : ndarray, shape (nx, nx + 2N)
+        Map from ``u`` to the state after the seek, ``x_N``.
+    equilibrium : ndarray, shape (nx,)
+        The state at rest with ``r = 1`` (and ``v = 0``).
     """
 
     out: np.ndarray
@@ -338,9 +465,26 @@ def modal_coordinates(F, g, h):
 class Plant:
     """The synthetic STW: a closed-loop model plus :class:`PlantParams`.
 
-    ``nominal`` is the closed loop it is built on (a :class:`ClosedLoop` or a
-    discrete-time ``control.TransferFunction``; default the DC-normalised
-    eq. 10); its sample time is the plant's.
+    Attributes
+    ----------
+    params : PlantParams
+        The STW's encoder, noise, structural-mode, pivot, drift and disturbance
+        parameters (default: the schema's).
+    nominal : ClosedLoop or control.TransferFunction
+        The closed loop it is built on (a discrete-time transfer function if not
+        a :class:`ClosedLoop`; default eq. 10 from :data:`DEFAULT_MODEL_FILE`
+        with its stated unity DC gain); its sample time is the plant's.
+    amplitude : float or None
+        Amplitude (track) of the motion the loop is linearised at (pivot
+        friction, :func:`pivot_factor`); None: the nominal loop's (the
+        reference identification's).
+
+    Raises
+    ------
+    ValueError
+        When the nominal loop's sample time is not finite and > 0, or a frequency
+        in use (:meth:`PlantParams.frequencies_hz`) is at or above its Nyquist
+        frequency.
     """
 
     params: PlantParams = field(default_factory=PlantParams)
@@ -521,14 +665,36 @@ class Plant:
         return self.quantise(y)
 
     def with_params(self, **changes) -> Plant:
+        """The plant with some :class:`PlantParams` fields replaced (checked again)."""
         return replace(self, params=replace(self.params, **changes))
 
 
 def plant_from_config(plant: dict, loop_file) -> Plant:
     """The synthetic STW of the config's ``plant`` section, on the loop in ``loop_file``.
 
-    ``loop_file`` is passed explicitly (the rule's declared input), never
-    read from the config, so that every file a result depends on is declared.
+    Parameters
+    ----------
+    plant : dict
+        The config's ``plant`` section: ``normalise_dc`` (default False) is passed to
+        :func:`~adaptive_inverse.stw.loop.load_closed_loop`, the other keys but
+        :data:`LOOP_KEYS` become the :class:`PlantParams`.  ``model_file`` is not read.
+    loop_file : path-like
+        The closed-loop file, passed explicitly (the rule's declared input), never
+        read from the config, so that every file a result depends on is declared.
+
+    Returns
+    -------
+    Plant
+
+    Raises
+    ------
+    LoopFileError
+        When the loop file is not a valid loop.
+    ValueError
+        When a parameter is out of range, or a frequency is at or above the loop's
+        Nyquist frequency.
+    TypeError
+        When the section holds a key that is not a :class:`PlantParams` field.
     """
     loop = load_closed_loop(loop_file, normalise_dc=bool(plant.get("normalise_dc", False)))
     return Plant(params=params_from_config(plant), nominal=loop)
@@ -536,13 +702,55 @@ def plant_from_config(plant: dict, loop_file) -> Plant:
 
 def params_from_config(plant: dict) -> PlantParams:
     """The :class:`PlantParams` of the config's ``plant`` section (the keys that are
-    not :data:`LOOP_KEYS`); ``ValueError`` names the keys out of range."""
+    not :data:`LOOP_KEYS`).
+
+    Parameters
+    ----------
+    plant : dict
+        The config's ``plant`` section.
+
+    Returns
+    -------
+    PlantParams
+
+    Raises
+    ------
+    ValueError
+        Naming the keys out of range.
+    TypeError
+        When the section holds a key that is not a :class:`PlantParams` field.
+    """
     return PlantParams(**{k: v for k, v in plant.items() if k not in LOOP_KEYS})
 
 
 def narrowband_disturbance(rng, n_samples, rms, freq_hz, damping, dt) -> np.ndarray:
     """White noise through a resonance ``w^2/(s^2 + 2 z w s + w^2)`` (matched),
-    scaled so its stationary rms equals ``rms`` (track)."""
+    scaled so its stationary rms equals ``rms`` (track).
+
+    The resonance is discretised by matching its poles, ``exp(s_p dt)``, with a
+    numerator that keeps unity DC gain; the filter runs over a burn-in of
+    ``min(5/(z w dt) + 10, 100000)`` samples first, which are dropped.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Source of the white noise (``n_samples`` + burn-in standard normals).
+    n_samples : int
+        Length of the disturbance (samples).
+    rms : float
+        Stationary rms of the disturbance (track).
+    freq_hz : float
+        Resonance frequency ``w/(2 pi)`` (Hz).
+    damping : float
+        ``z``, the resonance's damping ratio, in ``(0, 1)``.
+    dt : float
+        Sample time (s).
+
+    Returns
+    -------
+    ndarray, shape (n_samples,)
+        The disturbance (track).
+    """
     w = 2 * np.pi * freq_hz
     poles = np.exp(dt * w * (-damping + 1j * np.sqrt(1 - damping**2)))
     a = np.real(np.poly([poles, np.conj(poles)]))

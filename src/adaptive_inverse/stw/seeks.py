@@ -36,13 +36,12 @@ The loop of :func:`run_seeks` reads like Fig. 6 and 7: per seek it takes
 ``r`` from the :class:`SeekCommand` (the inverse held over the seek, with the
 carried tail), runs the :class:`PlantLoop`, and, if adaptive, hands the
 prefiltered signals in regressor units to the estimator
-(:mod:`.estimators`), then re-inverts its model for the next seek.
+(:mod:`~adaptive_inverse.method.estimators`), then re-inverts its model for the next seek.
 """
 
 from __future__ import annotations
 
-import json
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -64,6 +63,21 @@ from ..method.settling import settling_time
 from ..method.structure import Structure, monitor_run
 from .plant import Plant
 
+__all__ = [
+    "MAX_INVERSE_FAILURES",
+    "PlantLoop",
+    "RLS_FORM_NAMES",
+    "RunError",
+    "SeekCommand",
+    "SeekRun",
+    "SeekSettings",
+    "Variant",
+    "ideal_response",
+    "ideal_settling_time",
+    "paper_variant",
+    "run_seeks",
+]
+
 _D = DEFAULTS
 
 #: A run fails when more than this fraction of its seeks could not re-invert
@@ -78,11 +92,13 @@ class Variant:
     Attributes
     ----------
     name : str
+        The variant's name (one of :data:`VARIANTS`), recorded in its :class:`SeekRun`.
     adaptive : bool
         RLS + re-inversion after every seek (Section IV) or a fixed inverse.
     prefilter_order, prefilter_corner_hz : int, float
         Butterworth low-pass prefilters on ``r`` and ``y`` before RLS
-        (Section V-B); order 0 disables them ("set to 1", Section V-A).
+        (Section V-B): the order and the corner frequency (Hz); order 0 disables them
+        ("set to 1", Section V-A).
     prefilter_initial_state : {"rest", "zero"}
         The prefilters' memories when adaptation starts: at the arm's rest
         position, or cleared (:meth:`prefilter_rest`).
@@ -93,33 +109,55 @@ class Variant:
     forgetting : float
         ``lambda`` in (0, 1] (eq. 15-16); the paper uses 1.
     p0 : float
-        ``P0 = p0 I`` in the units of the regressor (see :mod:`.rls`).
+        ``P0 = p0 I`` in the units of the regressor (see :mod:`~adaptive_inverse.method.rls`),
+        ``p0 > 0``.
     regressor : {"relative", "absolute"}
+        The units of the signals handed to the RLS (:meth:`to_regressor_units`): tracks
+        relative to each seek's start track, or absolute encoder counts.
     encoder_offset_tracks, counts_per_track : float
-        Used by ``regressor="absolute"``.
+        Used by ``regressor="absolute"``: the offset (tracks) added to the absolute
+        position, so that track 0 reads ``encoder_offset_tracks * counts_per_track``
+        counts, and the encoder counts per track.
     guard : {"none", "structural"}
-        Check each new estimate before inverting it (:mod:`.guards`); an
+        Check each new estimate before inverting it (:mod:`~adaptive_inverse.method.guards`); an
         estimate that fails keeps the held inverse.  The paper: none.
     guard_pole_radius, guard_zero_margin, guard_cancellation : float
-        Thresholds of the structural check.
+        Thresholds of the structural check
+        (:func:`~adaptive_inverse.method.guards.structural_problem`): the
+        largest pole modulus allowed, the smallest distance of a zero's modulus from 1,
+        and the smallest pole-zero distance.  ``guard_cancellation`` is also the
+        structure monitor's and ``adaptive_safe``'s cancellation threshold.
     leak, leak_seeks, leak_start : float, float, int
         Leakage (not in the paper; 0 = off): after every seek from
         ``leak_start`` on, ``theta`` moves a fraction ``leak`` towards its
         exponential average over ``leak_seeks`` seeks.  A remedy for the slow
         degradation of covariance resetting over long runs (the long-run study).
-    rls_form : {"square_root", "covariance"}
+    rls_form : {"square_root", "covariance", "fixed_covariance"}
         The RLS arithmetic (``rls.form``): the per-seek square-root least-squares
         form (this study's default), or the paper's per-sample covariance form,
-        eq. (14)-(16).  Both minimise the same cost.
+        eq. (14)-(16).  Both minimise the same cost.  ``fixed_covariance`` (set by
+        ``adaptive_fixed_covariance``): ``P`` held at ``P(covariance_reset_seek, k_f)``,
+        eq. (14)-(15) only.  Mapped to an estimator by :data:`RLS_FORM_NAMES`.
     acceptance : AcceptanceRule or None
         ``adaptive_safe`` (not in the paper): which estimates the seeks hold
-        (:mod:`.acceptance`); None re-inverts every estimate, as the paper does.
+        (:mod:`~adaptive_inverse.method.acceptance`); None re-inverts every estimate, as the paper
+        does.
     online_d : tuple of int
         ``adaptive_online_d`` (the paper's [14]): the trajectory's ``d`` values the next seek
         may use, chosen after every seek from ``online_d_from - 1`` on from the estimate
-        (:func:`.online_d.choose_d`); empty: ``d`` fixed (``SeekSettings.d``).
+        (:func:`~adaptive_inverse.method.online_d.choose_d`); empty: ``d`` fixed
+        (``SeekSettings.d``).
     online_d_from : int
-        The first seek whose ``d`` is chosen.
+        The first seek (1-based, ``>= 2``) whose ``d`` is chosen.
+
+    Raises
+    ------
+    ValueError
+        If a value is out of range: ``leak`` not in [0, 1), ``leak_seeks`` or
+        ``leak_start`` below 1, an unknown ``guard``, ``rls_form``, ``regressor`` or
+        ``prefilter_initial_state``, ``forgetting`` not in (0, 1], ``p0 <= 0``, a negative
+        ``prefilter_order``, a corner ``<= 0`` with the prefilters on, an ``online_d``
+        value below 1 or ``online_d_from < 2``.
     """
 
     name: str
@@ -196,7 +234,8 @@ class Variant:
         return -self.encoder_offset_tracks if self.regressor == "absolute" else 0.0
 
     def to_regressor_units(self, sig, start: float):
-        """Absolute positions (tracks) of one seek in the regressor's units."""
+        """Absolute positions (tracks) of one seek, starting at ``start``, in the regressor's
+        units (``"relative"``: ``sig`` itself, shifted in place)."""
         if self.regressor == "relative":
             sig -= start
             return sig
@@ -204,7 +243,27 @@ class Variant:
 
 
 def paper_variant(name: str, **overrides) -> Variant:
-    """The runs of the paper and this study's, by name (:data:`VARIANTS`)."""
+    """The runs of the paper and this study's, by name (:data:`VARIANTS`).
+
+    Parameters
+    ----------
+    name : str
+        The variant: ``nonadaptive``, ``adaptive_baseline``, ``adaptive_lpf``,
+        ``adaptive_lpf_reset`` (the paper's four), ``adaptive_safe``,
+        ``adaptive_fixed_covariance`` or ``adaptive_online_d``.
+    **overrides
+        :class:`Variant` fields that replace the variant's own settings and the defaults.
+
+    Returns
+    -------
+    Variant
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not a known variant (or an override is out of range,
+        :class:`Variant`).
+    """
     lpf = dict(prefilter_order=_D["prefilter"]["order"])
     base = {
         "nonadaptive": dict(adaptive=False),
@@ -232,11 +291,35 @@ def paper_variant(name: str, **overrides) -> Variant:
 class SeekSettings:
     """Settings shared by all variants (defaults: the config schema's).
 
-    ``n_seeks`` seeks of ``kf + 1`` samples; ``d`` of eq. (1); ``taylor_order``
-    ``m_T`` of eq. (8) and the ``inverse_method`` (:mod:`.nmp_inverses`; the paper's:
-    ``taylor``); settling ``window`` (track); orders ``n, m`` of the RLS
-    estimate (eq. 12-13; the config's ``fit.n_poles``, ``fit.n_zeros``);
-    ``tail_seeks``: how many seeks each seek's ``r`` contribution is carried.
+    Attributes
+    ----------
+    n_seeks : int
+        Number of consecutive single-track seeks ``S`` (>= 1).
+    kf : int
+        Last sample of a seek: each seek has ``kf + 1`` samples (``kf > n``).
+    d : int
+        ``d`` of the desired trajectory, eq. (1) (samples, >= 1).
+    taylor_order : int
+        ``m_T`` of eq. (8) (>= 0).
+    inverse_method : str
+        The inverse (one of :data:`~adaptive_inverse.method.nmp_inverses.METHODS`; the paper's:
+        ``taylor``).
+    window : float
+        Half-width of the settling band (track, > 0).
+    n, m : int
+        Orders of the RLS estimate, poles and zeros (eq. 12-13; the config's
+        ``fit.n_poles``, ``fit.n_zeros``), ``0 <= m < n``.
+    tail_seeks : int
+        How many seeks each seek's ``r`` contribution is carried (>= 1), the seek itself
+        included.
+    first_track : int
+        Target track of the first seek: seek ``i`` (1-based) moves from track
+        ``first_track + i - 2`` to ``first_track + i - 1``.
+
+    Raises
+    ------
+    ValueError
+        If a setting is out of the ranges above, or ``inverse_method`` is unknown.
     """
 
     n_seeks: int = _D["seeks"]["n_seeks"]
@@ -272,27 +355,48 @@ class SeekRun:
     Attributes
     ----------
     variant : str
-    track : (S,) int -- target track of each seek
+        The :class:`Variant`'s name.
+    track : (S,) int
+        Target track of each seek.
     encoder_gain : (S,) float
-    y, r : (S, N) float -- measured position and closed-loop input, relative
-        to the seek's start track (tracks)
-    settling : (S,) int, censored : (S,) bool -- see :func:`settling_time`
-    n_nmp : (S,) int -- NMP zeros of the inverse used in the seek
-    inverse_failed : (S,) bool -- the estimate could not be inverted after
-        the previous seek, so the previous inverse was kept
-    estimate_rejected : (S,) bool -- the guard rejected the estimate after the
-        previous seek, so the previous inverse was kept
-    theta : (S, n+m+1) float -- ``theta_hat(i, kf)`` (NaN if nonadaptive)
-    p_trace : (S,) float -- trace of ``P(i, kf)`` in regressor units (NaN if
-        nonadaptive): how much the estimator can still move
-    k_p : (S,) int -- the delay ``k_p`` (eq. 7) of the inverse used in the seek
-    cancelled_pairs, estimate_nmp, structure_changed : (S,) -- the structure monitor
-        (:mod:`.structure`): nearly cancelled pairs of the held model, NMP zeros of the
-        estimate after the seek (-1 nonadaptive), the held model's structure differs from
-        the identified model's (all False without one: ``meta["structure_reference"]``)
-    fixed_held : (S,) bool -- ``adaptive_safe``: the seek held the fixed inverse
-    trajectory_d : (S,) int -- the ``d`` of eq. (1) each seek was commanded with
-    meta : dict -- seed, RLS form, orders, number of distinct seek maps
+        The loop gain factor of each seek (:meth:`.plant.Plant.seek_gain`).
+    y, r : (S, N) float
+        Measured position and closed-loop input, relative to the seek's start track
+        (tracks).
+    settling : (S,) int
+        Settling time (samples) in the band ``SeekSettings.window``, see
+        :func:`settling_time`.
+    censored : (S,) bool
+        The seek had not settled by its last sample (see :func:`settling_time`).
+    n_nmp : (S,) int
+        NMP zeros of the inverse used in the seek.
+    inverse_failed : (S,) bool
+        The estimate could not be inverted after the previous seek, so the previous
+        inverse was kept.
+    estimate_rejected : (S,) bool
+        The guard (or ``adaptive_safe``'s supervisor) rejected the estimate after the
+        previous seek, so the previous inverse was kept.
+    theta : (S, n+m+1) float
+        ``theta_hat(i, kf)`` (NaN if nonadaptive).
+    p_trace : (S,) float
+        Trace of ``P(i, kf)`` in regressor units (NaN if nonadaptive): how much the
+        estimator can still move.
+    k_p : (S,) int
+        The delay ``k_p`` (eq. 7) of the inverse used in the seek.
+    cancelled_pairs, estimate_nmp, structure_changed : (S,) int, int, bool
+        The structure monitor (:mod:`~adaptive_inverse.method.structure`): nearly cancelled pairs
+        of the held
+        model, NMP zeros of the estimate after the seek (-1 nonadaptive), the held
+        model's structure differs from the identified model's (all False without one:
+        ``meta["structure_reference"]``).
+    fixed_held : (S,) bool
+        ``adaptive_safe``: the seek held the fixed inverse.
+    trajectory_d : (S,) int
+        The ``d`` of eq. (1) each seek was commanded with.
+    meta : dict
+        Seed, RLS form, orders, guard, number of distinct seek maps, and whether the run
+        had a structure reference, an acceptance rule, on-line ``d`` or arithmetic
+        statistics.
     """
 
     variant: str
@@ -322,6 +426,17 @@ class SeekCommand:
     Each seek's ``y_d`` (eq. 1) passes through the inverse held in that seek;
     the unfinished transient of its contribution (its difference from the
     inverse's DC gain) is carried into the next ``tail_seeks - 1`` seeks.
+    No inverse is held until :meth:`invert` or :meth:`hold` is called.
+
+    Parameters
+    ----------
+    settings : SeekSettings
+        Its ``kf`` (seek length ``N = kf + 1`` samples), ``tail_seeks`` (the carried tail,
+        ``N * tail_seeks`` samples), ``d`` (the trajectory, eq. 1, until :meth:`use_d`),
+        ``inverse_method`` and ``taylor_order`` (what :meth:`invert` computes).
+    coefficients : callable, optional
+        ``coefficients(inverse) -> inverse``: how each held inverse's coefficients are
+        stored (e.g. rounded to a DSP's words); default None: float64 as computed.
     """
 
     def __init__(self, settings: SeekSettings, coefficients=None):
@@ -347,7 +462,8 @@ class SeekCommand:
 
     def hold(self, inverse: Inverse) -> None:
         """Use ``inverse`` from the next seek on: its response to ``y_d``
-        (``lfilter(num, den, y_d)``, computed as :func:`.filtering.step_contributions`
+        (``lfilter(num, den, y_d)``, computed as
+        :func:`~adaptive_inverse.method.filtering.step_contributions`
         does for the batched drives), its coefficients stored as ``coefficients`` says."""
         if self.coefficients is not None:
             inverse = self.coefficients(inverse)
@@ -358,7 +474,8 @@ class SeekCommand:
 
     def invert(self, B, A) -> None:
         """Hold the inverse of ``B/A`` (the paper's: Taylor, eq. 7-8; or another
-        :mod:`.nmp_inverses` method); :class:`InversionError` if impossible."""
+        :mod:`~adaptive_inverse.method.nmp_inverses` method); :class:`InversionError` if
+        impossible."""
         self.hold(nmp_inverse(B, A, self.method, self.taylor_order))
 
     def dc_gain(self):
@@ -377,7 +494,18 @@ class SeekCommand:
 
 class PlantLoop:
     """The synthetic STW over consecutive seeks: one linear map per encoder gain,
-    the loop state carried from seek to seek."""
+    the loop state carried from seek to seek.
+
+    The maps (:meth:`.plant.Plant.seek_maps`) are computed the first time a gain occurs
+    and kept in ``maps``; the state starts at rest (zero).
+
+    Parameters
+    ----------
+    plant : Plant
+        The truth (as the seeks see it: :meth:`.plant.Plant.seeking`).
+    n_samples : int
+        Samples per seek, ``N = kf + 1``.
+    """
 
     def __init__(self, plant: Plant, n_samples: int):
         self.plant = plant
@@ -402,7 +530,8 @@ class PlantLoop:
         return y
 
 
-#: ``rls.form`` -> the estimator of :data:`.estimators.RLS_FORMS` (``fixed_covariance``: the
+#: ``rls.form`` -> the estimator of :data:`~adaptive_inverse.method.estimators.RLS_FORMS`
+# (``fixed_covariance``: the
 #: form of ``adaptive_fixed_covariance``, which sets it).
 RLS_FORM_NAMES = {"square_root": "fast", "covariance": "reference", "fixed_covariance": "fixed"}
 
@@ -457,35 +586,54 @@ def run_seeks(
     Parameters
     ----------
     plant : Plant
-        The truth.
+        The truth; the run uses :meth:`.plant.Plant.seeking` of it (the loop linearised at a
+        single-track seek's motion).
     variant : Variant
+        What the run does (:func:`paper_variant`).
     settings : SeekSettings
+        Seek count and length, trajectory, inverse, settling band and RLS orders.
     seed : int
         Seed of the noise stream (``numpy.random.default_rng``).  The same
         seed gives the same noise for every variant.
     model : (B, A) or control.TransferFunction, optional
         The identified (fitted) model: the fixed inverse's (nonadaptive; required there),
-        the reference of the structure monitor (:mod:`.structure`; every variant), and the
+        the reference of the structure monitor (:mod:`~adaptive_inverse.method.structure`; every
+        variant), and the
         fixed inverse ``adaptive_safe`` starts from and falls back to (required there).
     theta0 : array_like, optional
         Initial estimate (adaptive); default unity gain.
     rls : {"fast", "reference", "fixed", "ud"} or callable, optional
         Per-seek square-root least-squares form, per-sample eq. (14)-(16), eq. (14)-(16)
         with ``P`` held after the covariance-reset seek (the paper's fixed covariance), or
-        Bierman's UD form (:data:`.estimators.RLS_FORMS`); or a factory
+        Bierman's UD form (:data:`~adaptive_inverse.method.estimators.RLS_FORMS`); or a factory
         ``rls(n, m, p0=, theta0=, forgetting=, reset_seek=, leak=, leak_seeks=, leak_start=,
-        dtype=)`` of an estimator (e.g. :class:`.estimators.FixedPointRLS`); default the
+        dtype=)`` of an estimator (e.g.
+        :class:`~adaptive_inverse.method.estimators.FixedPointRLS`); default the
         variant's ``rls_form`` (``square_root`` is ``fast``).
     rls_dtype : numpy dtype
         Arithmetic of the RLS: the reference form in any (``np.longdouble`` for 80-bit), the
         square-root form in ``np.float64`` or ``np.float32``.
     coefficients : callable, optional
         ``coefficients(inverse) -> inverse``: how each inverse's coefficients are stored
-        (e.g. rounded to a DSP's words, :func:`.dsp.stored_coefficients`); default float64.
+        (e.g. rounded to a DSP's words,
+        :func:`~adaptive_inverse.studies.dsp.stored_coefficients`); default float64.
 
     Returns
     -------
     SeekRun
+        The per-seek results.
+
+    Raises
+    ------
+    ValueError
+        If the nonadaptive run, or an adaptive run with an acceptance rule other than
+        ``always``, has no ``model``, or ``rls`` is neither a known form nor callable.
+    InversionError
+        If the first seek's model (the initial estimate, ``theta0`` or unity gain, or the
+        fixed model) cannot be inverted.
+    RunError
+        If a seek's measured position or the RLS estimate is not finite, or more than
+        :data:`MAX_INVERSE_FAILURES` of the seeks could not re-invert their estimate.
     """
     s = settings
     rls = RLS_FORM_NAMES[variant.rls_form] if rls is None else rls
@@ -628,7 +776,8 @@ def run_seeks(
 
 
 def _supervisor(variant: Variant, settings: SeekSettings, fixed):
-    """``adaptive_safe``'s :class:`.acceptance.Supervisor` (None: every estimate is inverted)."""
+    """``adaptive_safe``'s :class:`~adaptive_inverse.method.acceptance.Supervisor` (None: every
+    estimate is inverted)."""
     rule = variant.acceptance
     if rule is None or rule.rule == "always":
         return None
@@ -653,192 +802,38 @@ def _supervisor(variant: Variant, settings: SeekSettings, fixed):
     )
 
 
-def settings_from_config(
-    seeks: dict, trajectory: dict, inverse: dict, settling: dict, fit: dict
-) -> SeekSettings:
-    """``SeekSettings`` from the pipeline config's ``seeks``, ``trajectory``,
-    ``inverse``, ``settling`` and ``fit`` (orders) sections (plain dicts)."""
-    return SeekSettings(
-        n_seeks=int(seeks["n_seeks"]),
-        kf=int(seeks["kf"]),
-        d=int(trajectory["d"]),
-        taylor_order=int(inverse["taylor_order"]),
-        inverse_method=str(inverse.get("method", _D["inverse"]["method"])),
-        window=float(settling["window"]),
-        tail_seeks=int(seeks["tail_seeks"]),
-        n=int(fit["n_poles"]),
-        m=int(fit["n_zeros"]),
-    )
-
-
-def settings_from_params(params: dict) -> SeekSettings:
-    """``SeekSettings`` from :func:`adaptive_inverse.config.params.settings_params` of a config
-    (or from a run's :func:`~adaptive_inverse.config.params.seek_params`, which holds the same
-    keys)."""
-    p = params
-    return settings_from_config(p["seeks"], p["trajectory"], p["inverse"], p["settling"], p["fit"])
-
-
-def run_setup_from_config(cfg: dict, loop_file):
-    """``(plant, settings, variant)`` of a run from its rule's params (``variant``, ``plant``,
-    ``seeks``, ``trajectory``, ``inverse``, ``settling``, ``fit`` and the variant's own sections;
-    see ``seek_params`` in the workflow) and its declared loop file."""
-    from ..config.variants import VARIANT_SECTIONS
-    from .plant import plant_from_config
-
-    name = cfg["variant"]
-    plant = plant_from_config(cfg["plant"], loop_file)
-    settings = settings_from_params(cfg)
-    return plant, settings, variant_from_config(name, **{k: cfg[k] for k in VARIANT_SECTIONS[name]})
-
-
-def variant_from_config(
-    name: str,
-    rls: dict | None = None,
-    prefilter: dict | None = None,
-    covariance_reset: dict | None = None,
-    acceptance: dict | None = None,
-    online_d: dict | None = None,
-) -> Variant:
-    """The named variant configured by the config sections that concern it (pass ``None``
-    for a section it does not use; see ``VARIANT_SECTIONS``).  ``adaptive_fixed_covariance``
-    keeps its own RLS form whatever ``rls.form`` says."""
-    overrides = {}
-    if rls is not None:
-        overrides.update(
-            p0=float(rls["p0"]),
-            forgetting=float(rls["forgetting"]),
-            regressor=rls["regressor"],
-            encoder_offset_tracks=float(rls["encoder_offset_tracks"]),
-            counts_per_track=float(rls["counts_per_track"]),
-            guard=rls["guard"],
-            guard_pole_radius=float(rls["guard_pole_radius"]),
-            guard_zero_margin=float(rls["guard_zero_margin"]),
-            guard_cancellation=float(rls["guard_cancellation"]),
-            leak=float(rls["leak"]),
-            leak_seeks=float(rls["leak_seeks"]),
-            leak_start=int(rls["leak_start"]),
-            rls_form=rls.get("form", _D["rls"]["form"]),
-        )
-        if name == "adaptive_fixed_covariance":
-            overrides["rls_form"] = "fixed_covariance"
-    if prefilter is not None:
-        overrides.update(
-            prefilter_order=int(prefilter["order"]),
-            prefilter_corner_hz=float(prefilter["corner_hz"]),
-            prefilter_initial_state=prefilter.get(
-                "initial_state", _D["prefilter"]["initial_state"]
-            ),
-        )
-    if covariance_reset is not None:
-        overrides.update(covariance_reset_seek=int(covariance_reset["seek"]))
-    if acceptance is not None:
-        overrides.update(
-            acceptance=AcceptanceRule(
-                rule=str(acceptance["rule"]),
-                prediction=bool(acceptance["prediction"]),
-                projection=bool(acceptance["projection"]),
-                window=int(acceptance["window"]),
-                confidence=float(acceptance["confidence"]),
-                probe_seeks=int(acceptance["probe_seeks"]),
-                min_fixed_seeks=int(acceptance["min_fixed_seeks"]),
-                band_margin=float(acceptance["band_margin"]),
-            )
-        )
-    if online_d is not None:
-        overrides.update(
-            online_d=tuple(int(d) for d in online_d["d_values"]),
-            online_d_from=int(online_d["from_seek"]),
-        )
-    return paper_variant(name, **overrides)
-
-
-def theta_names(n: int, m: int) -> list[str]:
-    """Names of the components of ``theta`` (eq. 13): ``a1..an``, ``b0..bm``."""
-    return [f"a{i}" for i in range(1, n + 1)] + [f"b{i}" for i in range(m + 1)]
-
-
-def seek_table(run: SeekRun):
-    """Per-seek results as a ``pandas.DataFrame`` (one row per seek)."""
-    import pandas as pd
-
-    cols = {
-        "seek": np.arange(1, run.track.size + 1),
-        "track": run.track,
-        "encoder_gain": run.encoder_gain,
-        "settling_time": run.settling,
-        "censored": run.censored,
-        "nmp_zeros": run.n_nmp,
-        "k_p": run.k_p,
-        "cancelled_pairs": run.cancelled_pairs,
-        **(
-            {"structure_changed": run.structure_changed}
-            if run.meta.get("structure_reference")
-            else {}
-        ),
-        **({"fixed_inverse_held": run.fixed_held} if run.meta.get("acceptance") else {}),
-        **({"trajectory_d": run.trajectory_d} if run.meta.get("online_d") else {}),
-        "inverse_failed": run.inverse_failed,
-        **(
-            {"estimate_rejected": run.estimate_rejected}
-            if run.meta.get("guard", "none") != "none"
-            else {}
-        ),
-        "y_final": run.y[:, -1],
-        "y_peak": run.y.max(axis=1),
-    }
-    if np.isfinite(run.theta).any():
-        for j, nm in enumerate(theta_names(run.meta["n"], run.meta["m"])):
-            cols[f"theta_{nm}"] = run.theta[:, j]
-        cols["p_trace"] = run.p_trace
-        cols["estimate_nmp_zeros"] = run.estimate_nmp
-    return pd.DataFrame(cols)
-
-
-_ARRAYS = [f.name for f in fields(SeekRun) if f.name not in ("variant", "meta")]
-
-
-def save_run(path, run: SeekRun) -> None:
-    """Write a run to ``.npz``: every field of :class:`SeekRun`, ``meta`` as JSON."""
-    from ..io import save_npz
-
-    save_npz(
-        path,
-        variant=np.array(run.variant),
-        meta=np.array(json.dumps(run.meta, sort_keys=True)),
-        **{name: getattr(run, name) for name in _ARRAYS},
-    )
-
-
-def load_run(path) -> SeekRun:
-    """Read a run written by :func:`save_run`."""
-    from pathlib import Path
-
-    from ..io import corrupt_file, load_npz
-
-    d = load_npz(
-        path,
-        require=[f.name for f in fields(SeekRun)],
-        finite=("y", "r", "settling", "encoder_gain", "track"),
-    )
-    variant = str(d["variant"])
-    named = [part for part in Path(path).parts if part in VARIANTS]
-    if named and named[-1] != variant:
-        raise corrupt_file(path, f"holds a run of {variant!r}, but its path names {named[-1]!r}")
-    shapes = {d[name].shape[0] for name in _ARRAYS}
-    if len(shapes) != 1:
-        raise corrupt_file(path, f"members of different lengths {sorted(shapes)}")
-    return SeekRun(
-        variant=variant, meta=json.loads(str(d["meta"])), **{name: d[name] for name in _ARRAYS}
-    )
-
-
 def ideal_settling_time(B, A, settings: SeekSettings = SeekSettings()) -> int:
-    """Settling time (samples) of :func:`ideal_response` in the band ``settings.window``."""
+    """Settling time (samples) of :func:`ideal_response` in the band ``settings.window``.
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model ``B/A`` (numerator and denominator coefficients).
+    settings : SeekSettings
+        Its ``kf``, ``d``, ``inverse_method``, ``taylor_order`` and ``window`` (track).
+
+    Returns
+    -------
+    int
+        The last sample outside the band (-1 if none; :func:`settling_time`).
+    """
     return int(settling_time(ideal_response(B, A, settings), 1.0, settings.window).samples)
 
 
 def ideal_response(B, A, settings: SeekSettings = SeekSettings()) -> np.ndarray:
     """Noise-free response of the model ``B/A`` to its own inverse (eq. 9), N samples
-    (:func:`.nmp_inverses.ideal_response` with the default settings)."""
+    (:func:`~adaptive_inverse.method.nmp_inverses.ideal_response` with the default settings).
+
+    Parameters
+    ----------
+    B, A : array_like
+        The model ``B/A`` (numerator and denominator coefficients).
+    settings : SeekSettings
+        Its ``kf`` (``N = kf + 1``), ``d``, ``inverse_method`` and ``taylor_order``.
+
+    Returns
+    -------
+    ndarray
+        ``(N,)`` position (tracks) for a single-track seek (target 1).
+    """
     return _ideal_response(B, A, settings)

@@ -5,7 +5,7 @@
 #
 # On a real cluster set the account and the partition (default-resources below, or
 # --default-resources slurm_account=... slurm_partition=...).  The single-node test
-# (tests/test_slurm.py) adds --slurm-no-account and --slurm-status-command squeue:
+# (tests/workflow/test_slurm.py) adds --slurm-no-account and --slurm-status-command squeue:
 # it has no accounting database (slurmdbd), so sacct has no records.
 executor: slurm
 jobs: 100                      # jobs queued at once

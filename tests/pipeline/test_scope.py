@@ -22,7 +22,7 @@ from adaptive_inverse.stw.hdd_loop import hdd_closed_loop
 from adaptive_inverse.stw.loop import PACKAGE_DATA, ClosedLoop, load_closed_loop
 
 PAPER = load_closed_loop(PACKAGE_DATA / "paper_model.json")
-CONFIG = yaml.safe_load((Path(__file__).parents[1] / "config" / "config.yaml").read_text())
+CONFIG = yaml.safe_load((Path(__file__).parents[2] / "config" / "config.yaml").read_text())
 
 
 def _hdd():

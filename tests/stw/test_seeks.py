@@ -111,7 +111,7 @@ def test_adaptive_runs_fast_and_reference_agree_at_first_seeks():
 def test_rls_form_selects_the_estimator_from_the_config():
     """``rls.form: covariance`` runs eq. (14)-(16) (the ``reference`` estimator), exactly as
     ``rls="reference"`` does; ``square_root`` is the default ``fast`` form."""
-    from adaptive_inverse.stw.seeks import variant_from_config
+    from adaptive_inverse.stw.run_config import variant_from_config
 
     rls = {**DEFAULTS["rls"], "form": "covariance"}
     variant = variant_from_config("adaptive_lpf", rls=rls, prefilter=DEFAULTS["prefilter"])
@@ -225,7 +225,8 @@ def test_guard_off_is_the_paper_algorithm():
 def test_run_records_round_trip_with_every_field(tmp_path):
     from dataclasses import fields
 
-    from adaptive_inverse.stw.seeks import SeekRun, load_run, save_run
+    from adaptive_inverse.stw.run_files import load_run, save_run
+    from adaptive_inverse.stw.seeks import SeekRun
 
     run = run_seeks(
         Plant(), paper_variant("adaptive_lpf", guard="structural"), SeekSettings(n_seeks=5), seed=1

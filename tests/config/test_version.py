@@ -7,7 +7,7 @@ import sys
 import tomllib
 
 import pytest
-from pipeline import ROOT
+from snakemake_runs import ROOT
 
 import adaptive_inverse
 from adaptive_inverse.config import version

@@ -11,7 +11,7 @@ import pytest
 from adaptive_inverse.config import catalogue
 from adaptive_inverse.config.defaults import defaults
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _fields(template):

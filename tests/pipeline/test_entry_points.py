@@ -10,7 +10,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
-from pipeline import ROOT, install_wheel
+from snakemake_runs import ROOT, install_wheel
 
 from adaptive_inverse.config.version import package_version
 

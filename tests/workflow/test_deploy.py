@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from pipeline import ROOT
+from snakemake_runs import ROOT
 
 pytestmark = pytest.mark.slow
 

@@ -349,7 +349,7 @@ def test_the_papers_figures_and_tables_are_numbered_in_order_of_first_mention():
     and each figure the source places is placed once."""
     import re
 
-    source = (Path(__file__).resolve().parents[1] / "paper" / "paper.md").read_text()
+    source = (Path(__file__).resolve().parents[2] / "paper" / "paper.md").read_text()
     roman = ["I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X"]
     figs = [int(n) for n in re.findall(r"Fig\. S(\d+)", source)]
     first = list(dict.fromkeys(figs))

@@ -224,6 +224,14 @@ def test_the_structural_guard_is_refused_by_the_batched_loop(base):
         run_batched(batch, paper_variant("adaptive_lpf", guard="structural"), settings)
 
 
+def test_the_acceptance_supervisor_is_refused_by_the_batched_loop(base):
+    """adaptive_safe would run as plain adaptive: refused, naming the variant."""
+    settings = SeekSettings(n_seeks=5)
+    batch = DriveBatch.from_plants([base], settings, [1])
+    with pytest.raises(BatchError, match="adaptive_safe.*acceptance supervisor"):
+        run_batched(batch, paper_variant("adaptive_safe"), settings)
+
+
 # --- the drives ---------------------------------------------------------------------
 
 

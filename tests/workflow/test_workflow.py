@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from pipeline import ROOT, TEST_CONFIG, chain_targets, install_wheel, snakemake
-from pipeline import copy_tree as _copy_tree
+from snakemake_runs import ROOT, TEST_CONFIG, chain_targets, install_wheel, snakemake
+from snakemake_runs import copy_tree as _copy_tree
 
 pytestmark = pytest.mark.slow
 
@@ -322,7 +322,7 @@ def test_identification_seed_change_reruns_identification_onward(study, tmp_path
 def test_code_change_reruns_exactly_its_users(study, tmp_path):
     work = tmp_path / "copy"
     shutil.copytree(study, work, symlinks=True)
-    rls = work / "src" / "adaptive_inverse" / "rls.py"
+    rls = work / "src" / "adaptive_inverse" / "method" / "rls.py"
     rls.write_text(rls.read_text() + "\n# a change\n")
     jobs = planned_jobs(work)
     rules = {rule for rule, _ in jobs}
@@ -330,7 +330,7 @@ def test_code_change_reruns_exactly_its_users(study, tmp_path):
     assert len(runs) == 5 * 3  # seeks.py imports rls.py: every seek run (3 seeds) uses it
     assert not rules & {"identify", "fit_model", "figure_frf", "block_diagram"}
     shutil.copytree(study, tmp_path / "copy2", symlinks=True)
-    fig = tmp_path / "copy2" / "src" / "adaptive_inverse" / "figures.py"
+    fig = tmp_path / "copy2" / "src" / "adaptive_inverse" / "plots" / "figures.py"
     fig.write_text(fig.read_text() + "\n# a change\n")
     rules2 = {rule for rule, _ in planned_jobs(tmp_path / "copy2")}
     assert not rules2 & SEEK_RULES and "identify" not in rules2
@@ -412,7 +412,7 @@ def test_bad_model_file_stops_before_any_job(tmp_path, case):
     assert not (work / "results").exists()
 
 
-# (the whole study on loops that are not eq. (10): tests/test_own_loop.py)
+# (the whole study on loops that are not eq. (10): tests/workflow/test_own_loop.py)
 
 
 # --- the paper a reader sees
@@ -616,9 +616,9 @@ def test_corrupt_intermediate_fails_with_its_path_and_the_remedy(
 def test_jobs_run_the_workflows_own_code_not_an_installed_copy(study, tmp_path):
     work = tmp_path / "copy"
     shutil.copytree(study, work, symlinks=True)
-    seeks = work / "src" / "adaptive_inverse" / "seeks.py"
-    seeks.write_text(
-        seeks.read_text().replace(
+    run_files = work / "src" / "adaptive_inverse" / "stw" / "run_files.py"
+    run_files.write_text(
+        run_files.read_text().replace(
             '"seek": np.arange(1, run.track.size + 1),',
             '"seek": np.arange(1, run.track.size + 1),\n        "this_copy": 1,',
         )
@@ -735,7 +735,7 @@ configfile: "config/config.yaml"
 
 
 # as snakedeploy writes it, with a local path for github("...", path="workflow/Snakefile",
-# tag=...) (tests/test_deploy.py runs snakedeploy itself)
+# tag=...) (tests/workflow/test_deploy.py runs snakedeploy itself)
 module adaptive_inverse:
     snakefile:
         "{snakefile}"
@@ -771,7 +771,7 @@ def test_workflow_runs_as_a_module_from_another_directory(study, tmp_path):
     # the tables that read each of the workflow's data files (paper_reported.csv,
     # fidelity_targets.csv, loop_suite.yaml; paper_model.json through the plant) and the
     # per-seek CSVs: what a module must find beside its Snakefile, not the whole study again
-    # (tests/test_deploy.py runs a figure job in a deployed module)
+    # (tests/workflow/test_deploy.py runs a figure job in a deployed module)
     targets = chain_targets(study / "results", MODULE_TABLES)
     proc = subprocess.run(
         [sys.executable, "-m", "snakemake", "--cores", "2", *targets],

@@ -121,7 +121,9 @@ def test_table_page_escapes_text_and_aligns_numbers(tmp_path):
     csv.write_text('name,value\n"<b>a|b</b>",1.5e-3\nplain,\n')
     page = table_html(csv, "Table X", "A caption & more.")
     assert "&lt;b&gt;a|b&lt;/b&gt;" in page and "<b>" not in page
-    assert '<td class="num" title="1.5e-3">0.0015</td>' in page  # tests/test_presentation.py
+    assert (
+        '<td class="num" title="1.5e-3">0.0015</td>' in page
+    )  # tests/pipeline/test_presentation.py
     assert "A caption &amp; more." in page and "2 rows" in page
     empty = tmp_path / "e.csv"
     empty.write_text("")

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from pipeline import ROOT, TEST_CONFIG, copy_tree, snakemake
+from snakemake_runs import ROOT, TEST_CONFIG, copy_tree, snakemake
 
 pytestmark = [pytest.mark.slow, pytest.mark.loops]
 

@@ -21,10 +21,10 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "scripts"))
-from pipeline import TEST_CONFIG, chain_targets, copy_tree, snakemake  # noqa: E402
 from slurm_local import LocalSlurm, SlurmUnavailable  # noqa: E402
+from snakemake_runs import TEST_CONFIG, chain_targets, copy_tree, snakemake  # noqa: E402
 
 pytestmark = [pytest.mark.slurm, pytest.mark.slow]
 

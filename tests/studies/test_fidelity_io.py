@@ -4,9 +4,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from adaptive_inverse.io import load_npz, save_figure, save_npz
+from adaptive_inverse.io import load_npz, save_npz
 from adaptive_inverse.method.polynomials import tf_polys
 from adaptive_inverse.pipeline.validation import ConfigError, check_consistency
+from adaptive_inverse.plots.figures import save_figure
 from adaptive_inverse.studies.fidelity import (
     PAPER_EXAMPLE_SEEKS,
     fidelity_table,
@@ -124,7 +125,7 @@ def test_atomic_writes_leave_nothing_behind_on_failure(tmp_path):
 
 def test_loaders_name_the_file_and_the_remedy(tmp_path):
     from adaptive_inverse.io import CorruptFileError, load_json, load_model, load_npz
-    from adaptive_inverse.stw.seeks import load_run, save_run
+    from adaptive_inverse.stw.run_files import load_run, save_run
 
     bad = tmp_path / "bad.npz"
     bad.write_bytes(b"PK\x03\x04 not a zip")

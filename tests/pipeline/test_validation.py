@@ -357,7 +357,7 @@ def test_each_distinct_plant_is_checked_once(monkeypatch):
 
     from adaptive_inverse.pipeline import validation
 
-    text = (Path(__file__).parents[1] / "config" / "config.yaml").read_text()
+    text = (Path(__file__).parents[2] / "config" / "config.yaml").read_text()
     cfg = with_defaults(yaml.safe_load(text))
     calls = []
     real = validation._truth_problems

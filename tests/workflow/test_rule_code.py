@@ -1,0 +1,73 @@
+"""Every rule declares the package code its script runs: each ``adaptive_inverse`` module a
+script imports is among the rule's inputs (``src()``), so a change to it reruns the rule."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = re.compile(r"^rule (\w+):.*?^    script:\n        \"\.\./scripts/(\w+\.py)\"", re.M | re.S)
+IMPORT = re.compile(r"^\s*from adaptive_inverse((?:\.\w+)*) import ([^\n]+)", re.M)
+
+
+def _rule_scripts() -> dict[str, str]:
+    found = {}
+    for smk in (ROOT / "workflow" / "rules").glob("*.smk"):
+        for block in re.split(r"\n(?=rule )", smk.read_text()):
+            m = SCRIPT.search(block)
+            if m:
+                found[m.group(1)] = m.group(2)
+    return found
+
+
+def _script_modules(script: str) -> set[str]:
+    package = ROOT / "src" / "adaptive_inverse"
+    found = set()
+    for dotted, names in IMPORT.findall((ROOT / "workflow" / "scripts" / script).read_text()):
+        base = dotted.strip(".").replace(".", "/")
+        if (package / f"{base}.py").is_file():
+            found.add(f"src/adaptive_inverse/{base}.py")
+        else:  # from adaptive_inverse.plots import figures
+            for name in names.split(","):
+                name = name.strip(" ()").split(" as ")[0]
+                path = f"{base}/{name}.py" if base else f"{name}.py"
+                if (package / path).is_file():
+                    found.add(f"src/adaptive_inverse/{path}")
+    return found
+
+
+@pytest.fixture(scope="module")
+def rule_inputs() -> dict[str, set[str]]:
+    """Every rule's inputs in the full default DAG (a dry run, ``-F``)."""
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "-F", "--nolock", "--cores", "1"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    inputs: dict[str, set[str]] = {}
+    rule = None
+    for line in out.splitlines():
+        if m := re.match(r"^(?:local)?rule (\w+):", line):
+            rule = m.group(1)
+        elif rule and line.startswith("    input: "):
+            inputs.setdefault(rule, set()).update(line[len("    input: ") :].split(", "))
+    return inputs
+
+
+def test_every_scripts_package_imports_are_its_rules_inputs(rule_inputs):
+    scripts = _rule_scripts()
+    assert len(scripts) > 25
+    missing = {}
+    for rule, script in scripts.items():
+        if rule not in rule_inputs:
+            continue  # not in the default DAG
+        lacking = _script_modules(script) - rule_inputs[rule]
+        if lacking:
+            missing[rule] = sorted(lacking)
+    assert missing == {}
+    assert len(set(scripts) & set(rule_inputs)) > 25

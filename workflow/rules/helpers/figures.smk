@@ -1,0 +1,37 @@
+# Input and params functions of the rules in figures.smk (kept apart: Snakemake's lint
+# wants no function in a file of rules).
+
+
+def figure_files(stem):
+    return [f"results/figures/{stem}.pdf", f"results/figures/{stem}.png"]
+
+
+def frf_file(seed=ID_SEED):
+    return f"results/identification/seed{seed}/frf.npz"
+
+
+def example_seeks(wildcards):
+    """Fig. 5 highlights the configured individual seeks; the other figures none."""
+    return config["figures"]["example_seeks"] if wildcards.stem.startswith("fig05") else []
+
+
+def seek_figure_run(wildcards):
+    """The main run drawn by a seek figure."""
+    return seek_run(SEEK_FIGURES[wildcards.stem].variant)
+
+
+def seek_figure_kind(wildcards):
+    return SEEK_FIGURES[wildcards.stem].kind
+
+
+def caption(wildcards):
+    """A figure's caption from the catalogue, with the config's values filled in."""
+    names = dict(wildcards.items())
+    return FIGURE[names.get("stem") or names["diagram"]].caption_for(config)
+
+
+def diagram_sizes(wildcards):
+    """The timing diagram (Fig. 7) is drawn with the model order and k_f; the others need nothing."""
+    if wildcards.diagram == "fig07_timing_diagram":
+        return {"n": config["fit"]["n_poles"], "kf": config["seeks"]["kf"]}
+    return {}
