@@ -351,7 +351,8 @@ def test_the_papers_figures_and_tables_are_numbered_in_order_of_first_mention():
 
     source = (Path(__file__).resolve().parents[2] / "paper" / "paper.md").read_text()
     roman = ["I", "II", "III", "IV", "V", "VI", "VII", "VIII", "IX", "X"]
-    figs = [int(n) for n in re.findall(r"Fig\. S(\d+)", source)]
+    # a mention in the text, or a figure placed with the catalogue's caption
+    figs = [int(a or b) for a, b in re.findall(r'Fig\. S(\d+)|figure\(\s*"figS(\d+)_', source)]
     first = list(dict.fromkeys(figs))
     assert first == sorted(first) == list(range(1, len(first) + 1)), first
     tables = [roman.index(t) + 1 for t in re.findall(r"Table ([IVX]+)\b", source)]

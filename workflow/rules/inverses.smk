@@ -23,6 +23,7 @@ rule inverse_comparison:
     benchmark:
         "results/benchmarks/inverse_comparison.tsv"
     params:
+        caption=FIGURE["figS7_inverse_comparison"].caption_for(config),
         settings=settings_params(),
     script:
         "../scripts/inverse_comparison.py"
@@ -43,6 +44,7 @@ rule nmp_tracking:
     benchmark:
         "results/benchmarks/nmp_tracking.tsv"
     params:
+        caption=FIGURE["figS8_nmp_tracking"].caption_for(config),
         normalise_dc=config["plant"]["normalise_dc"],
     script:
         "../scripts/nmp_tracking.py"

@@ -79,6 +79,7 @@ rule loop_suite:
     benchmark:
         "results/benchmarks/loop_suite/table.tsv"
     params:
+        caption=FIGURE["figS10_loop_suite"].caption_for(config),
         names=SUITE_NAMES,
         stw=SUITE_STW,
         corners=list(SUITE_CORNERS),

@@ -26,6 +26,7 @@ rule mechanism:
     benchmark:
         "results/benchmarks/mechanism.tsv"
     params:
+        caption=FIGURE["figS1_mechanism"].caption_for(config),
         plant=config["plant"],
         settings=settings_params(),
         identification_rms=config["identification"]["rms"],

@@ -55,6 +55,7 @@ rule population_table:
     benchmark:
         "results/benchmarks/population/table.tsv"
     params:
+        caption=FIGURE["figS9_population"].caption_for(config),
         population=population_table_params(),
     script:
         "../scripts/population_table.py"

@@ -229,7 +229,12 @@ FIGURES = (
         "settling",
         "adaptive_lpf_reset",
     ),
-    Figure("figS1_mechanism", "the mechanism: pivot friction in the identification and the seeks"),
+    Figure(
+        "figS1_mechanism",
+        "the mechanism: pivot friction in the identification and the seeks",
+        "Fig. S1" + _NOT_IN_PAPER + "The seek loop over the identified loop, and one "
+        "encoder period of noise-free seeks with the fixed inverse.",
+    ),
     Figure(
         "figS2_settling_adaptive_baseline",
         "settling time, baseline adaptive",
@@ -264,10 +269,33 @@ FIGURES = (
         "Fig. S6" + _NOT_IN_PAPER + "Long runs in blocks: mean settling time and the "
         "seeks slower than the ideal + 1 sample per block, with and without leakage.",
     ),
-    Figure("figS7_inverse_comparison", "NMP inverses compared on the noise-free model"),
-    Figure("figS8_nmp_tracking", "NMP zeros of the adaptive estimates, seek by seek"),
-    Figure("figS9_population", "a population of drives: settling time and time saved"),
-    Figure("figS10_loop_suite", "the loop suite: settling time of each variant on each loop"),
+    Figure(
+        "figS7_inverse_comparison",
+        "NMP inverses compared on the noise-free model",
+        "Fig. S7" + _NOT_IN_PAPER + "Each NMP inverse on the fitted model, noise-free: "
+        "ideal response, and the magnitude and phase of T = H H_inv with its delay removed.",
+    ),
+    Figure(
+        "figS8_nmp_tracking",
+        "NMP zeros of the adaptive estimates, seek by seek",
+        "Fig. S8" + _NOT_IN_PAPER + "NMP zeros of each adaptive estimate after every "
+        "seek, and the distance from the true NMP zeros to the estimate's nearest zeros.",
+    ),
+    Figure(
+        "figS9_population",
+        "a population of drives: settling time and time saved",
+        "Fig. S9" + _NOT_IN_PAPER + "{population[n_drives]} drives: the distribution "
+        "over the drives of the mean settling time (dashed: the steady state, after the first "
+        "{sweeps[startup_seeks]} seeks) and of the worst steady-state seek (ECDFs), and of the "
+        "settling time saved per surface of {population[tracks_per_surface]:,} single-track seeks.",
+    ),
+    Figure(
+        "figS10_loop_suite",
+        "the loop suite: settling time of each variant on each loop",
+        "Fig. S10" + _NOT_IN_PAPER + "The loop suite: steady-state mean settling time of "
+        "each variant on each loop, without and with the paper drive's STW effects (bars: spread "
+        "over the seeds; black: the ideal of the loop's fit).",
+    ),
 )
 
 TABLES = (
