@@ -1,6 +1,6 @@
 # What two or more rule files use (config sections for params, source dependencies for
 # inputs (src), the per-seed files, and the report's figure items).  A helper of one rule
-# file is in helpers/<that file>.smk, which the file includes (Snakemake's lint wants no
+# file is in <that file>_helpers.smk, which the file includes (Snakemake's lint wants no
 # function next to rules); the figures' and tables' metadata is adaptive_inverse.config.catalogue.
 from pathlib import Path
 

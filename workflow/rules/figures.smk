@@ -2,7 +2,7 @@
 from adaptive_inverse.config.catalogue import FIG3_AT_HZ, FIGURE, FIGURES, seek_figures
 
 
-include: "helpers/figures.smk"
+include: "figures_helpers.smk"
 
 
 SEEK_FIGURES = seek_figures(VARIANTS)

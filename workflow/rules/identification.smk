@@ -1,7 +1,7 @@
 # Section III-A: pseudo-random sinusoidal injection at 100 tracks, 1 track apart.
 
 
-include: "helpers/identification.smk"
+include: "identification_helpers.smk"
 
 
 rule identify:

@@ -3,7 +3,7 @@
 # inverse.taylor_order sweeps (sweeps.smk), in the fixed and adaptive seek runs.
 
 
-include: "helpers/inverses.smk"
+include: "inverses_helpers.smk"
 
 
 INVERSE_TABLE = "results/tables/inverse_comparison.csv"

@@ -2,7 +2,7 @@
 # adaptive variants as configured, and adaptive_lpf_reset with leakage.
 
 
-include: "helpers/longrun.smk"
+include: "longrun_helpers.smk"
 
 
 LONGRUN = config["longrun"]

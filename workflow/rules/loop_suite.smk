@@ -7,7 +7,7 @@ from adaptive_inverse.pipeline.loop_suite import STW_NAMES, corner_label, select
 from adaptive_inverse.stw.loop import find_loop_file
 
 
-include: "helpers/loop_suite.smk"
+include: "loop_suite_helpers.smk"
 
 
 SUITE = config["loop_suite"]

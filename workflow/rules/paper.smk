@@ -2,7 +2,7 @@
 # rendered to a self-contained HTML (MathML maths, figures embedded) and a PDF.
 
 
-include: "helpers/paper.smk"
+include: "paper_helpers.smk"
 
 
 PAPER_INPUTS = {

@@ -4,7 +4,7 @@
 from adaptive_inverse.studies.population import chunk_bounds
 
 
-include: "helpers/population.smk"
+include: "population_helpers.smk"
 
 
 POP = config["population"]

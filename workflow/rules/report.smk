@@ -6,7 +6,7 @@ from adaptive_inverse.config.catalogue import TABLE as TABLES
 # every table of results/tables the report shows (each made by its own rule)
 
 
-include: "helpers/report.smk"
+include: "report_helpers.smk"
 
 
 REPORT_TABLES = [f"results/report/tables/{stem}.html" for stem in TABLES]

@@ -4,7 +4,7 @@
 # the nonadaptive runs are split by the fit they use.
 
 
-include: "helpers/seeks.smk"
+include: "seeks_helpers.smk"
 
 
 rule seek_runs:

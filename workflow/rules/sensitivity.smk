@@ -7,7 +7,7 @@ from adaptive_inverse.config.variants import VARIANT_SECTIONS
 from adaptive_inverse.pipeline.validation import BASE_SCENARIOS
 
 
-include: "helpers/sensitivity.smk"
+include: "sensitivity_helpers.smk"
 
 
 SENSITIVITY_TABLE = "results/tables/sensitivity.csv"

@@ -5,7 +5,7 @@ from adaptive_inverse.config.catalogue import sweep_caption as _sweep_caption
 from adaptive_inverse.studies.sweeps import override, swept_variants, value_label
 
 
-include: "helpers/sweeps.smk"
+include: "sweeps_helpers.smk"
 
 
 SWEEPS = {study["name"]: study for study in config["sweeps"]["studies"]}
