@@ -139,7 +139,7 @@ def load_suite(path) -> list[SuiteLoop]:
 
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     except (OSError, yaml.YAMLError) as exc:
         raise SuiteError(f"{path}: cannot read the loop suite ({exc})") from exc
     entries = data.get("loops") if isinstance(data, dict) else None
