@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from adaptive_inverse.io import load_npz, save_npz
-from adaptive_inverse.method.polynomials import tf_polys
+from adaptive_inverse.method.polynomials import nmp_zeros, tf_polys
 from adaptive_inverse.pipeline.validation import ConfigError, check_consistency
 from adaptive_inverse.plots.figures import save_figure
 from adaptive_inverse.studies.fidelity import (
@@ -13,7 +13,6 @@ from adaptive_inverse.studies.fidelity import (
     fidelity_table,
     ideal_metrics,
     nmp_zero_distance,
-    nmp_zeros,
     run_metrics,
     theta_periodic_amplitude,
 )

@@ -8,9 +8,10 @@ from pathlib import Path
 
 import pytest
 
+from adaptive_inverse.config.workflow_env import module_file, text_imports
+
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = re.compile(r"^rule (\w+):.*?^    script:\n        \"\.\./scripts/(\w+\.py)\"", re.M | re.S)
-IMPORT = re.compile(r"^\s*from adaptive_inverse((?:\.\w+)*) import ([^\n]+)", re.M)
 
 
 def _rule_scripts() -> dict[str, str]:
@@ -24,19 +25,12 @@ def _rule_scripts() -> dict[str, str]:
 
 
 def _script_modules(script: str) -> set[str]:
+    """The package files a script imports, by the scan ``src()`` uses."""
     package = ROOT / "src" / "adaptive_inverse"
-    found = set()
-    for dotted, names in IMPORT.findall((ROOT / "workflow" / "scripts" / script).read_text()):
-        base = dotted.strip(".").replace(".", "/")
-        if (package / f"{base}.py").is_file():
-            found.add(f"src/adaptive_inverse/{base}.py")
-        else:  # from adaptive_inverse.plots import figures
-            for name in names.split(","):
-                name = name.strip(" ()").split(" as ")[0]
-                path = f"{base}/{name}.py" if base else f"{name}.py"
-                if (package / path).is_file():
-                    found.add(f"src/adaptive_inverse/{path}")
-    return found
+    text = (ROOT / "workflow" / "scripts" / script).read_text()
+    return {
+        module_file(package, m).relative_to(ROOT).as_posix() for m in text_imports(package, text)
+    }
 
 
 @pytest.fixture(scope="module")

@@ -18,6 +18,7 @@ import yaml
 
 __all__ = [
     "DEFAULTS",
+    "SAFE_LOADER",
     "SCHEMA_FILE",
     "canonical_order",
     "defaults",
@@ -29,6 +30,10 @@ __all__ = [
 
 #: The config schema (also ``workflow/schemas/config.schema.yaml``, a link to it).
 SCHEMA_FILE = Path(__file__).resolve().parents[1] / "schemas" / "config.schema.yaml"
+
+#: libyaml's parser with PyYAML's safe constructor where PyYAML is built with it (about
+#: 10x faster than pure Python), else the pure-Python ``yaml.SafeLoader``
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 @lru_cache(maxsize=1)
@@ -44,7 +49,7 @@ def schema() -> dict:
         The schema, a JSON-schema object whose ``properties`` are the config's sections.
     """
     with open(SCHEMA_FILE) as fh:
-        return yaml.load(fh, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        return yaml.load(fh, Loader=SAFE_LOADER)  # noqa: S506 (a SafeLoader)
 
 
 def schema_keys(node: dict | None = None, path: tuple = ()):

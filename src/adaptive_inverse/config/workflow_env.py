@@ -18,6 +18,7 @@ __all__ = [
     "module_file",
     "module_imports",
     "package_modules",
+    "text_imports",
     "use_workflow_src",
 ]
 
@@ -108,9 +109,32 @@ def module_imports(package: Path, mod: str) -> set[str]:
         of a subpackage (its ``__init__``), of a name that is not a module, or from
         above the package is left out.
     """
-    here = mod.split(".")[:-1]  # the subpackage the module is in
+    return text_imports(package, module_file(package, mod).read_text(), mod.split(".")[:-1])
+
+
+def text_imports(package: Path, text: str, here=()) -> set[str]:
+    """The package's modules that Python source ``text`` imports (the scan of
+    :func:`module_imports`), for a module of the package or a file outside it (a rule's
+    script: absolute imports only).
+
+    Parameters
+    ----------
+    package : Path
+        The package's directory (``src/adaptive_inverse``).
+    text : str
+        The source.
+    here : sequence of str
+        The subpackage the source is in, as parts below the package (``["stw"]``); empty for
+        a top-level module or a file outside the package (a relative import from above the
+        package is left out).
+
+    Returns
+    -------
+    set of str
+        The imported modules that are files of the package, dotted below it.
+    """
+    here = list(here)
     found = set()
-    text = module_file(package, mod).read_text()
     for dots, relative, absolute, names in _IMPORT.findall(text):
         if dots:
             up = len(dots) - 1

@@ -137,9 +137,11 @@ def load_suite(path) -> list[SuiteLoop]:
     """
     import yaml
 
+    from ..config.defaults import SAFE_LOADER
+
     path = Path(path)
     try:
-        data = yaml.load(path.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        data = yaml.load(path.read_text(), Loader=SAFE_LOADER)  # noqa: S506 (a SafeLoader)
     except (OSError, yaml.YAMLError) as exc:
         raise SuiteError(f"{path}: cannot read the loop suite ({exc})") from exc
     entries = data.get("loops") if isinstance(data, dict) else None

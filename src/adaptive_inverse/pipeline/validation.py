@@ -18,10 +18,6 @@ from ..config.params import SCENARIO_SECTIONS, scenario_section
 from ..config.schema_text import _allowed, _range
 from ..errors import ConfigError
 
-#: libyaml's parser with PyYAML's safe constructor where it is built in, else pure Python
-#: (for the schema; a user's config file keeps pure Python's clearer messages)
-_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-
 __all__ = [
     "BAND_NOISE_SIGMAS",
     "BASE_SCENARIOS",
@@ -873,12 +869,12 @@ def check_schema(config: dict, schema_path) -> None:
 def _load_schema(path) -> dict:
     """The schema at ``path``: the package's parsed once (:func:`.defaults.schema`), another
     read with libyaml's parser where PyYAML has it (about 10x faster than pure Python)."""
-    from ..config.defaults import SCHEMA_FILE, schema
+    from ..config.defaults import SAFE_LOADER, SCHEMA_FILE, schema
 
     if Path(path).resolve() == SCHEMA_FILE.resolve():
         return schema()
     with open(path) as fh:
-        return yaml.load(fh, Loader=_SAFE_LOADER)  # noqa: S506 (a SafeLoader)
+        return yaml.load(fh, Loader=SAFE_LOADER)  # noqa: S506 (a SafeLoader)
 
 
 def check_results(root) -> None:

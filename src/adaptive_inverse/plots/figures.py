@@ -13,6 +13,7 @@ import matplotlib.ticker
 import numpy as np
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
+from ..config.catalogue import FIG3_AT_HZ
 from ..method.polynomials import freqresp
 
 __all__ = [
@@ -338,8 +339,8 @@ def fig2_frf(
 
 
 @styled
-def fig3_magnitude_vs_track(tracks, mags, at_hz=(100, 1000, 3000)):
-    """Fig. 3: |H| at 100/1000/3000 Hz versus track, mean removed.
+def fig3_magnitude_vs_track(tracks, mags, at_hz=FIG3_AT_HZ):
+    """Fig. 3: |H| at the frequencies ``at_hz`` versus track, mean removed.
 
     Parameters
     ----------
@@ -350,7 +351,8 @@ def fig3_magnitude_vs_track(tracks, mags, at_hz=(100, 1000, 3000)):
         :func:`adaptive_inverse.stw.identification.magnitude_vs_track`).
     at_hz : sequence of float, length K
         The frequencies of the columns of ``mags`` (Hz): only the legend labels; the
-        pipeline passes the catalogue's :data:`~adaptive_inverse.config.catalogue.FIG3_AT_HZ`.
+        default (and the pipeline's) is the catalogue's
+        :data:`~adaptive_inverse.config.catalogue.FIG3_AT_HZ`.
 
     Returns
     -------

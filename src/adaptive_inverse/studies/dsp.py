@@ -738,9 +738,10 @@ def precision_table(
         ``first_stop``, ``format``, ``binary_points``, ``p_condition_log2`` and
         ``steady_vs_float64_square_root`` (samples).
     """
+    from ..errors import RunError
     from ..method.estimators import FixedPointRLS
     from ..stw.run_config import run_setup_from_config
-    from ..stw.seeks import RunError, run_seeks
+    from ..stw.seeks import run_seeks
 
     rows = []
     for regressor in regressors:

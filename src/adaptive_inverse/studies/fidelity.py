@@ -29,7 +29,6 @@ __all__ = [
     "nmp_tracking",
     "nmp_tracking_summary",
     "nmp_zero_distance",
-    "nmp_zeros",
     "run_metrics",
     "scenario_fit",
     "scenario_metrics",

@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import BatchError
+from ..errors import BatchError, RunError
 from ..method.estimators import _RLS, FixedModel
 from ..method.filtering import command_steps, convolve_rows, step_contributions
 from ..method.inversion import InversionError
@@ -52,7 +52,7 @@ from ..method.polynomials import UNIT_CIRCLE_TOL, is_nmp, theta_to_polys
 from ..method.prefilter import ButterworthPrefilter, NoPrefilter
 from ..method.rls import fixed_gain_block, rls_reference, stacked_regressors, unity_gain_theta
 from ..method.settling import settling_time
-from .seeks import MAX_INVERSE_FAILURES, RunError, SeekCommand, SeekSettings, Variant
+from .seeks import MAX_INVERSE_FAILURES, SeekCommand, SeekSettings, Variant
 
 __all__ = [
     "BATCHED_FORMS",

@@ -67,7 +67,6 @@ __all__ = [
     "MAX_INVERSE_FAILURES",
     "PlantLoop",
     "RLS_FORM_NAMES",
-    "RunError",
     "SeekCommand",
     "SeekRun",
     "SeekSettings",
