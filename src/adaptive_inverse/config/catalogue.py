@@ -31,7 +31,8 @@ __all__ = [
 PAPER_FIGURES = "3. Figures of the paper"
 OTHER_FIGURES = "4. Figures beyond the paper"
 
-#: Fig. 3: the frequencies at which the magnitude is drawn against the track (Hz)
+#: The frequencies (Hz) at which Fig. 3 draws the magnitude against the track and Table I (b)
+#: gives the seek loop over the identified loop
 FIG3_AT_HZ = (100.0, 1000.0, 3000.0)
 
 #: what draws a seek figure (rule ``seek_figure``)
@@ -359,7 +360,9 @@ TABLES = (
         "pivot",
         "Table I (b)",
         "The mechanism: the pivot friction's pre-sliding resonance during the identification and "
-        "during the seeks, and the seek loop over the identified loop at 100, 1000, 3000 Hz.",
+        "during the seeks, and the seek loop over the identified loop at "
+        + ", ".join(f"{f:g}" for f in FIG3_AT_HZ)
+        + " Hz.",
     ),
     Table(
         "mechanism",

@@ -24,6 +24,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..config.catalogue import FIG3_AT_HZ
 from ..method.polynomials import freqresp
 from ..stw.plant import SEEK_AMPLITUDE, Plant, identification_amplitude, pivot_resonance
 from ..stw.seeks import SeekRun, SeekSettings, paper_variant, run_seeks
@@ -64,7 +65,7 @@ def loop_ratio(plant: Plant, identification_rms: float, freqs_hz) -> np.ndarray:
     return freqresp(*seek.loop_polys, freqs_hz, dt) / freqresp(*ident.loop_polys, freqs_hz, dt)
 
 
-def pivot_summary(plant: Plant, identification_rms: float, at_hz=(100.0, 1000.0, 3000.0)):
+def pivot_summary(plant: Plant, identification_rms: float, at_hz=FIG3_AT_HZ):
     """Rows ``(quantity, identification, seeks, unit)``: motion amplitude, pivot
     resonance and its damping at each, and ``|L_seek/L_id|`` at ``at_hz``.
 
@@ -77,7 +78,7 @@ def pivot_summary(plant: Plant, identification_rms: float, at_hz=(100.0, 1000.0,
         amplitude is ``sqrt(2)`` times it.
     at_hz : sequence of float
         The frequencies (Hz) of the ``|L_seek/L_id|`` rows (the identification's column
-        is 1 there).
+        is 1 there); default the catalogue's :data:`~adaptive_inverse.config.catalogue.FIG3_AT_HZ`.
 
     Returns
     -------
