@@ -2,7 +2,7 @@
 
 Builds on :mod:`adaptive_inverse.method`: a closed loop from a file becomes a synthetic drive
 (:mod:`.plant`), which is identified (:mod:`.identification`), fitted (:mod:`.fitting`) and
-run for consecutive seeks, one drive (:mod:`.seeks`) or many at once (:mod:`.batched`).
+run for consecutive seeks, one drive (:mod:`.seeks`) or many at once (:mod:`.batched`, :mod:`.many`).
 
 Modules
 -------
@@ -16,4 +16,5 @@ seeks           consecutive single-track seek runs, nonadaptive and adaptive (II
 run_config      a run from the config: its settings, variant and plant
 run_files       a run's per-seek table and its ``.npz``
 batched         the seek loop vectorised across drives, bit-identical to :mod:`.seeks`
+many            a study's runs batched: grouped into :mod:`.batched` runs, the rest alone
 """

@@ -39,6 +39,7 @@ deliberate: a drive whose estimates could not be inverted in more than
 from __future__ import annotations
 
 from dataclasses import dataclass
+from dataclasses import fields as dataclass_fields
 
 import numpy as np
 
@@ -50,9 +51,15 @@ from ..method.nmp_inverses import nmp_inverse
 from ..method.online_d import choose_d
 from ..method.polynomials import UNIT_CIRCLE_TOL, is_nmp, theta_to_polys
 from ..method.prefilter import ButterworthPrefilter, NoPrefilter
-from ..method.rls import fixed_gain_block, rls_reference, stacked_regressors, unity_gain_theta
+from ..method.rls import (
+    covariance_trace,
+    fixed_gain_block,
+    rls_reference,
+    stacked_regressors,
+    unity_gain_theta,
+)
 from ..method.settling import settling_time
-from .seeks import MAX_INVERSE_FAILURES, SeekCommand, SeekSettings, Variant
+from .seeks import MAX_INVERSE_FAILURES, PlantLoop, SeekCommand, SeekSettings, Variant
 
 __all__ = [
     "BATCHED_FORMS",
@@ -98,6 +105,10 @@ class DriveBatch:
         The sample time (seconds), shared.
     seeds : (D,) int
         The noise seed of each drive.
+    plants : tuple of Plant, optional
+        Each drive's plant as the seeks see it (:meth:`.plant.Plant.seeking`), when known
+        (:meth:`from_plants`): drives that share a few loops then step the single-drive
+        loop's seek maps (:func:`plant_loop`).
     """
 
     F: np.ndarray
@@ -108,6 +119,7 @@ class DriveBatch:
     quantisation: float
     sample_time: float
     seeds: np.ndarray
+    plants: tuple | None = None
 
     @property
     def n_drives(self) -> int:
@@ -166,6 +178,7 @@ class DriveBatch:
             quantisation=float(quants.pop()),
             sample_time=float(dts.pop()),
             seeds=seeds,
+            plants=tuple(plants),
         )
 
 
@@ -281,12 +294,81 @@ class BatchedCommand(SeekCommand):
         return self._dc[:, None]
 
 
-class BatchedRLS(_RLS):
+class _PerDriveRLS(_RLS):
+    """:class:`~adaptive_inverse.method.estimators._RLS` with each drive's own forgetting
+    factor, ``P0``, covariance-reset seek and leakage: the same steps elementwise, each
+    drive's row doing what the single drive's estimator does (the resets and the leakage
+    on the rows whose seek it is)."""
+
+    def __init__(
+        self,
+        n,
+        m,
+        n_drives,
+        p0,
+        theta0=None,
+        forgetting=1.0,
+        reset_seek=None,
+        leak=0.0,
+        leak_seeks=500.0,
+        leak_start=500,
+    ):
+        super().__init__(n, m, theta0)
+        D, q = n_drives, n + m + 1
+
+        def per_drive(v, dtype=float):
+            return np.broadcast_to(np.asarray(v, dtype), (D,)).copy()
+
+        resets = [reset_seek] * D if reset_seek is None or np.ndim(reset_seek) == 0 else reset_seek
+        self.reset_seeks = np.array([-1 if r is None else int(r) for r in resets], int)
+        if self.reset_seeks.shape != (D,):
+            raise BatchError(f"need one covariance-reset seek per drive, got {len(resets)}")
+        self.forgetting = per_drive(forgetting)
+        self.p0 = per_drive(p0)
+        self.leaks, self.leak_seeks_, self.leak_starts = (
+            per_drive(leak),
+            per_drive(leak_seeks),
+            per_drive(leak_start, int),
+        )
+        self.theta = np.broadcast_to(self.theta, (D, q)).copy()
+        self._saved = np.zeros(D, bool)
+        self._bar_set = np.zeros(D, bool)
+        self._theta_bar = np.zeros((D, q))
+
+    def update(self, Phi, Y) -> None:
+        """One seek's update of every drive (:meth:`~adaptive_inverse.method.estimators._RLS.update`
+        row by row: a drive past its reset seek starts from the state it saved there)."""
+        self._seek += 1
+        restore = self._saved & (self._seek > self.reset_seeks)
+        if restore.any():  # a new array: the recorded factors keep their values
+            self.state = np.where(restore[:, None, None], self._reset_state, self.state)
+        self._update(Phi, Y)
+        save = self.reset_seeks == self._seek
+        if save.any():
+            if self._reset_state is None:
+                self._reset_state = np.zeros_like(self.state)
+            self._reset_state[save] = self.state[save]
+            self._saved |= save
+        leaking = (self.leaks > 0) & (self._seek >= self.leak_starts)
+        if leaking.any():
+            th = self.theta
+            new, old = leaking & ~self._bar_set, leaking & self._bar_set
+            bar = self._theta_bar
+            bar[new] = th[new]
+            bar[old] += (th[old] - bar[old]) / self.leak_seeks_[old, None]
+            self._bar_set |= leaking
+            th[leaking] = th[leaking] + self.leaks[leaking, None] * (bar[leaking] - th[leaking])
+
+    def traces(self) -> np.ndarray:
+        """``trace P(i, k_f)`` (D, seeks) of every seek so far, each drive as its single-drive
+        estimator computes it."""
+        raise NotImplementedError
+
+
+class BatchedRLS(_PerDriveRLS):
     """:class:`~adaptive_inverse.method.estimators.FastRLS` for ``D`` drives: the same covariance
-    resetting and
-    leakage (:class:`~adaptive_inverse.method.estimators._RLS`, elementwise on the (D, q)
-    estimates), the seek's
-    square-root update as one stacked QR (``state``: the (D, q, q) factors ``R``).
+    resetting and leakage (each drive its own), the seek's square-root update as one stacked
+    QR (``state``: the (D, q, q) factors ``R``).
 
     Parameters
     ----------
@@ -294,24 +376,29 @@ class BatchedRLS(_RLS):
         Orders of the estimate, poles and zeros (``q = n + m + 1`` parameters, eq. 13).
     n_drives : int
         Number of drives ``D``.
-    p0 : float
-        ``P0 = p0 I`` (regressor units): every drive starts from ``R = I / sqrt(p0)``.
+    p0 : float or (D,) array_like
+        ``P0 = p0 I`` (regressor units): each drive starts from ``R = I / sqrt(p0)``.
     theta0 : (q,) array_like, optional
         Initial estimate, the same for every drive; default unity gain.
-    forgetting : float
+    forgetting : float or (D,) array_like
         ``lambda`` (eq. 15-16).
-    reset_seek : int or None
+    reset_seek : int, None or (D,) sequence of them
         Covariance resetting (Section V-C): the seek whose final factor later seeks start
         from; None disables it.
+    record : bool
+        Keep every seek's factors, for :meth:`traces`.
     **leak
-        ``leak``, ``leak_seeks``, ``leak_start``: leakage (:class:`.seeks.Variant`).
+        ``leak``, ``leak_seeks``, ``leak_start`` (each a float or one per drive): leakage
+        (:class:`.seeks.Variant`).
     """
 
-    def __init__(self, n, m, n_drives, p0, theta0=None, forgetting=1.0, reset_seek=None, **leak):
-        super().__init__(n, m, theta0, forgetting, reset_seek, **leak)
+    def __init__(
+        self, n, m, n_drives, p0, theta0=None, forgetting=1.0, reset_seek=None, record=False, **leak
+    ):
+        super().__init__(n, m, n_drives, p0, theta0, forgetting, reset_seek, **leak)
         q = n + m + 1
-        self.theta = np.broadcast_to(self.theta, (n_drives, q)).copy()
-        self.state = np.broadcast_to(np.eye(q) / np.sqrt(p0), (n_drives, q, q)).copy()
+        self.state = np.eye(q)[None] / np.sqrt(self.p0)[:, None, None]
+        self._factors = [] if record else None
 
     def _update(self, Phi, Y) -> None:
         D, Nr, q = Phi.shape
@@ -321,22 +408,29 @@ class BatchedRLS(_RLS):
         M[:, q:, :q] = Phi
         M[:, q:, q] = Y
         lam = self.forgetting
-        if lam != 1.0:
-            M[:, :q] *= np.sqrt(lam**Nr)
-            M[:, q:] *= np.sqrt(lam ** np.arange(Nr - 1, -1, -1.0))[:, None]
+        if np.any(lam != 1.0):  # a row at 1 is multiplied by 1.0: unchanged, as it is alone
+            M[:, :q] *= np.sqrt(lam**Nr)[:, None, None]
+            M[:, q:] *= np.sqrt(lam[:, None] ** np.arange(Nr - 1, -1, -1.0))[:, :, None]
         T = np.linalg.qr(M, mode="r")
         self.state = T[:, :q, :q]
         self.theta = np.linalg.solve(self.state, T[:, :q, q, None])[:, :, 0]
+        if self._factors is not None:
+            self._factors.append(self.state)
+
+    def traces(self) -> np.ndarray:
+        if not self._factors:
+            return np.zeros((self.theta.shape[0], 0))
+        factors = np.stack(self._factors, axis=1)  # (D, S, q, q)
+        return np.stack([covariance_trace(f) for f in factors])
 
 
-class BatchedFixedCovarianceRLS(_RLS):
-    """:class:`~adaptive_inverse.method.estimators.FixedCovarianceRLS` for ``D`` drives: up to the
-    covariance-reset
-    seek each drive's eq. (14)-(16) as that class runs it
-    (:func:`~adaptive_inverse.method.rls.rls_reference`, drive by
-    drive), then ``P(reset_seek, k_f)`` held and eq. (14)-(15) for all drives at once
-    (:func:`~adaptive_inverse.method.rls.fixed_gain_block` on the stack: the same sums as for one
-    drive).
+class BatchedFixedCovarianceRLS(_PerDriveRLS):
+    """:class:`~adaptive_inverse.method.estimators.FixedCovarianceRLS` for ``D`` drives: up to
+    its covariance-reset seek each drive's eq. (14)-(16) as that class runs it
+    (:func:`~adaptive_inverse.method.rls.rls_reference`, drive by drive), then ``P(reset_seek,
+    k_f)`` held and eq. (14)-(15) for the drives past it at once
+    (:func:`~adaptive_inverse.method.rls.fixed_gain_block` on the stack, one call per distinct
+    forgetting factor: the same sums as for one drive).
 
     Parameters
     ----------
@@ -344,40 +438,54 @@ class BatchedFixedCovarianceRLS(_RLS):
         Orders of the estimate, poles and zeros (``q = n + m + 1`` parameters, eq. 13).
     n_drives : int
         Number of drives ``D``.
-    p0 : float
-        ``P0 = p0 I`` (regressor units), the same for every drive.
+    p0 : float or (D,) array_like
+        ``P0 = p0 I`` (regressor units).
     theta0 : (q,) array_like, optional
         Initial estimate, the same for every drive; default unity gain.
-    forgetting : float
+    forgetting : float or (D,) array_like
         ``lambda`` (eq. 15-16).
-    reset_seek : int
-        The seek whose final ``P`` is held from then on (required).
+    reset_seek : int or (D,) sequence of int
+        The seek whose final ``P`` is held from then on (required for every drive).
+    record : bool
+        Keep every seek's ``trace P``, for :meth:`traces`.
     **leak
         ``leak``, ``leak_seeks``, ``leak_start``: leakage (:class:`.seeks.Variant`).
 
     Raises
     ------
     ValueError
-        If ``reset_seek`` is None.
+        If a drive's ``reset_seek`` is None.
     """
 
-    def __init__(self, n, m, n_drives, p0, theta0=None, forgetting=1.0, reset_seek=None, **leak):
-        if reset_seek is None:
+    def __init__(
+        self, n, m, n_drives, p0, theta0=None, forgetting=1.0, reset_seek=None, record=False, **leak
+    ):
+        if reset_seek is None or (np.ndim(reset_seek) and any(r is None for r in reset_seek)):
             raise ValueError("a fixed covariance needs the seek whose P it holds (reset_seek)")
-        super().__init__(n, m, theta0, forgetting, reset_seek, **leak)
+        super().__init__(n, m, n_drives, p0, theta0, forgetting, reset_seek, **leak)
         q = n + m + 1
-        self.theta = np.broadcast_to(self.theta, (n_drives, q)).copy()
-        self.state = np.broadcast_to(p0 * np.eye(q), (n_drives, q, q)).copy()
+        self.state = self.p0[:, None, None] * np.eye(q)
+        self._traces = [] if record else None
 
     def _update(self, Phi, Y) -> None:
-        if self._reset_state is None:  # up to the reset seek: eq. (14)-(16), drive by drive
-            for k in range(Phi.shape[0]):  # fresh copies, as the single drive's (BLAS's
-                # dot products may depend on where a row lies in memory)
-                self.theta[k], self.state[k] = rls_reference(
-                    self.theta[k], self.state[k], Phi[k].copy(), Y[k].copy(), self.forgetting
-                )
-            return
-        self.theta = fixed_gain_block(self.theta, self.state, Phi, Y, self.forgetting)
+        before = self._seek <= self.reset_seeks  # eq. (14)-(16), drive by drive
+        for k in np.flatnonzero(before):  # fresh copies, as the single drive's (BLAS's
+            # dot products may depend on where a row lies in memory)
+            self.theta[k], self.state[k] = rls_reference(
+                self.theta[k], self.state[k], Phi[k].copy(), Y[k].copy(), self.forgetting[k]
+            )
+        for lam in np.unique(self.forgetting[~before]):
+            rows = ~before & (self.forgetting == lam)
+            self.theta[rows] = fixed_gain_block(
+                self.theta[rows], self.state[rows], Phi[rows], Y[rows], float(lam)
+            )
+        if self._traces is not None:
+            self._traces.append([float(np.trace(P)) for P in self.state])
+
+    def traces(self) -> np.ndarray:
+        if not self._traces:
+            return np.zeros((self.theta.shape[0], 0))
+        return np.array(self._traces, float).T
 
 
 #: ``rls.form`` -> the batched estimator.
@@ -405,33 +513,38 @@ def _poly_left(zeros: np.ndarray, use: np.ndarray) -> np.ndarray:
     left-aligned (degree = the count; zeros after it), multiplied in the order given.
 
     The arithmetic of :func:`~adaptive_inverse.method.inversion._poly` operation by operation (the
-    complex
-    products written out in real arithmetic, as Python evaluates them), so that both
-    give the same bits."""
+    complex products written out in real arithmetic, as Python evaluates them), so that both
+    give the same bits; a row that does not use a zero keeps its coefficients."""
     D, m = zeros.shape
     re = np.zeros((D, m + 1))
     im = np.zeros((D, m + 1))
     re[:, 0] = 1.0
     for i in range(m):
+        u = use[:, i]
+        every = u.all()
+        if not every and not u.any():
+            continue
         zr, zi = zeros[:, i].real[:, None], zeros[:, i].imag[:, None]
         sr, si = re[:, :-1], im[:, :-1]  # c[k - 1] for k = 1..m
         pr = zr * sr - zi * si  # z * c[k - 1]
         pi = zr * si + zi * sr
-        new_re, new_im = re.copy(), im.copy()
-        new_re[:, 1:] = re[:, 1:] - pr
-        new_im[:, 1:] = im[:, 1:] - pi
-        u = use[:, i, None]
-        re = np.where(u, new_re, re)
-        im = np.where(u, new_im, im)
+        if every:
+            re[:, 1:] -= pr
+            im[:, 1:] -= pi
+        else:
+            u = u[:, None]
+            re[:, 1:] = np.where(u, re[:, 1:] - pr, re[:, 1:])
+            im[:, 1:] = np.where(u, im[:, 1:] - pi, im[:, 1:])
     return re
 
 
 def _reverse_left(p: np.ndarray, deg: np.ndarray) -> np.ndarray:
     """The reciprocal polynomials ``z^deg p(1/z)`` of left-aligned ``p`` of degrees ``deg``."""
-    D, L = p.shape
-    j = np.arange(L)
-    idx = deg[:, None] - j[None, :]
-    return np.where(idx >= 0, np.take_along_axis(p, np.clip(idx, 0, L - 1), axis=1), 0.0)
+    out = np.zeros_like(p)
+    for k in np.unique(deg):
+        rows = deg == k
+        out[rows, : k + 1] = p[rows, k::-1]
+    return out
 
 
 def _horner_at_one(p: np.ndarray) -> np.ndarray:
@@ -595,14 +708,267 @@ def _padded(inv, L: int):
     return num, den
 
 
+#: :class:`.seeks.Variant` fields each drive of one batch may set for itself (every other field
+#: is shared by the batch's drives: :func:`batch_key`).
+PER_DRIVE_VARIANT_FIELDS = (
+    "name",
+    "prefilter_order",
+    "prefilter_corner_hz",
+    "prefilter_initial_state",
+    "covariance_reset_seek",
+    "forgetting",
+    "p0",
+    "regressor",
+    "encoder_offset_tracks",
+    "counts_per_track",
+    "guard_pole_radius",
+    "guard_zero_margin",
+    "guard_cancellation",
+    "leak",
+    "leak_seeks",
+    "leak_start",
+)
+#: :class:`.seeks.SeekSettings` fields each drive of one batch may set for itself.
+PER_DRIVE_SETTINGS_FIELDS = ("d", "window")
+
+
+def batch_key(variant: Variant, settings: SeekSettings) -> tuple:
+    """What the drives of one batch share: every field of ``variant`` and ``settings`` but
+    :data:`PER_DRIVE_VARIANT_FIELDS` and :data:`PER_DRIVE_SETTINGS_FIELDS` (the fixed
+    covariance form holds its ``P`` from one seek with one forgetting factor: those too).
+
+    Parameters
+    ----------
+    variant : Variant
+        One drive's variant.
+    settings : SeekSettings
+        Its settings.
+
+    Returns
+    -------
+    tuple
+        Hashable; two runs with equal keys can run in one batch.
+    """
+    per_drive = set(PER_DRIVE_VARIANT_FIELDS)
+    if variant.adaptive and variant.rls_form == "fixed_covariance":
+        per_drive -= {"covariance_reset_seek", "forgetting"}
+    if not variant.adaptive:  # a fixed inverse: no estimator, prefilter or regressor
+        per_drive = set(fields_of(variant)) - {"adaptive"}
+    v = tuple((f, getattr(variant, f)) for f in fields_of(variant) if f not in per_drive)
+    s = tuple(
+        (f, getattr(settings, f)) for f in fields_of(settings) if f not in PER_DRIVE_SETTINGS_FIELDS
+    )
+    return v + s
+
+
+def fields_of(record) -> tuple:
+    """The field names of a dataclass instance, in order."""
+    return tuple(f.name for f in dataclass_fields(record))
+
+
+def batch_problem(variant: Variant, settings: SeekSettings, theta0=None) -> str | None:
+    """Why :func:`run_batched` cannot run ``variant`` (None: it can).
+
+    Parameters
+    ----------
+    variant : Variant
+        The variant.
+    settings : SeekSettings
+        Its settings (the inverse method).
+    theta0 : array_like, optional
+        An initial estimate other than unity gain.
+
+    Returns
+    -------
+    str or None
+        A sentence naming the key and what the batched drives implement.
+    """
+    if variant.guard not in BATCHED_GUARDS:
+        return (
+            f"{variant.name}: rls.guard {variant.guard!r} is not implemented for batched "
+            f"drives; allowed: {', '.join(BATCHED_GUARDS)}"
+        )
+    if variant.adaptive and variant.rls_form not in BATCHED_FORMS:
+        return (
+            f"{variant.name}: rls.form {variant.rls_form!r} is not implemented for batched "
+            f"drives; allowed: {', '.join(BATCHED_FORMS)}"
+        )
+    if settings.inverse_method not in BATCHED_METHODS:
+        return f"inverse.method {settings.inverse_method!r}: allowed {BATCHED_METHODS}"
+    if variant.acceptance is not None:  # it would run as plain adaptive, silently
+        return (
+            f"{variant.name}: the acceptance supervisor (adaptive_safe) is not implemented "
+            "for batched drives; run it drive by drive (run_seeks)"
+        )
+    return None
+
+
+def _groups(values) -> list[tuple[object, np.ndarray]]:
+    """``(value, rows)`` for each distinct value of ``values`` (one per drive), in order of
+    first appearance; ``rows`` a boolean mask."""
+    firsts = {}
+    for k, v in enumerate(values):
+        firsts.setdefault(v, []).append(k)
+    D = len(values)
+    out = []
+    for v, ks in firsts.items():
+        rows = np.zeros(D, bool)
+        rows[ks] = True
+        out.append((v, rows))
+    return out
+
+
+class _Drives:
+    """The per-drive settings of one batch: every drive's :class:`.seeks.Variant` and
+    :class:`.seeks.SeekSettings`, checked to share their :func:`batch_key`, and the pieces
+    that differ grouped by value (each group one computation on its rows, the single-drive
+    loop's arithmetic)."""
+
+    def __init__(self, variants, settings, n_drives: int):
+        variants = [variants] * n_drives if isinstance(variants, Variant) else list(variants)
+        settings = [settings] * n_drives if isinstance(settings, SeekSettings) else list(settings)
+        if len(variants) != n_drives or len(settings) != n_drives:
+            raise BatchError(
+                f"need one variant and one settings per drive: got {len(variants)} and "
+                f"{len(settings)} for {n_drives} drives"
+            )
+        keys = {batch_key(v, s) for v, s in zip(variants, settings, strict=True)}
+        if len(keys) > 1:
+            first = dict(batch_key(variants[0], settings[0]))
+            differ = sorted(
+                {f for key in keys for f, value in key if first.get(f, object()) != value}
+            )
+            raise BatchError(
+                "the drives of a batch may differ only in "
+                f"{', '.join(PER_DRIVE_VARIANT_FIELDS + PER_DRIVE_SETTINGS_FIELDS)}; "
+                f"they differ in {', '.join(differ)}"
+            )
+        self.variants, self.settings = variants, settings
+        self.v, self.s = variants[0], settings[0]  # the shared fields
+
+    def column(self, name: str, of: str = "variant") -> list:
+        return [getattr(x, name) for x in (self.variants if of == "variant" else self.settings)]
+
+    def windows(self):
+        return _groups(self.column("window", "settings"))
+
+
+class _GroupedPrefilter:
+    """Each drive's prefilter (Section V-B): one
+    :class:`~adaptive_inverse.method.prefilter.ButterworthPrefilter` (or
+    :class:`~adaptive_inverse.method.prefilter.NoPrefilter`) per distinct order, corner and
+    rest position, on its rows."""
+
+    def __init__(self, drives: _Drives, dt: float, n_samples: int, first_start: float):
+        keys = [
+            (v.prefilter_order, v.prefilter_corner_hz, v.prefilter_rest(first_start))
+            for v in drives.variants
+        ]
+        self.parts = []
+        for (order, corner, rest), rows in _groups(keys):
+            if order > 0:
+                f = ButterworthPrefilter(
+                    order, corner, dt, n_samples, rest, n_drives=int(rows.sum())
+                )
+            else:
+                f = NoPrefilter()
+            self.parts.append((rows, f))
+
+    def __call__(self, y, r, start: float) -> np.ndarray:
+        if len(self.parts) == 1:
+            return self.parts[0][1](y, r, start)
+        out = np.empty((y.shape[0], 2, y.shape[1]))
+        for rows, f in self.parts:
+            out[rows] = f(y[rows], r[rows], start)
+        return out
+
+
+class _GroupedUnits:
+    """Each drive's regressor units (:meth:`.seeks.Variant.to_regressor_units`), one call per
+    distinct regressor, offset and counts per track."""
+
+    def __init__(self, drives: _Drives):
+        keys = [(v.regressor, v.encoder_offset_tracks, v.counts_per_track) for v in drives.variants]
+        first = {}
+        for k, v in zip(keys, drives.variants, strict=True):
+            first.setdefault(k, v)
+        self.parts = [(rows, first[k]) for k, rows in _groups(keys)]
+
+    def __call__(self, sig, start: float) -> np.ndarray:
+        if len(self.parts) == 1:
+            return self.parts[0][1].to_regressor_units(sig, start)
+        out = np.empty_like(sig)
+        for rows, v in self.parts:
+            out[rows] = v.to_regressor_units(sig[rows], start)
+        return out
+
+
+#: At most this many distinct loops in a batch: its drives step the single-drive
+#: :class:`.seeks.PlantLoop` (each loop's seek maps shared by its drives); more: the stacked
+#: sample-by-sample :class:`BatchedPlantLoop`.
+MAPPED_LOOPS = 16
+
+
+class MappedPlantLoop:
+    """The single drive's :class:`.seeks.PlantLoop` for each drive of a batch whose drives
+    share a few loops: each loop's seek maps computed once for all of its drives, each
+    drive's seek one pair of matrix-vector products, the single-drive loop's own arithmetic
+    (so its measured positions equal :func:`.seeks.run_seeks`'s bit for bit).
+
+    Parameters
+    ----------
+    plants : sequence of Plant
+        Each drive's plant, as the seeks see it (:meth:`.plant.Plant.seeking`).
+    n_samples : int
+        Samples per seek, ``N = kf + 1``.
+    """
+
+    def __init__(self, plants, n_samples: int):
+        shared = {}
+        self.loops = []
+        for p in plants:
+            loop = PlantLoop(p, n_samples)
+            loop.maps = shared.setdefault(_loop_key(p), {})
+            self.loops.append(loop)
+
+    def seek(self, k: np.ndarray, r: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Measured positions (D, N) of one seek at gains ``k`` (D,), inputs ``r``, noise ``v``."""
+        return np.stack([loop.seek(k[d], r[d], v[d]) for d, loop in enumerate(self.loops)])
+
+
+def _loop_key(plant) -> tuple:
+    return tuple(np.asarray(a).tobytes() for a in plant.loop_ss) + (plant.params.quantisation,)
+
+
+def plant_loop(batch: DriveBatch, n_samples: int):
+    """The plant loop of a batch, picked once: :class:`MappedPlantLoop` when the batch knows its
+    plants and they are at most :data:`MAPPED_LOOPS` distinct loops, else
+    :class:`BatchedPlantLoop`.
+
+    Parameters
+    ----------
+    batch : DriveBatch
+        The drives.
+    n_samples : int
+        Samples per seek.
+
+    Returns
+    -------
+    MappedPlantLoop or BatchedPlantLoop
+    """
+    if batch.plants is not None and len({_loop_key(p) for p in batch.plants}) <= MAPPED_LOOPS:
+        return MappedPlantLoop(batch.plants, n_samples)
+    return BatchedPlantLoop(batch)
+
+
 @dataclass
 class BatchedRun:
-    """Per-drive, per-seek results of one variant over ``D`` drives (``S`` seeks).
+    """Per-drive, per-seek results of ``D`` drives (``S`` seeks).
 
     Attributes
     ----------
     variant : str
-        The variant's name.
+        The variant's name (the first drive's, when the drives name theirs).
     settling, censored, n_nmp, inverse_failed : (D, S) int, bool, int, bool
         As in :class:`.seeks.SeekRun`: settling time (samples), not settled by the last
         sample, NMP zeros of the inverse used, estimate not invertible after the
@@ -615,6 +981,11 @@ class BatchedRun:
         (tracks), if recorded.
     theta : (D, S, q) ndarray or None
         The estimate after every seek (NaN if nonadaptive), if recorded.
+    held, k_p, trajectory_d : (D, S) int or None
+        If recorded: the seek whose estimate each seek held (-1: the initial model), the
+        inverse's delay ``k_p`` (eq. 7) and the ``d`` of eq. (1) of each seek.
+    p_trace : (D, S) ndarray or None
+        ``trace P(i, k_f)`` (NaN if nonadaptive), if recorded.
     """
 
     variant: str
@@ -626,12 +997,26 @@ class BatchedRun:
     y: np.ndarray | None = None
     r: np.ndarray | None = None
     theta: np.ndarray | None = None
+    held: np.ndarray | None = None
+    k_p: np.ndarray | None = None
+    trajectory_d: np.ndarray | None = None
+    p_trace: np.ndarray | None = None
+
+
+def _delays(method: str, n: int, m: int, taylor_order: int, s: np.ndarray) -> np.ndarray:
+    """The delays ``k_p`` of the batched inverses of ``n``-pole, ``m``-zero models with ``s``
+    NMP zeros (:mod:`~adaptive_inverse.method.nmp_inverses`: ``p + s (+ m_T)`` with the relative
+    degree ``p = n - m``; ``p`` for ZMETC)."""
+    p = n - m
+    if method == "taylor":
+        return p + s + np.where(s > 0, taylor_order, 0)
+    return p + s if method in ("zpetc", "npz_ignore") else np.full_like(s, p)
 
 
 def run_batched(
     batch: DriveBatch,
-    variant: Variant,
-    settings: SeekSettings | None = None,
+    variant,
+    settings=None,
     model=None,
     theta0=None,
     record: bool = False,
@@ -642,21 +1027,25 @@ def run_batched(
     ----------
     batch : DriveBatch
         The drives, their gains and noise for ``settings``' seeks.
-    variant : Variant
-        What every drive does.  Its ``rls_form`` picks the estimator of
+    variant : Variant or sequence of Variant
+        What every drive does, or each drive's own (one per drive, differing only in
+        :data:`PER_DRIVE_VARIANT_FIELDS`).  Its ``rls_form`` picks the estimator of
         :data:`BATCHED_FORMS` (``square_root``: :class:`BatchedRLS`, ``rls="fast"``;
         ``fixed_covariance``: :class:`BatchedFixedCovarianceRLS`, ``rls="fixed"``); its
         ``guard`` must be in :data:`BATCHED_GUARDS`; it has no ``acceptance`` rule.
-    settings : SeekSettings, optional
-        Default ``SeekSettings()``; its ``inverse_method`` must be in
+    settings : SeekSettings or sequence of SeekSettings, optional
+        Default ``SeekSettings()``; or one per drive, differing only in
+        :data:`PER_DRIVE_SETTINGS_FIELDS`.  Its ``inverse_method`` must be in
         :data:`BATCHED_METHODS`.
-    model : (B, A), optional
-        The fixed inverse's model, the same for every drive (nonadaptive; required there).
+    model : (B, A) or sequence of (B, A), optional
+        The fixed inverse's model (nonadaptive; required there), the same for every drive or
+        one per drive.
     theta0 : array_like, optional
         Initial estimate (adaptive), the same for every drive; default unity gain.
     record : bool
-        Keep ``y``, ``r`` and ``theta`` of every seek (memory ``D S N``), for tests and
-        figures.
+        Keep ``y``, ``r``, ``theta``, the held estimates, delays, ``d`` and ``trace P`` of
+        every seek (memory ``D S N``), for :meth:`BatchedRun` to :class:`.seeks.SeekRun`
+        (:func:`seek_runs`), tests and figures.
 
     Returns
     -------
@@ -666,7 +1055,8 @@ def run_batched(
     ------
     BatchError
         If the variant's guard, RLS form, acceptance rule or the inverse method is not
-        implemented for batched drives, or the batch's noise and gains do not match the settings.
+        implemented for batched drives, the drives differ in a field they must share, or the
+        batch's noise and gains do not match the settings.
     ValueError
         If the nonadaptive run has no ``model``.
     InversionError
@@ -674,25 +1064,13 @@ def run_batched(
     RunError
         If a drive's measured position or RLS estimate is not finite.
     """
-    s = settings = SeekSettings() if settings is None else settings
-    if variant.guard not in BATCHED_GUARDS:
-        raise BatchError(
-            f"{variant.name}: rls.guard {variant.guard!r} is not implemented for batched "
-            f"drives; allowed: {', '.join(BATCHED_GUARDS)}"
-        )
-    if variant.adaptive and variant.rls_form not in BATCHED_FORMS:
-        raise BatchError(
-            f"{variant.name}: rls.form {variant.rls_form!r} is not implemented for batched "
-            f"drives; allowed: {', '.join(BATCHED_FORMS)}"
-        )
-    if s.inverse_method not in BATCHED_METHODS:
-        raise BatchError(f"inverse.method {s.inverse_method!r}: allowed {BATCHED_METHODS}")
-    if variant.acceptance is not None:  # it would run as plain adaptive, silently
-        raise BatchError(
-            f"{variant.name}: the acceptance supervisor (adaptive_safe) is not implemented "
-            "for batched drives; run it drive by drive (run_seeks)"
-        )
-    D, S, N = batch.n_drives, s.n_seeks, s.kf + 1
+    D = batch.n_drives
+    drives = _Drives(variant, SeekSettings() if settings is None else settings, D)
+    v, s = drives.v, drives.s
+    problem = batch_problem(v, s)
+    if problem:
+        raise BatchError(problem)
+    S, N = s.n_seeks, s.kf + 1
     if batch.noise.shape != (D, S, N) or batch.gains.shape != (D, S):
         raise BatchError(
             f"the batch holds noise {batch.noise.shape} and gains {batch.gains.shape}, "
@@ -700,76 +1078,84 @@ def run_batched(
         )
     L = inverse_length(s.inverse_method, s.n, s.m, s.taylor_order)
     command = BatchedCommand(s, D)
-    if variant.adaptive:
-        estimator = BATCHED_FORMS[variant.rls_form](
+    command.d = np.array(drives.column("d", "settings"), int)
+    if v.adaptive:
+        estimator = BATCHED_FORMS[v.rls_form](
             s.n,
             s.m,
             D,
-            variant.p0,
+            drives.column("p0"),
             theta0,
-            variant.forgetting,
-            variant.covariance_reset_seek,
-            leak=variant.leak,
-            leak_seeks=variant.leak_seeks,
-            leak_start=variant.leak_start,
+            drives.column("forgetting"),
+            drives.column("covariance_reset_seek"),
+            record=record,
+            leak=drives.column("leak"),
+            leak_seeks=drives.column("leak_seeks"),
+            leak_start=drives.column("leak_start"),
         )
-        start_model = theta_to_polys(estimator.theta[0], s.n, s.m)
-        if variant.prefilter_order > 0:
-            prefilter = ButterworthPrefilter(
-                variant.prefilter_order,
-                variant.prefilter_corner_hz,
-                batch.sample_time,
-                N,
-                variant.prefilter_rest(s.first_track - 1),
-                n_drives=D,
-            )
-        else:
-            prefilter = NoPrefilter()
+        starts = [(theta_to_polys(estimator.theta[0], s.n, s.m), np.ones(D, bool))]
+        prefilter = _GroupedPrefilter(drives, batch.sample_time, N, s.first_track - 1)
+        units = _GroupedUnits(drives)
     else:
         if model is None:
             raise ValueError("the nonadaptive run needs a model for its fixed inverse")
-        start_model = FixedModel(*model).model()
-    inv0 = nmp_inverse(*start_model, s.inverse_method, s.taylor_order)
-    num0, den0 = _padded(inv0, max(L, inv0.num.size))
-    ones = np.ones(D)
-    command.hold(
-        np.broadcast_to(num0, (D, num0.size)),
-        np.broadcast_to(den0, (D, den0.size)),
-        inv0.dc_gain * ones,
-        np.full(D, inv0.n_nmp),
-    )
-    loop = BatchedPlantLoop(batch)
+        models = [model] * D if _is_model(model) else list(model)
+        keys = [tuple(np.asarray(c, float).tobytes() for c in mdl) for mdl in models]
+        first = {}
+        for k, mdl in zip(keys, models, strict=True):
+            first.setdefault(k, mdl)
+        starts = [(FixedModel(*first[k]).model(), rows) for k, rows in _groups(keys)]
+    k_p0 = np.zeros(D, int)
+    for start_model, rows in starts:
+        inv0 = nmp_inverse(*start_model, s.inverse_method, s.taylor_order)
+        num0, den0 = _padded(inv0, max(L, inv0.num.size))
+        count = int(rows.sum())
+        command.hold(
+            np.broadcast_to(num0, (count, num0.size)),
+            np.broadcast_to(den0, (count, den0.size)),
+            inv0.dc_gain * np.ones(count),
+            np.full(count, inv0.n_nmp),
+            which=None if count == D else rows,
+        )
+        k_p0[rows] = inv0.delay
+    loop = plant_loop(batch, N)
+    windows = drives.windows()
     tracks = s.first_track + np.arange(S)
     settling = np.empty((D, S), int)
     censored = np.empty((D, S), bool)
     n_nmp = np.empty((D, S), int)
     failed = np.zeros((D, S), bool)
+    k_p, held_now = k_p0, np.full(D, -1)
     if record:
         y_rec, r_rec = np.empty((D, S, N)), np.empty((D, S, N))
         th_rec = np.full((D, S, s.n + s.m + 1), np.nan)
+        held_rec, kp_rec, d_rec = (np.empty((D, S), int) for _ in range(3))
     for i in range(S):
         n_nmp[:, i] = command.n_nmp
+        if record:
+            held_rec[:, i], kp_rec[:, i], d_rec[:, i] = held_now, k_p, command.d
         r = command.next_seek()
         y = loop.seek(batch.gains[:, i], r, batch.noise[:, i])
         bad = ~np.all(np.isfinite(y), axis=1)
         if bad.any():
             raise RunError(
-                f"{variant.name}: seek {i + 1}: the measured position of drive(s) "
+                f"{v.name}: seek {i + 1}: the measured position of drive(s) "
                 f"{np.flatnonzero(bad).tolist()} is not finite (the loop or the inverse diverged)"
             )
-        st = settling_time(y, 1.0, s.window)
-        settling[:, i], censored[:, i] = st.samples, st.censored
+        for window, rows in windows:
+            st = settling_time(y[rows], 1.0, window)
+            settling[rows, i], censored[rows, i] = st.samples, st.censored
         if record:
             y_rec[:, i], r_rec[:, i] = y, r
-        if not variant.adaptive:
+        if not v.adaptive:
             continue
         start = tracks[i] - 1.0
-        sig = variant.to_regressor_units(prefilter(y, r, start), start)
+        sig = units(prefilter(y, r, start), start)
         estimator.update(*stacked_regressors(sig.reshape(D, 2 * N), N, s.n, s.m))
         theta = estimator.theta
         if not np.all(np.isfinite(theta)):
             raise RunError(
-                f"{variant.name}: seek {i + 1}: the RLS estimate of drive(s) "
+                f"{v.name}: seek {i + 1}: the RLS estimate of drive(s) "
                 f"{np.flatnonzero(~np.all(np.isfinite(theta), axis=1)).tolist()} is not "
                 "finite (check rls.p0 and the regressor units)"
             )
@@ -778,25 +1164,45 @@ def run_batched(
         if i + 1 < S:
             inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
             failed[:, i + 1] = ~inv.ok
-            if variant.online_d and i + 2 >= variant.online_d_from and inv.ok.any():
-                w = inv.ok  # seek i + 2's d, where the estimate was inverted (as one drive)
-                A = np.concatenate((np.ones((int(w.sum()), 1)), theta[w, : s.n]), axis=1)
-                command.d[w] = choose_d(
-                    theta[w, s.n :], A, inv.num[w], inv.den[w], variant.online_d, N, s.window
-                )
+            if v.online_d and i + 2 >= v.online_d_from and inv.ok.any():
+                for window, rows in windows:  # seek i + 2's d, where the estimate was inverted
+                    w = inv.ok & rows
+                    if not w.any():
+                        continue
+                    A = np.concatenate((np.ones((int(w.sum()), 1)), theta[w, : s.n]), axis=1)
+                    command.d[w] = choose_d(
+                        theta[w, s.n :], A, inv.num[w], inv.den[w], v.online_d, N, window
+                    )
+            delays = _delays(s.inverse_method, s.n, s.m, s.taylor_order, inv.n_nmp)
             if inv.ok.all():
                 command.hold(inv.num, inv.den, inv.dc_gain, inv.n_nmp)
             elif inv.ok.any():
                 w = inv.ok
                 command.hold(inv.num[w], inv.den[w], inv.dc_gain[w], inv.n_nmp[w], which=w)
+            k_p = np.where(inv.ok, delays, k_p)
+            held_now = np.where(inv.ok, i, held_now)
+    recorded = {}
+    if record:
+        recorded = dict(
+            y=y_rec,
+            r=r_rec,
+            theta=th_rec,
+            held=held_rec,
+            k_p=kp_rec,
+            trajectory_d=d_rec,
+            p_trace=estimator.traces() if v.adaptive else np.full((D, S), np.nan),
+        )
     return BatchedRun(
-        variant=variant.name,
+        variant=v.name,
         settling=settling,
         censored=censored,
         n_nmp=n_nmp,
         inverse_failed=failed,
         run_failed=failed.mean(axis=1) > MAX_INVERSE_FAILURES,
-        y=y_rec if record else None,
-        r=r_rec if record else None,
-        theta=th_rec if record else None,
+        **recorded,
     )
+
+
+def _is_model(model) -> bool:
+    """``model`` is one ``(B, A)`` (two 1-D coefficient arrays), not a sequence of them."""
+    return np.ndim(model[0][0]) == 0  # B's first coefficient; of a sequence: a model's B

@@ -1,0 +1,179 @@
+"""Many seek runs at once: a study's runs grouped into batches of drives.
+
+A study asks for many runs of :func:`.seeks.run_seeks`: variants, values of a swept key,
+noise seeds, scenarios.  :func:`run_many` takes them as :class:`RunSpec` records and groups
+the runs whose variant and settings share everything but the per-drive fields
+(:func:`.batched.batch_key`: the prefilter, the forgetting factor, ``P0``, the
+covariance-reset seek, leakage, the regressor's units, ``d`` and the settling band may differ)
+into one :func:`.batched.run_batched` each; a run the batched loop does not implement
+(:func:`.batched.batch_problem`: the acceptance supervisor, the structural guard, the
+per-sample RLS forms) runs alone.  Either way each run's :class:`.seeks.SeekRun` is the one
+:func:`.seeks.run_seeks` returns for it, field for field and bit for bit (tested): the batched
+loop does the single-drive loop's operations on each drive's row, and the drives that share a
+loop step the single drive's own seek maps (:class:`.batched.MappedPlantLoop`).
+
+One difference: a run that fails (:class:`~adaptive_inverse.errors.RunError`) stops the
+whole call, which may meet another failing run of the same call first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import RunError
+from ..method.estimators import FixedModel
+from ..method.polynomials import tf_polys, theta_to_polys
+from ..method.rls import unity_gain_theta
+from ..method.settling import settling_time
+from ..method.structure import monitor_run
+from .batched import DriveBatch, batch_key, batch_problem, run_batched
+from .plant import Plant
+from .seeks import MAX_INVERSE_FAILURES, RLS_FORM_NAMES, SeekRun, SeekSettings, Variant, run_seeks
+
+__all__ = ["MAX_BATCH_DRIVES", "RunSpec", "run_many"]
+
+#: At most this many drives in one batch (its records hold ``2 D S N`` floats: 150 drives of
+#: 1000 seeks of 70 samples are 170 MB).
+MAX_BATCH_DRIVES = 150
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of :func:`.seeks.run_seeks`: its arguments.
+
+    Attributes
+    ----------
+    plant : Plant
+        The truth.
+    variant : Variant
+        What the run does.
+    settings : SeekSettings
+        Its settings.
+    seed : int
+        Its noise seed.
+    model : (B, A) or control.TransferFunction, optional
+        The identified model (the fixed inverse's, the structure monitor's reference).
+    """
+
+    plant: Plant
+    variant: Variant
+    settings: SeekSettings
+    seed: int
+    model: object = None
+
+
+def _fixed(model):
+    return None if model is None else tf_polys(model) if hasattr(model, "num") else model
+
+
+def run_many(specs, max_drives: int = MAX_BATCH_DRIVES) -> list[SeekRun]:
+    """Every run of ``specs``, batched where the batched loop can (module doc).
+
+    Parameters
+    ----------
+    specs : iterable of RunSpec
+        The runs.
+    max_drives : int
+        The largest batch (memory, :data:`MAX_BATCH_DRIVES`).
+
+    Returns
+    -------
+    list of SeekRun
+        One per spec, in their order: what :func:`.seeks.run_seeks` returns for it.
+
+    Raises
+    ------
+    RunError, InversionError, ValueError
+        As :func:`.seeks.run_seeks` raises them for a run.
+    """
+    specs = list(specs)
+    runs: list[SeekRun | None] = [None] * len(specs)
+    groups: dict[tuple, list[int]] = {}
+    for k, sp in enumerate(specs):
+        if batch_problem(sp.variant, sp.settings) is not None:
+            runs[k] = run_seeks(sp.plant, sp.variant, sp.settings, seed=sp.seed, model=sp.model)
+            continue
+        p = sp.plant
+        shape = (p.sample_time, p.params.quantisation, p.loop_ss[0].shape)
+        groups.setdefault((batch_key(sp.variant, sp.settings), shape), []).append(k)
+    for ks in groups.values():
+        for first in range(0, len(ks), max_drives):
+            chunk = ks[first : first + max_drives]
+            for k, run in zip(chunk, _run_batch([specs[k] for k in chunk]), strict=True):
+                runs[k] = run
+    return runs
+
+
+def _run_batch(specs: list[RunSpec]) -> list[SeekRun]:
+    """One batch of specs that share their :func:`.batched.batch_key`."""
+    settings = specs[0].settings
+    batch = DriveBatch.from_plants(
+        [sp.plant for sp in specs], settings, [int(sp.seed) for sp in specs]
+    )
+    variants = [sp.variant for sp in specs]
+    fixed = [_fixed(sp.model) for sp in specs]
+    run = run_batched(
+        batch,
+        variants,
+        [sp.settings for sp in specs],
+        model=None if variants[0].adaptive else fixed,
+        record=True,
+    )
+    tracks = settings.first_track + np.arange(settings.n_seeks)
+    return [_seek_run(run, d, sp, fixed[d], batch, tracks) for d, sp in enumerate(specs)]
+
+
+def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> SeekRun:
+    """Drive ``d`` of a :class:`.batched.BatchedRun` as :func:`.seeks.run_seeks` returns it."""
+    v, s = spec.variant, spec.settings
+    failed = run.inverse_failed[d]
+    if failed.mean() > MAX_INVERSE_FAILURES:
+        raise RunError(
+            f"{v.name}: {int(failed.sum())} of {s.n_seeks} estimates could not be "
+            f"inverted (more than {MAX_INVERSE_FAILURES:.0%}): the run would "
+            "describe held inverses, not the method"
+        )
+    if v.adaptive:
+        initial = theta_to_polys(np.asarray(unity_gain_theta(s.n, s.m), float), s.n, s.m)
+    else:
+        initial = FixedModel(*fixed).model()
+    y = run.y[d]
+    st = settling_time(y, 1.0, s.window)
+    monitor = monitor_run(
+        run.n_nmp[d], run.held[d], run.theta[d], initial, s.n, s.m, fixed, v.guard_cancellation
+    )
+    S = s.n_seeks
+    gains = batch.gains[d]
+    return SeekRun(
+        variant=v.name,
+        track=tracks,
+        encoder_gain=gains,
+        y=y,
+        r=run.r[d],
+        settling=st.samples,
+        censored=st.censored,
+        n_nmp=run.n_nmp[d],
+        inverse_failed=failed,
+        estimate_rejected=np.zeros(S, bool),
+        theta=run.theta[d],
+        p_trace=run.p_trace[d],
+        k_p=run.k_p[d],
+        cancelled_pairs=monitor.cancelled_pairs,
+        estimate_nmp=monitor.estimate_nmp,
+        structure_changed=monitor.structure_changed,
+        fixed_held=np.zeros(S, bool),
+        trajectory_d=run.trajectory_d[d],
+        meta=dict(
+            seed=spec.seed,
+            rls=RLS_FORM_NAMES[v.rls_form],
+            n=s.n,
+            m=s.m,
+            guard=v.guard,
+            n_plants=len(set(gains.tolist())),
+            structure_reference=monitor.reference is not None,
+            acceptance=None,
+            **({"online_d": list(v.online_d)} if v.online_d else {}),
+        ),
+    )

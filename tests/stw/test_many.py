@@ -1,0 +1,117 @@
+"""run_many: a study's runs batched, each run's SeekRun equal to run_seeks's bit for bit."""
+
+from dataclasses import fields
+
+import numpy as np
+import pytest
+
+from adaptive_inverse.errors import BatchError
+from adaptive_inverse.stw.batched import (
+    DriveBatch,
+    MappedPlantLoop,
+    batch_key,
+    batch_problem,
+    plant_loop,
+    run_batched,
+)
+from adaptive_inverse.stw.many import RunSpec, run_many
+from adaptive_inverse.stw.plant import Plant
+from adaptive_inverse.stw.seeks import SeekRun, SeekSettings, paper_variant, run_seeks
+
+S = 90
+
+
+@pytest.fixture(scope="module")
+def plant():
+    return Plant()
+
+
+def _assert_same_run(a: SeekRun, b: SeekRun):
+    for f in fields(SeekRun):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if isinstance(x, np.ndarray):
+            assert x.dtype == y.dtype, f.name
+            np.testing.assert_array_equal(x, y, err_msg=f.name)
+        else:
+            assert x == y, f.name
+
+
+def _specs(plant):
+    model = plant.nominal_polys
+    base = SeekSettings(n_seeks=S)
+    out = []
+    for seed in (3, 4):
+        for name, over, settings in [
+            ("nonadaptive", {}, base),
+            ("nonadaptive", {}, SeekSettings(n_seeks=S, d=5, window=0.1)),
+            ("adaptive_baseline", {}, base),
+            ("adaptive_lpf", {"prefilter_corner_hz": 50.0}, base),
+            ("adaptive_lpf_reset", {}, SeekSettings(n_seeks=S, d=4)),
+            ("adaptive_lpf_reset", {"forgetting": 0.99, "covariance_reset_seek": 5}, base),
+            ("adaptive_lpf_reset", {"regressor": "relative", "p0": 4e6}, base),
+            ("adaptive_lpf_reset", {"leak": 0.5, "leak_seeks": 20.0, "leak_start": 30}, base),
+            ("adaptive_lpf_reset", {}, SeekSettings(n_seeks=S, window=0.02)),
+            ("adaptive_lpf", {}, SeekSettings(n_seeks=S, taylor_order=2)),
+            ("adaptive_fixed_covariance", {}, base),
+            ("adaptive_online_d", {}, base),
+            ("adaptive_safe", {}, base),  # not batched: run alone
+        ]:
+            out.append(RunSpec(plant, paper_variant(name, **over), settings, seed, model))
+    return out
+
+
+def test_every_run_equals_run_seeks_field_for_field(plant):
+    specs = _specs(plant)
+    many = run_many(specs)
+    assert len(many) == len(specs)
+    for sp, run in zip(specs, many, strict=True):
+        alone = run_seeks(sp.plant, sp.variant, sp.settings, seed=sp.seed, model=sp.model)
+        _assert_same_run(alone, run)
+
+
+def test_batches_of_any_size_give_the_same_runs(plant):
+    specs = _specs(plant)[:6]
+    whole = run_many(specs)
+    for size in (1, 4):
+        for a, b in zip(whole, run_many(specs, max_drives=size), strict=True):
+            _assert_same_run(a, b)
+
+
+def test_drives_on_different_loops_keep_their_own_maps(plant):
+    other = Plant(plant.params.__class__(**{**vars(plant.params), "loop_gain_drift": 0.03}))
+    specs = [
+        RunSpec(p, paper_variant("adaptive_lpf_reset"), SeekSettings(n_seeks=S), seed)
+        for p, seed in ((plant, 1), (other, 1), (plant, 2))
+    ]
+    for sp, run in zip(specs, run_many(specs), strict=True):
+        _assert_same_run(run_seeks(sp.plant, sp.variant, sp.settings, seed=sp.seed), run)
+
+
+def test_the_key_names_what_drives_must_share():
+    a = batch_key(paper_variant("adaptive_lpf"), SeekSettings())
+    assert a == batch_key(
+        paper_variant("adaptive_lpf_reset", forgetting=0.99), SeekSettings(d=5, window=0.1)
+    )
+    assert a != batch_key(paper_variant("adaptive_lpf"), SeekSettings(kf=120))
+    assert a != batch_key(paper_variant("adaptive_lpf"), SeekSettings(taylor_order=2))
+    assert a != batch_key(paper_variant("nonadaptive"), SeekSettings())
+    # the fixed covariance holds one seek's P with one forgetting factor
+    fc = paper_variant("adaptive_fixed_covariance")
+    assert batch_key(fc, SeekSettings()) != batch_key(
+        paper_variant("adaptive_fixed_covariance", covariance_reset_seek=5), SeekSettings()
+    )
+    assert batch_problem(paper_variant("adaptive_safe"), SeekSettings()) is not None
+
+
+def test_drives_that_differ_in_a_shared_field_are_refused(plant):
+    settings = [SeekSettings(n_seeks=20), SeekSettings(n_seeks=20, taylor_order=2)]
+    batch = DriveBatch.from_plants([plant, plant], settings[0], [1, 2])
+    with pytest.raises(BatchError, match="they differ in taylor_order"):
+        run_batched(batch, paper_variant("adaptive_lpf"), settings)
+
+
+def test_a_batch_on_few_loops_steps_the_single_drive_maps(plant):
+    batch = DriveBatch.from_plants([plant] * 3, SeekSettings(n_seeks=5), [1, 2, 3])
+    loop = plant_loop(batch, 70)
+    assert isinstance(loop, MappedPlantLoop)
+    assert loop.loops[0].maps is loop.loops[2].maps  # one loop's maps, computed once
