@@ -29,7 +29,7 @@ def sensitivity_runs(variant):
 def sensitivity_run_inputs(wildcards):
     # every run reads its scenario's fit: the fixed inverse, the structure monitor's reference
     return {
-        "code": src("stw.seeks", "stw.plant", "stw.run_config", "stw.run_files", "io"),
+        "code": src("stw.many", "stw.plant", "stw.run_config", "stw.run_files", "io"),
         "loop": LOOP_FILE,
         "fits": "results/sensitivity/fits.json",
     }

@@ -22,7 +22,7 @@ wildcard_constraints:
 rule sweep_point:
     """One value of one sweep: the variants that read the key, on every sweep seed."""
     input:
-        src("stw.seeks", "stw.plant", "studies.sweeps", "stw.run_config", "io"),
+        src("stw.many", "stw.plant", "studies.sweeps", "stw.run_config", "io"),
         loop=LOOP_FILE,
         model=model_file(),  # the fixed inverse, the monitor's reference: the main fit
     output:

@@ -479,8 +479,9 @@ def run_loop(
     """Every seed's runs of ``variants`` on one loop of the suite, at the prefilter
     ``corner`` (a ``loop_suite.corners`` entry): rows of :func:`run_rows`.
 
-    Each seed's config is :func:`suite_config`'s, checked (:func:`.validation.cross_problems`)
-    and run as a study (:func:`.study.run_resolved`).
+    Each seed's config is :func:`suite_config`'s, checked (:func:`.validation.cross_problems`,
+    every seed before any work) and run as a study, the seeds' runs as one batch of drives
+    (:func:`.study.run_resolved_many`).
 
     Parameters
     ----------
@@ -522,12 +523,12 @@ def run_loop(
     from ..stw.loop import load_closed_loop
     from ..stw.run_config import settings_from_params
     from ..stw.seeks import ideal_settling_time
-    from .study import run_resolved
+    from .study import run_resolved_many
     from .validation import ConfigError, cross_problems
 
     closed = load_closed_loop(loop_file, normalise_dc=base["plant"]["normalise_dc"])
-    rows = []
-    for seed in seeds:
+    cfgs, wheres = [], []
+    for seed in seeds:  # every seed's config checked before any work
         cfg = suite_config(base, loop_file, closed, stw_effects, int(seed), loop.fit, corner)
         where = (
             f"loop suite: {loop.name}, {STW_NAMES[stw_effects]}, corner "
@@ -536,7 +537,12 @@ def run_loop(
         problems = cross_problems(cfg, closed)
         if problems:
             raise ConfigError(f"{where}: invalid configuration:\n  " + "\n  ".join(problems))
-        study = run_resolved(cfg, loop_file, list(variants), where=where)
+        cfgs.append(cfg)
+        wheres.append(where)
+    # the seeds' runs as one batch of drives (each seed's study as run_resolved runs it)
+    studies = run_resolved_many(cfgs, loop_file, list(variants), wheres=wheres)
+    rows = []
+    for seed, study in zip(seeds, studies, strict=True):
         settings = settings_from_params(step_params.settings_params(study.config))
         ideal = ideal_settling_time(study.fit.B, study.fit.A, settings)
         mode_off = stw_effects and study.config["plant"]["mode_freq_hz"] == 0.0

@@ -34,11 +34,18 @@ from ..stw.loop import PACKAGE_DATA, ClosedLoop, find_loop_file
 from ..stw.plant import plant_from_config
 from ..stw.run_config import run_setup_from_config, settings_from_params
 from ..stw.run_files import seek_table
-from ..stw.seeks import SeekRun, run_seeks
+from ..stw.seeks import SeekRun
 from .scope import resolve
 from .validation import ConfigError, check_consistency, check_schema, load_loop
 
-__all__ = ["PAPER_REPORTED", "Study", "load_config", "run_resolved", "run_study"]
+__all__ = [
+    "PAPER_REPORTED",
+    "Study",
+    "load_config",
+    "run_resolved",
+    "run_resolved_many",
+    "run_study",
+]
 
 #: The paper's reported numbers (the summary's ``paper_*`` columns).
 PAPER_REPORTED = PACKAGE_DATA / "paper_reported.csv"
@@ -232,7 +239,7 @@ def run_study(
 
 def run_resolved(cfg: dict, loop_file, variants, progress=None, where: str | None = None) -> Study:
     """:func:`run_study`'s steps on a config already completed, resolved for its loop
-    (:func:`.scope.resolve`) and checked (the loop suite's runs come in here).
+    (:func:`.scope.resolve`) and checked.
 
     Parameters
     ----------
@@ -261,36 +268,76 @@ def run_resolved(cfg: dict, loop_file, variants, progress=None, where: str | Non
         (:class:`~adaptive_inverse.stw.fitting.FitError`) when the fit fails, with a hint
         naming the fit's keys and ``where``.
     """
+    return run_resolved_many([cfg], loop_file, variants, progress, [where])[0]
+
+
+def run_resolved_many(cfgs, loop_file, variants, progress=None, wheres=None) -> list[Study]:
+    """:func:`run_resolved` on several configs of one loop (the loop suite's seeds): each
+    identified and fitted, then every config's runs at once
+    (:func:`~adaptive_inverse.stw.many.run_many`, the same runs as one config at a time).
+
+    Parameters
+    ----------
+    cfgs : sequence of dict
+        The configs: complete, resolved and checked.
+    loop_file : str or Path
+        ``plant.model_file`` as found (every config's).
+    variants : iterable of str
+        The variants run on every config, in order, on its ``seeks.seed``.
+    progress : callable, optional
+        Called with a line of text after each step; None says nothing.
+    wheres : sequence of str or None, optional
+        Each config's name in a fit's failure (:func:`run_resolved`).
+
+    Returns
+    -------
+    list of Study
+        One per config, in order.
+
+    Raises
+    ------
+    ConfigError, FitError
+        As :func:`run_resolved`, before any seek is run.
+    """
+    from ..stw.many import RunSpec, run_many
     from .validation import variant_problems
 
-    problems = variant_problems(cfg, variants)
-    if problems:  # the CLI's --variant and the API's variants= come in here
-        raise ConfigError("invalid variants:\n  " + "\n  ".join(problems))
+    variants = list(variants)
+    wheres = [None] * len(cfgs) if wheres is None else list(wheres)
+    for cfg in cfgs:
+        problems = variant_problems(cfg, variants)
+        if problems:  # the CLI's --variant and the API's variants= come in here
+            raise ConfigError("invalid variants:\n  " + "\n  ".join(problems))
     say = progress or (lambda text: None)
 
-    plant = plant_from_config(cfg["plant"], loop_file)
-    frf = identify_from_config(
-        plant, step_params.identification_params(cfg), int(cfg["identification"]["seed"])
-    )
-    say(f"identified {frf.tracks.size} tracks on {frf.freqs_hz.size} lines")
-    fit = fit_from_config(
-        frf.freqs_hz,
-        frf.H,
-        frf.variance,
-        cfg["fit"],
-        plant.sample_time,
-        loop=plant.nominal,
-        where=where or f"identification seed {cfg['identification']['seed']}",
-    )
-    say(f"fit converged in {fit.iterations} iterations")
-
-    study = Study(config=cfg, loop_file=str(loop_file), frf=frf, fit=fit)
-    seed = int(cfg["seeks"]["seed"])
-    for name in variants:
-        run_plant, settings, variant = run_setup_from_config(
-            step_params.seek_params(cfg, name), loop_file
+    studies, specs = [], []
+    for cfg, where in zip(cfgs, wheres, strict=True):
+        plant = plant_from_config(cfg["plant"], loop_file)
+        frf = identify_from_config(
+            plant, step_params.identification_params(cfg), int(cfg["identification"]["seed"])
         )
-        study.runs[name] = run_seeks(run_plant, variant, settings, seed=seed, model=(fit.B, fit.A))
-        ts = study.runs[name].settling
-        say(f"{name}: t_s mean {ts.mean():.3f} over {ts.size} seeks")
-    return study
+        say(f"identified {frf.tracks.size} tracks on {frf.freqs_hz.size} lines")
+        fit = fit_from_config(
+            frf.freqs_hz,
+            frf.H,
+            frf.variance,
+            cfg["fit"],
+            plant.sample_time,
+            loop=plant.nominal,
+            where=where or f"identification seed {cfg['identification']['seed']}",
+        )
+        say(f"fit converged in {fit.iterations} iterations")
+        studies.append(Study(config=cfg, loop_file=str(loop_file), frf=frf, fit=fit))
+        seed = int(cfg["seeks"]["seed"])
+        for name in variants:
+            run_plant, settings, variant = run_setup_from_config(
+                step_params.seek_params(cfg, name), loop_file
+            )
+            specs.append(RunSpec(run_plant, variant, settings, seed, (fit.B, fit.A)))
+    runs = iter(run_many(specs))
+    for study in studies:
+        for name in variants:
+            study.runs[name] = next(runs)
+            ts = study.runs[name].settling
+            say(f"{name}: t_s mean {ts.mean():.3f} over {ts.size} seeks")
+    return studies

@@ -2,7 +2,8 @@
 
 Builds on :mod:`adaptive_inverse.method`: a closed loop from a file becomes a synthetic drive
 (:mod:`.plant`), which is identified (:mod:`.identification`), fitted (:mod:`.fitting`) and
-run for consecutive seeks, one drive (:mod:`.seeks`) or many at once (:mod:`.batched`, :mod:`.many`).
+run for consecutive seeks, one drive (:mod:`.seeks`) or many at once (:mod:`.batched`,
+:mod:`.many`).
 
 Modules
 -------

@@ -906,7 +906,7 @@ class _GroupedUnits:
 #: At most this many distinct loops in a batch: its drives step the single-drive
 #: :class:`.seeks.PlantLoop` (each loop's seek maps shared by its drives); more: the stacked
 #: sample-by-sample :class:`BatchedPlantLoop`.
-MAPPED_LOOPS = 16
+MAPPED_LOOPS = 64
 
 
 class MappedPlantLoop:

@@ -95,7 +95,7 @@ def run_many(specs, max_drives: int = MAX_BATCH_DRIVES) -> list[SeekRun]:
         if batch_problem(sp.variant, sp.settings) is not None:
             runs[k] = run_seeks(sp.plant, sp.variant, sp.settings, seed=sp.seed, model=sp.model)
             continue
-        p = sp.plant
+        p = sp.plant.seeking()  # as the batch holds it (DriveBatch.from_plants)
         shape = (p.sample_time, p.params.quantisation, p.loop_ss[0].shape)
         groups.setdefault((batch_key(sp.variant, sp.settings), shape), []).append(k)
     for ks in groups.values():
