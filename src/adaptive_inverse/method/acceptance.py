@@ -121,6 +121,24 @@ class SeekPredictor:
         self.N = N
         self.yd = desired_trajectory(d, N)
         self.method, self.taylor_order, self.window = method, taylor_order, window
+        self._last = (None, None, None)  # the last candidate inverted: (B, A, inverse)
+
+    def inverse(self, B, A):
+        """The inverse :meth:`__call__` computed for these very ``B``, ``A`` objects (the last
+        candidate it was called with), or None: the seek loop holds it instead of inverting
+        the same model again.
+
+        Parameters
+        ----------
+        B, A : array_like
+            The model the caller is about to invert.
+
+        Returns
+        -------
+        Inverse or None
+        """
+        lB, lA, inv = self._last
+        return inv if (B is lB and A is lA) else None
 
     def __call__(self, B, A, u, y) -> int | None:
         """The predicted settling time (samples) of ``B/A`` with its own inverse, or ``None``.
@@ -149,6 +167,7 @@ class SeekPredictor:
             inv = nmp_inverse(B, A, self.method, self.taylor_order)
         except InversionError:
             return None
+        self._last = (B, A, inv)
         Bp = np.concatenate((np.zeros(len(A) - len(B)), B))
         ideal = signal.lfilter(Bp, A, signal.lfilter(inv.num, inv.den, self.yd))
         N = self.N
@@ -364,6 +383,21 @@ class Supervisor:
             self.adaptive = True  # probe with the last accepted estimate (step 4)
             return "readopt"
         return "keep"
+
+    def inverse(self, B, A):
+        """The prediction gate's inverse of these ``B``, ``A`` objects, if it computed one
+        (:meth:`SeekPredictor.inverse`), else None.
+
+        Parameters
+        ----------
+        B, A : array_like
+            The model about to be inverted.
+
+        Returns
+        -------
+        Inverse or None
+        """
+        return None if self.predictor is None else self.predictor.inverse(B, A)
 
     def accept(self, B, A) -> None:
         """The estimate ``B/A`` was inverted and is held: the last accepted estimate.

@@ -471,11 +471,14 @@ class SeekCommand:
             inverse.num[None], inverse.den[None], self._steps, self.K
         )[0]
 
-    def invert(self, B, A) -> None:
+    def invert(self, B, A, inverse: Inverse | None = None) -> None:
         """Hold the inverse of ``B/A`` (the paper's: Taylor, eq. 7-8; or another
         :mod:`~adaptive_inverse.method.nmp_inverses` method); :class:`InversionError` if
-        impossible."""
-        self.hold(nmp_inverse(B, A, self.method, self.taylor_order))
+        impossible.  ``inverse``: that inverse, already computed (``adaptive_safe``'s
+        prediction gate inverts the candidate first)."""
+        if inverse is None:
+            inverse = nmp_inverse(B, A, self.method, self.taylor_order)
+        self.hold(inverse)
 
     def dc_gain(self):
         """The held inverse's final value of ``r`` for a unit ``y_d``."""
@@ -710,14 +713,16 @@ def run_seeks(
                         # projection (.acceptance, step 6)
                         estimator.theta = thetas[accepted_at].copy()
                     if action == "readopt":
-                        command.invert(*supervisor.accepted)
+                        command.invert(
+                            *supervisor.accepted, inverse=supervisor.inverse(*supervisor.accepted)
+                        )
                         current = accepted_at
                     continue
             elif variant.rejects(*model):
                 rejected[i + 1] = True
                 continue
             try:
-                command.invert(*model)
+                command.invert(*model, inverse=supervisor and supervisor.inverse(*model))
                 current = i
                 if supervisor is not None:
                     accepted_at = i
