@@ -154,7 +154,8 @@ def _random_estimates(rng, count, n=7, m=5):
 @pytest.mark.parametrize("method,order", [("taylor", 1), ("taylor", 3)] + [(m, 0) for m in METHODS])
 def test_batched_inverse_equals_nmp_inverse_bit_for_bit(method, order):
     rng = np.random.default_rng(3)
-    theta = _random_estimates(rng, 60)
+    # enough estimates for the rare last-bit cases (C pow's B_u(1)^2 against bu1 * bu1)
+    theta = _random_estimates(rng, 3000)
     inv = batched_inverse(theta, 7, 5, method, order)
     counts = set()
     for d in range(theta.shape[0]):
@@ -224,11 +225,12 @@ def test_the_structural_guard_is_refused_by_the_batched_loop(base):
         run_batched(batch, paper_variant("adaptive_lpf", guard="structural"), settings)
 
 
-def test_the_acceptance_supervisor_is_refused_by_the_batched_loop(base):
-    """adaptive_safe would run as plain adaptive: refused, naming the variant."""
+def test_the_acceptance_supervisor_needs_its_fixed_model_in_the_batched_loop(base):
+    """adaptive_safe starts from and falls back to the identified model: without it the
+    batched loop refuses the run, naming the variant."""
     settings = SeekSettings(n_seeks=5)
     batch = DriveBatch.from_plants([base], settings, [1])
-    with pytest.raises(BatchError, match="adaptive_safe.*acceptance supervisor"):
+    with pytest.raises(ValueError, match="adaptive_safe needs the identified model"):
         run_batched(batch, paper_variant("adaptive_safe"), settings)
 
 
@@ -376,3 +378,20 @@ def test_drive_statistics_and_time_saved():
 def test_chunks_cover_every_drive_once():
     assert chunk_bounds(7, 3) == [(0, 3), (3, 6), (6, 7)]
     assert chunk_bounds(6, 6) == [(0, 6)]
+
+
+def test_the_stacked_plant_loop_of_many_loops_equals_the_single_drive_loop(drives, monkeypatch):
+    """More distinct loops than MAPPED_LOOPS: the stacked per-seek products (not the single
+    drive's maps) give the same quantised positions, hence the same runs."""
+    import adaptive_inverse.stw.batched as batched
+
+    _, plants = drives
+    settings = SeekSettings(n_seeks=60)
+    seeds = np.array([31, 32, 33, 34])
+    batch = DriveBatch.from_plants(plants, settings, seeds)
+    monkeypatch.setattr(batched, "MAPPED_LOOPS", 0)
+    loop = batched.plant_loop(batch, settings.kf + 1)
+    assert isinstance(loop, batched.BatchedPlantLoop)
+    variant = paper_variant("adaptive_lpf_reset")
+    run = run_batched(batch, variant, settings, record=True)
+    _same_as_single(run, plants, seeds, variant, settings)

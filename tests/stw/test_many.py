@@ -69,6 +69,29 @@ def test_every_run_equals_run_seeks_field_for_field(plant):
         _assert_same_run(alone, run)
 
 
+def test_adaptive_safe_drives_run_their_supervisors_as_alone(plant):
+    """adaptive_safe batched: each drive's supervisor sees what it sees alone (its settling
+    times, its estimates, its history), so every action (revert to the fixed inverse, keep,
+    readopt, project) lands on the same seeks; checked on runs where they occur."""
+    from adaptive_inverse.method.acceptance import AcceptanceRule
+
+    settings = SeekSettings(n_seeks=400)
+    model = plant.nominal_polys
+    rule = AcceptanceRule(prediction=False, min_fixed_seeks=2, probe_seeks=3)
+    specs = [
+        RunSpec(plant, paper_variant("adaptive_safe", **over), settings, seed, model)
+        for seed in (2, 7)
+        for over in ({}, {"acceptance": rule, "forgetting": 0.99})
+    ]
+    plain = RunSpec(plant, paper_variant("adaptive_lpf_reset"), settings, 2, model)
+    specs.append(plain)  # in the same batch as the supervised drives
+    runs = run_many(specs)
+    for sp, run in zip(specs, runs, strict=True):
+        _assert_same_run(run_seeks(sp.plant, sp.variant, sp.settings, sp.seed, sp.model), run)
+    assert any(r.fixed_held[10:].any() for r in runs)  # a revert happened
+    assert any(r.estimate_rejected.any() for r in runs)
+
+
 def test_batches_of_any_size_give_the_same_runs(plant):
     specs = _specs(plant)[:6]
     whole = run_many(specs)
@@ -100,7 +123,11 @@ def test_the_key_names_what_drives_must_share():
     assert batch_key(fc, SeekSettings()) != batch_key(
         paper_variant("adaptive_fixed_covariance", covariance_reset_seek=5), SeekSettings()
     )
-    assert batch_problem(paper_variant("adaptive_safe"), SeekSettings()) is not None
+    assert batch_problem(paper_variant("adaptive_safe"), SeekSettings()) is None
+    safe_online = paper_variant("adaptive_safe", online_d=(2, 3))
+    assert "on-line d" in batch_problem(safe_online, SeekSettings())
+    guarded = paper_variant("adaptive_lpf", guard="structural")
+    assert "rls.guard 'structural'" in batch_problem(guarded, SeekSettings())
 
 
 def test_drives_that_differ_in_a_shared_field_are_refused(plant):

@@ -44,6 +44,7 @@ from dataclasses import fields as dataclass_fields
 import numpy as np
 
 from ..errors import BatchError, RunError
+from ..method.acceptance import HISTORY_SEEKS
 from ..method.estimators import _RLS, FixedModel
 from ..method.filtering import command_steps, convolve_rows, step_contributions
 from ..method.inversion import InversionError
@@ -59,7 +60,14 @@ from ..method.rls import (
     unity_gain_theta,
 )
 from ..method.settling import settling_time
-from .seeks import MAX_INVERSE_FAILURES, PlantLoop, SeekCommand, SeekSettings, Variant
+from .seeks import (
+    MAX_INVERSE_FAILURES,
+    PlantLoop,
+    SeekCommand,
+    SeekSettings,
+    Variant,
+    acceptance_supervisor,
+)
 
 __all__ = [
     "BATCHED_FORMS",
@@ -183,52 +191,76 @@ class DriveBatch:
 
 
 class BatchedPlantLoop:
-    """:class:`.seeks.PlantLoop` for ``D`` drives: the loop state carried from seek to seek.
+    """:class:`.seeks.PlantLoop` for ``D`` drives on their own loops: the loop state carried
+    from seek to seek, each seek a few stacked products.
 
-    The state starts at rest (zero); the closed-loop matrices of up to 256 distinct gain
-    columns are cached.
+    For the gains ``k`` of a seek every drive's closed loop (``x(j+1) = Ac x(j) + g e(j)``,
+    ``y_m = C x + v``, ``Ac = F - k g h``, ``C = k h``, ``e = r - v``) gives the stacked
+    response of :meth:`.plant.Plant.seek_maps`: ``y = O x0 + T e + v`` with the observability
+    rows ``O`` (``C Ac^j``) and the Toeplitz matrix ``T`` of the Markov parameters
+    ``C Ac^(l-1) g`` (applied as a convolution over a sliding window, ``T`` never formed),
+    and the final state ``Ac^N x0 + sum Ac^(N-1-j) g e(j)``.  These are computed once per
+    distinct gain column (up to 256 are kept; 56 for the paper's encoder) and the state starts
+    at rest (zero).  The single drive's loop multiplies the same matrices in another order, a
+    round-off difference (``1e-15`` track) that the encoder's quantisation removes.
 
     Parameters
     ----------
     batch : DriveBatch
         The drives: their ``F``, ``g``, ``h`` and the shared ``quantisation``.
+    n_samples : int
+        Samples per seek, ``N = kf + 1``.
     """
 
-    def __init__(self, batch: DriveBatch):
+    def __init__(self, batch: DriveBatch, n_samples: int):
         self.F, self.g, self.h = batch.F, batch.g, batch.h
         self.q = batch.quantisation
+        self.N = int(n_samples)
         D, nx = batch.g.shape
         self._x = np.zeros((D, nx))
         self._gh = batch.g[:, :, None] * batch.h[:, None, :]
         self._eye = np.eye(nx)
         self._cache = {}
+        self._e = np.zeros((D, 2 * self.N - 1))  # e(j), zero-padded for the convolution
 
     def _closed(self, k: np.ndarray):
-        """``(F - k g h)^T`` and the rest state at ``r = 1`` for the gains ``k`` (D,)."""
+        """``(O, m reversed, Ac^N, reach, rest state)`` of the drives at gains ``k`` (D,)."""
         key = k.tobytes()
         hit = self._cache.get(key)
         if hit is None:
-            Ac = self.F - k[:, None, None] * self._gh
-            eq = np.linalg.solve(self._eye - Ac, self.g[:, :, None])[:, :, 0]
-            hit = (np.ascontiguousarray(Ac.transpose(0, 2, 1)), eq)
+            hit = self._maps(k)
             if len(self._cache) < 256:  # one per distinct gain column (56 for the paper's)
                 self._cache[key] = hit
         return hit
 
+    def _maps(self, k: np.ndarray):
+        N, g = self.N, self.g
+        D, nx = g.shape
+        Ac = self.F - k[:, None, None] * self._gh
+        O = np.empty((D, N, nx))
+        Wg = np.empty((D, nx, N))
+        row, col = k[:, None] * self.h, g
+        for j in range(N):
+            O[:, j], Wg[:, :, j] = row, col
+            row = np.einsum("di,dij->dj", row, Ac)
+            col = np.einsum("dij,dj->di", Ac, col)
+        AcN = np.broadcast_to(self._eye, Ac.shape)
+        for _ in range(N):  # by N products, as Plant.seek_maps (not by squaring)
+            AcN = Ac @ AcN
+        markov = np.zeros((D, N))
+        markov[:, 1:] = np.einsum("dni,di->dn", O[:, :-1], g)
+        eq = np.linalg.solve(self._eye - Ac, g[:, :, None])[:, :, 0]
+        return O, np.ascontiguousarray(markov[:, ::-1]), AcN, Wg[:, :, ::-1].copy(), eq
+
     def seek(self, k: np.ndarray, r: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Measured positions (D, N) of one seek at gains ``k`` (D,), inputs ``r``, noise ``v``."""
-        AcT, eq = self._closed(k)
-        C = k[:, None] * self.h
-        g = self.g
-        x = self._x
-        D, N = r.shape
-        y = np.empty((D, N))
+        O, mrev, AcN, reach, eq = self._closed(k)
+        N, x = self.N, self._x
         e = r - v
-        for j in range(N):
-            y[:, j] = np.einsum("di,di->d", C, x)
-            x = np.einsum("di,dij->dj", x, AcT) + g * e[:, j, None]
-        y += v
-        self._x = x - eq
+        self._e[:, N - 1 :] = e
+        window = np.lib.stride_tricks.sliding_window_view(self._e, N, axis=1)  # e(i-N+1..i)
+        y = np.einsum("dni,di->dn", O, x) + np.einsum("dnk,dk->dn", window, mrev) + v
+        self._x = np.einsum("dij,dj->di", AcN, x) + np.einsum("dij,dj->di", reach, e) - eq
         q = self.q
         return np.rint(y * (1.0 / q)) * q if q > 0 else y
 
@@ -687,7 +719,9 @@ def batched_inverse(
             den[:, : m + 1] = Bm * bu1[:, None]
         elif method == "zpetc":
             num[:] = convolve_rows(A, _reverse_left(Bu, s))[:, :L]
-            den[:, : m + 1] = Bm * (bu1**2)[:, None]
+            # B_u(1)^2 as the single drive's Python float computes it (C pow, which may
+            # differ from the product bu1 * bu1 in the last bit)
+            den[:, : m + 1] = Bm * np.array([float(b) ** 2 for b in bu1])[:, None]
         elif method == "zmetc":
             num[:, : n + 1] = A
             den[:, : m + 1] = convolve_rows(Bm, _reverse_left(Bu, s))[:, : m + 1]
@@ -750,6 +784,8 @@ def batch_key(variant: Variant, settings: SeekSettings) -> tuple:
         Hashable; two runs with equal keys can run in one batch.
     """
     per_drive = set(PER_DRIVE_VARIANT_FIELDS)
+    if variant.adaptive and not variant.online_d:  # adaptive_safe's drives with the others
+        per_drive.add("acceptance")
     if variant.adaptive and variant.rls_form == "fixed_covariance":
         per_drive -= {"covariance_reset_seek", "forgetting"}
     if not variant.adaptive:  # a fixed inverse: no estimator, prefilter or regressor
@@ -795,12 +831,20 @@ def batch_problem(variant: Variant, settings: SeekSettings, theta0=None) -> str 
         )
     if settings.inverse_method not in BATCHED_METHODS:
         return f"inverse.method {settings.inverse_method!r}: allowed {BATCHED_METHODS}"
-    if variant.acceptance is not None:  # it would run as plain adaptive, silently
+    if _supervised(variant) and variant.online_d:
         return (
-            f"{variant.name}: the acceptance supervisor (adaptive_safe) is not implemented "
+            f"{variant.name}: the acceptance supervisor with on-line d is not implemented "
             "for batched drives; run it drive by drive (run_seeks)"
         )
     return None
+
+
+def _supervised(variant: Variant) -> bool:
+    """The variant's estimates pass ``adaptive_safe``'s supervisor (an acceptance rule other
+    than ``always``)."""
+    return (
+        variant.adaptive and variant.acceptance is not None and variant.acceptance.rule != "always"
+    )
 
 
 def _groups(values) -> list[tuple[object, np.ndarray]]:
@@ -958,7 +1002,7 @@ def plant_loop(batch: DriveBatch, n_samples: int):
     """
     if batch.plants is not None and len({_loop_key(p) for p in batch.plants}) <= MAPPED_LOOPS:
         return MappedPlantLoop(batch.plants, n_samples)
-    return BatchedPlantLoop(batch)
+    return BatchedPlantLoop(batch, n_samples)
 
 
 @dataclass
@@ -986,6 +1030,9 @@ class BatchedRun:
         inverse's delay ``k_p`` (eq. 7) and the ``d`` of eq. (1) of each seek.
     p_trace : (D, S) ndarray or None
         ``trace P(i, k_f)`` (NaN if nonadaptive), if recorded.
+    rejected, fixed_held : (D, S) bool or None
+        If recorded: ``adaptive_safe``'s supervisor rejected the estimate after the previous
+        seek (the held inverse kept), and the seek held the fixed inverse.
     """
 
     variant: str
@@ -1001,6 +1048,8 @@ class BatchedRun:
     k_p: np.ndarray | None = None
     trajectory_d: np.ndarray | None = None
     p_trace: np.ndarray | None = None
+    rejected: np.ndarray | None = None
+    fixed_held: np.ndarray | None = None
 
 
 def _delays(method: str, n: int, m: int, taylor_order: int, s: np.ndarray) -> np.ndarray:
@@ -1093,19 +1142,36 @@ def run_batched(
             leak_seeks=drives.column("leak_seeks"),
             leak_start=drives.column("leak_start"),
         )
-        starts = [(theta_to_polys(estimator.theta[0], s.n, s.m), np.ones(D, bool))]
         prefilter = _GroupedPrefilter(drives, batch.sample_time, N, s.first_track - 1)
         units = _GroupedUnits(drives)
-    else:
+    # adaptive_safe's drives (an acceptance rule other than "always") start from their fixed
+    # models; the other adaptive drives from theta0's
+    sup_rows = np.array([_supervised(vd) for vd in drives.variants], bool)
+    supervised = bool(sup_rows.any())
+    fixed_rows = sup_rows if v.adaptive else np.ones(D, bool)
+    starts = []
+    if v.adaptive and not sup_rows.all():
+        starts.append((theta_to_polys(estimator.theta[0], s.n, s.m), ~sup_rows))
+    models = [None] * D
+    if fixed_rows.any():  # each drive's fixed model: its inverse, or its start
         if model is None:
-            raise ValueError("the nonadaptive run needs a model for its fixed inverse")
+            raise ValueError(
+                "the nonadaptive run needs a model for its fixed inverse"
+                if not v.adaptive
+                else f"{drives.variants[int(np.argmax(sup_rows))].name} needs the identified "
+                "model: it starts from and falls back to its fixed inverse"
+            )
         models = [model] * D if _is_model(model) else list(model)
-        keys = [tuple(np.asarray(c, float).tobytes() for c in mdl) for mdl in models]
+        keys = [
+            tuple(np.asarray(c, float).tobytes() for c in mdl) if use else None
+            for mdl, use in zip(models, fixed_rows, strict=True)
+        ]
         first = {}
         for k, mdl in zip(keys, models, strict=True):
             first.setdefault(k, mdl)
-        starts = [(FixedModel(*first[k]).model(), rows) for k, rows in _groups(keys)]
+        starts += [(FixedModel(*first[k]).model(), rows) for k, rows in _groups(keys) if k]
     k_p0 = np.zeros(D, int)
+    initial = [None] * D  # each drive's first inverse (padded): adaptive_safe's fixed one
     for start_model, rows in starts:
         inv0 = nmp_inverse(*start_model, s.inverse_method, s.taylor_order)
         num0, den0 = _padded(inv0, max(L, inv0.num.size))
@@ -1118,6 +1184,18 @@ def run_batched(
             which=None if count == D else rows,
         )
         k_p0[rows] = inv0.delay
+        for d in np.flatnonzero(rows):
+            initial[d] = (num0, den0, inv0.dc_gain, inv0.n_nmp, inv0.delay)
+    if supervised:
+        supervisors = [
+            acceptance_supervisor(vd, sd, mdl) if use else None
+            for vd, sd, mdl, use in zip(
+                drives.variants, drives.settings, models, sup_rows, strict=True
+            )
+        ]
+        accepted_at = np.full(D, -1)
+        accepted_theta = np.zeros((D, s.n + s.m + 1))
+    keep = record or supervised  # the supervisor's prediction gate reads the last seeks
     loop = plant_loop(batch, N)
     windows = drives.windows()
     tracks = s.first_track + np.arange(S)
@@ -1125,9 +1203,11 @@ def run_batched(
     censored = np.empty((D, S), bool)
     n_nmp = np.empty((D, S), int)
     failed = np.zeros((D, S), bool)
-    k_p, held_now = k_p0, np.full(D, -1)
-    if record:
+    k_p, held_now = k_p0.copy(), np.full(D, -1)
+    rejected = np.zeros((D, S), bool)
+    if keep:
         y_rec, r_rec = np.empty((D, S, N)), np.empty((D, S, N))
+    if record:
         th_rec = np.full((D, S, s.n + s.m + 1), np.nan)
         held_rec, kp_rec, d_rec = (np.empty((D, S), int) for _ in range(3))
     for i in range(S):
@@ -1145,7 +1225,7 @@ def run_batched(
         for window, rows in windows:
             st = settling_time(y[rows], 1.0, window)
             settling[rows, i], censored[rows, i] = st.samples, st.censored
-        if record:
+        if keep:
             y_rec[:, i], r_rec[:, i] = y, r
         if not v.adaptive:
             continue
@@ -1161,7 +1241,46 @@ def run_batched(
             )
         if record:
             th_rec[:, i] = theta
-        if i + 1 < S:
+        if i + 1 < S and supervised:
+            inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
+            adopt = inv.ok & ~sup_rows  # the other drives: every invertible estimate
+            failed[:, i + 1] = ~inv.ok & ~sup_rows
+            for d in np.flatnonzero(sup_rows):
+                action = _supervise(
+                    supervisors[d], i, d, theta, s, tracks, settling, censored, r_rec, y_rec
+                )
+                if action == "fixed":
+                    _hold_one(command, d, *initial[d][:4])
+                    held_now[d], k_p[d] = -1, initial[d][4]
+                    continue
+                if action != "adapt":
+                    rejected[d, i + 1] = True
+                    if not supervisors[d].structure_ok and accepted_at[d] >= 0:
+                        estimator.theta[d] = accepted_theta[d]  # projection (step 6)
+                    if action == "readopt":
+                        accepted = supervisors[d].accepted
+                        held = supervisors[d].inverse(*accepted) or nmp_inverse(
+                            *accepted, s.inverse_method, s.taylor_order
+                        )
+                        num1, den1 = _padded(held, max(L, held.num.size))
+                        _hold_one(command, d, num1, den1, held.dc_gain, held.n_nmp)
+                        held_now[d], k_p[d] = accepted_at[d], held.delay
+                    continue
+                if inv.ok[d]:
+                    adopt[d] = True
+                    accepted_at[d] = i
+                    accepted_theta[d] = theta[d]
+                    supervisors[d].accept(*supervisors[d].candidate)
+                else:
+                    failed[d, i + 1] = True
+                    supervisors[d].inversion_failed()
+            if adopt.any():
+                w = adopt
+                command.hold(inv.num[w], inv.den[w], inv.dc_gain[w], inv.n_nmp[w], which=w)
+                delays = _delays(s.inverse_method, s.n, s.m, s.taylor_order, inv.n_nmp)
+                k_p = np.where(adopt, delays, k_p)
+                held_now = np.where(adopt, i, held_now)
+        elif i + 1 < S:
             inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
             failed[:, i + 1] = ~inv.ok
             if v.online_d and i + 2 >= v.online_d_from and inv.ok.any():
@@ -1184,6 +1303,8 @@ def run_batched(
     recorded = {}
     if record:
         recorded = dict(
+            rejected=rejected,
+            fixed_held=(held_rec < 0) & sup_rows[:, None],
             y=y_rec,
             r=r_rec,
             theta=th_rec,
@@ -1201,6 +1322,32 @@ def run_batched(
         run_failed=failed.mean(axis=1) > MAX_INVERSE_FAILURES,
         **recorded,
     )
+
+
+def _supervise(sup, i, d, theta, s, tracks, settling, censored, r_rec, y_rec) -> str:
+    """Drive ``d``'s supervisor after seek ``i``: what :func:`.seeks.run_seeks` hands it (the
+    new estimate as ``(B, A)``, the seek's settling time, the last seeks' ``r`` and ``y``
+    shifted to the first one's start), its action; the candidate kept in ``sup.candidate``."""
+    B, A = theta_to_polys(np.asarray(theta[d], float), s.n, s.m)
+    sup.candidate = (B, A)
+    first = max(0, i + 1 - HISTORY_SEEKS)  # the prediction gate's data
+    base = tracks[first] - 1.0
+    shift = (tracks[first : i + 1] - 1.0 - base)[:, None]
+    return sup.after_seek(
+        int(settling[d, i]),
+        bool(censored[d, i]),
+        B,
+        A,
+        (r_rec[d, first : i + 1] + shift).ravel(),
+        (y_rec[d, first : i + 1] + shift).ravel(),
+    )
+
+
+def _hold_one(command, d, num, den, dc_gain, n_nmp) -> None:
+    """Drive ``d`` of ``command`` holds the inverse ``num/den`` from the next seek on."""
+    which = np.zeros(command.d.size, bool)
+    which[d] = True
+    command.hold(num[None], den[None], np.array([dc_gain]), np.array([n_nmp]), which=which)
 
 
 def _is_model(model) -> bool:

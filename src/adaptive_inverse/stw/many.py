@@ -28,7 +28,7 @@ from ..method.polynomials import tf_polys, theta_to_polys
 from ..method.rls import unity_gain_theta
 from ..method.settling import settling_time
 from ..method.structure import monitor_run
-from .batched import DriveBatch, batch_key, batch_problem, run_batched
+from .batched import DriveBatch, _supervised, batch_key, batch_problem, run_batched
 from .plant import Plant
 from .seeks import MAX_INVERSE_FAILURES, RLS_FORM_NAMES, SeekRun, SeekSettings, Variant, run_seeks
 
@@ -114,11 +114,12 @@ def _run_batch(specs: list[RunSpec]) -> list[SeekRun]:
     )
     variants = [sp.variant for sp in specs]
     fixed = [_fixed(sp.model) for sp in specs]
+    needs_model = not variants[0].adaptive or any(_supervised(v) for v in variants)
     run = run_batched(
         batch,
         variants,
         [sp.settings for sp in specs],
-        model=None if variants[0].adaptive else fixed,
+        model=fixed if needs_model else None,
         record=True,
     )
     tracks = settings.first_track + np.arange(settings.n_seeks)
@@ -135,7 +136,9 @@ def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> S
             f"inverted (more than {MAX_INVERSE_FAILURES:.0%}): the run would "
             "describe held inverses, not the method"
         )
-    if v.adaptive:
+    if _supervised(v):
+        initial = fixed
+    elif v.adaptive:
         initial = theta_to_polys(np.asarray(unity_gain_theta(s.n, s.m), float), s.n, s.m)
     else:
         initial = FixedModel(*fixed).model()
@@ -144,7 +147,6 @@ def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> S
     monitor = monitor_run(
         run.n_nmp[d], run.held[d], run.theta[d], initial, s.n, s.m, fixed, v.guard_cancellation
     )
-    S = s.n_seeks
     gains = batch.gains[d]
     return SeekRun(
         variant=v.name,
@@ -156,14 +158,14 @@ def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> S
         censored=st.censored,
         n_nmp=run.n_nmp[d],
         inverse_failed=failed,
-        estimate_rejected=np.zeros(S, bool),
+        estimate_rejected=run.rejected[d],
         theta=run.theta[d],
         p_trace=run.p_trace[d],
         k_p=run.k_p[d],
         cancelled_pairs=monitor.cancelled_pairs,
         estimate_nmp=monitor.estimate_nmp,
         structure_changed=monitor.structure_changed,
-        fixed_held=np.zeros(S, bool),
+        fixed_held=run.fixed_held[d],
         trajectory_d=run.trajectory_d[d],
         meta=dict(
             seed=spec.seed,
@@ -173,7 +175,7 @@ def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> S
             guard=v.guard,
             n_plants=len(set(gains.tolist())),
             structure_reference=monitor.reference is not None,
-            acceptance=None,
+            acceptance=None if v.acceptance is None else v.acceptance.rule,
             **({"online_d": list(v.online_d)} if v.online_d else {}),
         ),
     )

@@ -71,6 +71,7 @@ __all__ = [
     "SeekRun",
     "SeekSettings",
     "Variant",
+    "acceptance_supervisor",
     "ideal_response",
     "ideal_settling_time",
     "paper_variant",
@@ -643,7 +644,7 @@ def run_seeks(
     fixed = None if model is None else tf_polys(model) if hasattr(model, "num") else model
     estimator = _estimator(variant, s, fixed, theta0, rls, rls_dtype)
     prefilter = _prefilter(variant, s, plant.sample_time) if estimator.adaptive else None
-    supervisor = _supervisor(variant, s, fixed) if estimator.adaptive else None
+    supervisor = acceptance_supervisor(variant, s, fixed) if estimator.adaptive else None
     N, S = s.kf + 1, s.n_seeks
     noise = plant.noise(np.random.default_rng(seed), S * N).reshape(S, N)
     tracks = s.first_track + np.arange(S)
@@ -779,9 +780,29 @@ def run_seeks(
     )
 
 
-def _supervisor(variant: Variant, settings: SeekSettings, fixed):
-    """``adaptive_safe``'s :class:`~adaptive_inverse.method.acceptance.Supervisor` (None: every
-    estimate is inverted)."""
+def acceptance_supervisor(variant: Variant, settings: SeekSettings, fixed):
+    """``adaptive_safe``'s :class:`~adaptive_inverse.method.acceptance.Supervisor` for one run
+    (None: every estimate is inverted).
+
+    Parameters
+    ----------
+    variant : Variant
+        The run's variant: its ``acceptance`` rule and guard thresholds.
+    settings : SeekSettings
+        Its settings: the prediction gate's seek length, ``d``, inverse and band.
+    fixed : (B, A) or None
+        The identified model: the structure gate's reference, the fixed inverse's.
+
+    Returns
+    -------
+    Supervisor or None
+        None without an acceptance rule or with the rule ``always``.
+
+    Raises
+    ------
+    ValueError
+        If the rule needs the identified model and ``fixed`` is None.
+    """
     rule = variant.acceptance
     if rule is None or rule.rule == "always":
         return None
