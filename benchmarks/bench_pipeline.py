@@ -30,6 +30,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from record import record
+
 ROOT = Path(__file__).resolve().parents[1]
 COPY = ["Snakefile", "workflow", "config", "src", "data", "paper", ".test"]
 
@@ -79,6 +81,7 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--configfile", help="an extra config (e.g. .test/config/config.yaml)")
+    ap.add_argument("--record", help="write the figures to this JSON file (benchmarks/record.py)")
     args = ap.parse_args(argv)
     extra = ["--configfile", args.configfile] if args.configfile else []
     with tempfile.TemporaryDirectory(prefix="bench_pipeline_") as tmp:
@@ -97,6 +100,22 @@ def main(argv=None) -> None:
     print(f"summed compute {compute:7.1f} s  (in-job timers of the clean run)")
     print(f"wall / compute {clean / compute:7.2f}   ({args.cores} cores)")
     print(f"pipeline_seconds {clean:.1f} {noop:.2f} {lpf:.1f} {compute:.1f}")
+    record(
+        args.record,
+        "bench_pipeline",
+        {
+            "clean_s": round(clean, 1),
+            "clean_jobs": n_clean,
+            "noop_s": round(noop, 2),
+            "noop_runs_s": [round(t, 2) for t in noops],
+            "lpf_s": round(lpf, 1),
+            "lpf_jobs": n_lpf,
+            "compute_s": round(compute, 1),
+            "wall_over_compute": round(clean / compute, 2),
+            "cores": args.cores,
+        },
+        argv,
+    )
 
 
 if __name__ == "__main__":

@@ -26,6 +26,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+from record import record
 
 from adaptive_inverse.config.defaults import DEFAULTS
 from adaptive_inverse.studies.population import PopulationSpread, draw_drives, drive_plants
@@ -58,6 +59,7 @@ def main(argv=None) -> None:
     ap.add_argument("--drives", type=int, default=300)
     ap.add_argument("--seeks", type=int, default=1000)
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
+    ap.add_argument("--record", help="write the figures to this JSON file (benchmarks/record.py)")
     args = ap.parse_args(argv)
     settings = SeekSettings(n_seeks=args.seeks)
     plants = _plants(args.drives)
@@ -99,6 +101,19 @@ def main(argv=None) -> None:
         "with set-up)"
     )
     print(f"drive_seeks_per_second {workers_rate:.0f} {single_rate:.0f}")
+    record(
+        args.record,
+        "bench_population",
+        {
+            "batched_per_s": round(workers_rate),
+            "one_process_per_s": round(one_process),
+            "single_per_s": round(single_rate),
+            "batched_vs_single": round(workers_rate / single_rate, 1),
+            "workers": args.workers,
+            "drives": args.drives,
+        },
+        argv,
+    )
 
 
 if __name__ == "__main__":

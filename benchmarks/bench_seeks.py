@@ -23,6 +23,7 @@ import argparse
 import time
 
 import numpy as np
+from record import record
 
 from adaptive_inverse.stw.plant import Plant
 from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
@@ -85,6 +86,7 @@ def main(argv=None) -> None:
     ap.add_argument("--seeks", type=int, default=1000)
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--variant", default="adaptive_lpf_reset")
+    ap.add_argument("--record", help="write the figures to this JSON file (benchmarks/record.py)")
     args = ap.parse_args(argv)
     plant = Plant()
     variant = paper_variant(args.variant)
@@ -120,6 +122,20 @@ def main(argv=None) -> None:
         f"one seek's arithmetic {total / 1e3:.1f} kflop: {floor * 1e6:.1f} us at the "
         f"{rate / 1e9:.1f} Gflop/s of a large matrix product here; the fast form takes "
         f"{fast / args.seeks * 1e6:.0f} us per seek, {fast / args.seeks / floor:.0f}x the floor"
+    )
+    record(
+        args.record,
+        "bench_seeks",
+        {
+            "fast_s_per_1000": round(fast * scale, 4),
+            "reference_s_per_1000": round(ref * scale, 4),
+            "ratio": round(ref / fast, 2),
+            "seek_kflop": round(total / 1e3, 1),
+            "gemm_gflops": round(rate / 1e9, 1),
+            "floor_us": round(floor * 1e6, 1),
+            "fast_us_per_seek": round(fast / args.seeks * 1e6, 1),
+        },
+        argv,
     )
     print(f"seconds_per_1000_seeks {fast * scale:.4f} {ref * scale:.4f}")
 

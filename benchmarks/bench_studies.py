@@ -25,6 +25,7 @@ import argparse
 import time
 
 import numpy as np
+from record import record
 
 from adaptive_inverse.config.defaults import with_defaults
 from adaptive_inverse.config.params import seek_params
@@ -82,6 +83,7 @@ def compare(label: str, specs) -> tuple[float, float]:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeks", type=int, default=1000)
+    ap.add_argument("--record", help="write the figures to this JSON file (benchmarks/record.py)")
     args = ap.parse_args(argv)
     config = with_defaults({})
     study = next(s for s in config["sweeps"]["studies"] if s["key"] == KEY)
@@ -89,9 +91,22 @@ def main(argv=None) -> None:
     plain = ["adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset"]
     run_many(specs_for(config, [3], plain, 20))  # warm-up (imports, caches)
     p1, pm = compare("POINT", point)
-    compare("BATCH9", specs_for(config, [3], plain, args.seeks))
+    n1, nm = compare("BATCH9", specs_for(config, [3], plain, args.seeks))
     b1, bm = compare("BATCH45", specs_for(config, study["values"], plain, args.seeks))
     print(f"study_seconds {p1:.3f} {pm:.3f} {b1:.3f} {bm:.3f}")
+    record(
+        args.record,
+        "bench_studies",
+        {
+            "point_single_s": round(p1, 3),
+            "point_many_s": round(pm, 3),
+            "batch9_single_s": round(n1, 3),
+            "batch9_many_s": round(nm, 3),
+            "batch45_single_s": round(b1, 3),
+            "batch45_many_s": round(bm, 3),
+        },
+        argv,
+    )
 
 
 if __name__ == "__main__":

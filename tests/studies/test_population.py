@@ -151,15 +151,18 @@ def _random_estimates(rng, count, n=7, m=5):
     return np.array(thetas)
 
 
+@pytest.mark.parametrize("n,m,count", [(7, 5, 3000), (9, 8, 800), (4, 3, 800)])
 @pytest.mark.parametrize("method,order", [("taylor", 1), ("taylor", 3)] + [(m, 0) for m in METHODS])
-def test_batched_inverse_equals_nmp_inverse_bit_for_bit(method, order):
+def test_batched_inverse_equals_nmp_inverse_bit_for_bit(method, order, n, m, count):
+    """Every order of model: enough estimates for the rare last-bit cases (C pow's B_u(1)^2
+    against bu1 * bu1), and orders whose zero-padded rows pass numpy's 8-element unrolled
+    summation where the single drive's unpadded sums do not (m = 8)."""
     rng = np.random.default_rng(3)
-    # enough estimates for the rare last-bit cases (C pow's B_u(1)^2 against bu1 * bu1)
-    theta = _random_estimates(rng, 3000)
-    inv = batched_inverse(theta, 7, 5, method, order)
+    theta = _random_estimates(rng, count, n, m)
+    inv = batched_inverse(theta, n, m, method, order)
     counts = set()
     for d in range(theta.shape[0]):
-        B, A = theta_to_polys(theta[d], 7, 5)
+        B, A = theta_to_polys(theta[d], n, m)
         try:
             ref = nmp_inverse(B, A, method, order)
         except InversionError:
@@ -172,7 +175,7 @@ def test_batched_inverse_equals_nmp_inverse_bit_for_bit(method, order):
         assert np.all(inv.num[d, L:] == 0) and np.all(inv.den[d, L:] == 0)
         assert inv.n_nmp[d] == ref.n_nmp and inv.dc_gain[d] == ref.dc_gain
         counts.add(ref.n_nmp)
-    assert counts >= {0, 1, 2, 3}
+    assert len(counts) >= 4  # estimates with several numbers of NMP zeros
 
 
 def test_batched_inverse_marks_what_cannot_be_inverted():

@@ -152,6 +152,7 @@ class Saturation:
     def __init__(self, word: WordFormat):
         self.word = word
         self.count = 0
+        self._lo, self._hi = word.lo, word.hi  # read per stored value: kept, not recomputed
 
     def __call__(self, q):
         """``q`` (int64, or Python integers) clipped to the word, as int64.
@@ -166,16 +167,16 @@ class Saturation:
         ndarray of int64
             ``q`` clipped to ``word.lo .. word.hi``; every clipped element adds 1 to ``count``.
         """
-        w = self.word
+        lo, hi = self._lo, self._hi
         a = np.asarray(q)
         if a.dtype == object:  # beyond int64: clip first, exactly
-            over = int(np.count_nonzero((a > w.hi) | (a < w.lo)))
+            over = int(np.count_nonzero((a > hi) | (a < lo)))
             if over:
                 self.count += over
-                a = np.where(a > w.hi, w.hi, np.where(a < w.lo, w.lo, a))
+                a = np.where(a > hi, hi, np.where(a < lo, lo, a))
             return a.astype(np.int64)
-        if a.size and (a.max() > w.hi or a.min() < w.lo):
-            c = np.minimum(np.maximum(a, w.lo), w.hi)
+        if a.size and (a.max() > hi or a.min() < lo):
+            c = np.minimum(np.maximum(a, lo), hi)
             self.count += int(np.count_nonzero(c != a))
             return c
         return a
@@ -193,12 +194,12 @@ class Saturation:
         int
             ``v`` clipped to ``word.lo .. word.hi``.
         """
-        if v > self.word.hi:
+        if v > self._hi:
             self.count += 1
-            return self.word.hi
-        if v < self.word.lo:
+            return self._hi
+        if v < self._lo:
             self.count += 1
-            return self.word.lo
+            return self._lo
         return v
 
 

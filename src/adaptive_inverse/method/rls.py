@@ -363,9 +363,48 @@ def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0):
     q = UD.shape[0]
     U, D = UD[:, :q].copy(), UD[:, q].copy()
     theta = np.array(theta, dtype)
-    for phi, y in zip(np.asarray(Phi, dtype), np.asarray(Y, dtype), strict=True):
-        U, D, theta = ud_step(U, D, theta, phi, y, forgetting)
+    Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
+    if Phi.shape[0] != Y.shape[0]:
+        raise ValueError(f"Phi has {Phi.shape[0]} rows, Y {Y.shape[0]} targets")
+    if dtype == np.float64:
+        U, D, theta = _ud_steps_float64(U, D, theta, Phi, Y, forgetting)
+    else:
+        for phi, y in zip(Phi, Y, strict=True):
+            U, D, theta = ud_step(U, D, theta, phi, y, forgetting)
     return theta, np.column_stack((U, D))
+
+
+def _ud_steps_float64(U, D, theta, Phi, Y, forgetting: float):
+    """:func:`ud_step` over every row, in float64: the same operations in the same order, the
+    recursion over the columns in Python floats (IEEE double, as numpy's float64 elementwise)
+    and the two dot products (``U^T phi``, ``phi^T theta``) in numpy as there, so the results
+    are :func:`ud_step`'s bit for bit (tested), a few times faster for a dozen parameters."""
+    p = D.size
+    Ul, Dl = U.tolist(), D.tolist()
+    for phi, y in zip(Phi, Y, strict=True):
+        f = (U.T @ phi).tolist()
+        v = [d * fi for d, fi in zip(Dl, f, strict=True)]
+        alpha = forgetting + v[0] * f[0]
+        Dl[0] *= forgetting / alpha
+        b = [0.0] * p
+        b[0] = v[0]
+        for j in range(1, p):
+            beta = alpha
+            alpha = alpha + v[j] * f[j]
+            lam = -f[j] / beta
+            Dl[j] *= beta / alpha
+            vj = v[j]
+            for i in range(j):
+                row = Ul[i]
+                c = row[j]
+                row[j] = c + b[i] * lam
+                b[i] = b[i] + vj * c
+            b[j] = vj
+        theta = theta + np.array(b) * ((y - phi @ theta) / alpha)
+        if forgetting != 1.0:
+            Dl = [d / forgetting for d in Dl]
+        U = np.array(Ul)
+    return U, np.array(Dl), theta
 
 
 @lru_cache(maxsize=8)

@@ -579,6 +579,19 @@ def _reverse_left(p: np.ndarray, deg: np.ndarray) -> np.ndarray:
     return out
 
 
+def _row_sums(x: np.ndarray, lengths) -> np.ndarray:
+    """Each row's sum over its first ``lengths`` entries (D,) (or one length for all), as
+    numpy sums a 1-D array of that length: the single drive's ``sum()`` of its unpadded
+    coefficients.  Summing the zero-padded rows instead would change the order of the additions
+    where the padding takes a row past numpy's 8-element unrolled summation."""
+    lengths = np.broadcast_to(np.asarray(lengths, int), (x.shape[0],))
+    out = np.empty(x.shape[0])
+    for k in np.unique(lengths):
+        rows = lengths == k
+        out[rows] = x[rows, :k].sum(axis=1)
+    return out
+
+
 def _horner_at_one(p: np.ndarray) -> np.ndarray:
     v = np.zeros(p.shape[0])
     for k in range(p.shape[1]):
@@ -702,7 +715,7 @@ def batched_inverse(
             alpha[:, i] = acc / asc[:, 0]
         alpha = np.where(np.arange(taylor_order + 1)[None, :] <= mT[:, None], alpha, 0.0)
         alpha[s == 0, 0] = 1.0
-        norm = Bu.sum(axis=1) * alpha.sum(axis=1)
+        norm = _row_sums(Bu, s + 1) * _row_sums(alpha, mT + 1)  # B_u(1) sum(alpha), eq. (8)
         ok &= ~(np.abs(norm) < dc_tol * np.abs(Bu).max(axis=1))
         # num = A * alpha reversed (degree n + m_T); alpha reversed over its own order m_T
         arev = _reverse_left(alpha, mT)
@@ -729,7 +742,9 @@ def batched_inverse(
             raise InversionError(f"unknown inverse method {method!r}; allowed: {BATCHED_METHODS}")
         d0 = den[:, :1]
         num, den = num / d0, den / d0
-        dc = num.sum(axis=1) / den.sum(axis=1)
+        # summed over the single drive's coefficient count (ZPETC's n + s + 1, before padding)
+        count = n + 1 + (s if method == "zpetc" else 0)
+        dc = _row_sums(num, count) / _row_sums(den, count)
     ok &= np.all(np.isfinite(num), axis=1) & np.all(np.isfinite(den), axis=1)
     return BatchedInverse(num=num, den=den, dc_gain=dc, n_nmp=s, ok=ok)
 

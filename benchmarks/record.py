@@ -1,0 +1,80 @@
+"""What a benchmark measured, kept for the docs: ``--record`` writes it as JSON.
+
+Each benchmark script takes ``--record FILE`` (normally ``benchmarks/measured/<name>.json``)
+and appends to it one run: its figures, the commit and the machine they were measured on.
+``benchmarks/write_costs.py`` turns the files into the measured block of ``docs/costs.md``; a
+test checks that the block is what the files say, so no number there is typed by hand.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import os
+import platform
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def commit() -> str:
+    """The working tree's commit (``+dirty`` with uncommitted changes), or ``unknown``."""
+    try:
+        rev = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+        ).stdout.strip()
+    except OSError:
+        return "unknown"
+    return (rev or "unknown") + ("+dirty" if dirty else "")
+
+
+def record(path, benchmark: str, values: dict, argv=None) -> None:
+    """Append one run's ``values`` (name -> number) of ``benchmark`` to ``path`` (JSON: the
+    benchmark's name and its runs, newest last).
+
+    Parameters
+    ----------
+    path : str or Path or None
+        The file; None writes nothing.
+    benchmark : str
+        The benchmark's name (its script's stem).
+    values : dict
+        Its figures, named as ``benchmarks/write_costs.py`` reads them.
+    argv : list of str, optional
+        The arguments it ran with (default ``sys.argv[1:]``).
+
+    Raises
+    ------
+    SystemExit
+        If ``path`` holds another benchmark's runs.
+    """
+    if path is None:
+        return
+    path = Path(path)
+    runs = []
+    if path.exists():
+        held = json.loads(path.read_text())
+        if held.get("benchmark") != benchmark:
+            raise SystemExit(f"{path}: holds {held.get('benchmark')!r}, not {benchmark!r}")
+        runs = held["runs"]
+    runs.append(
+        {
+            "commit": commit(),
+            "date": datetime.date.today().isoformat(),
+            "cpus": os.cpu_count(),
+            "machine": platform.machine(),
+            "python": platform.python_version(),
+            "argv": list(sys.argv[1:] if argv is None else argv),
+            "values": values,
+        }
+    )
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"benchmark": benchmark, "runs": runs}, indent=2) + "\n")
