@@ -21,6 +21,7 @@ It also prints the jobs of each run and wall / compute.  The last line is
 from __future__ import annotations
 
 import argparse
+import hashlib
 import os
 import re
 import shutil
@@ -37,6 +38,7 @@ COPY = ["Snakefile", "workflow", "config", "src", "data", "paper", ".test"]
 
 
 def copy_tree(dst: Path) -> Path:
+    dst.mkdir(parents=True, exist_ok=True)
     for name in COPY:
         src = ROOT / name
         if src.is_dir():
@@ -68,6 +70,18 @@ def snakemake(work: Path, cores: int, *args) -> tuple[float, int]:
     return wall, int(done[-1][1]) if done else 0
 
 
+def csv_digests(results: Path) -> str:
+    """``sha256  path`` of every table and per-seek CSV of ``results`` (the benchmarks' timings
+    and the paper's build excluded), sorted by path: to compare two clean runs byte for byte."""
+    lines = []
+    for path in sorted(results.rglob("*.csv")):
+        rel = path.relative_to(results.parent)
+        if rel.parts[1] in ("benchmarks", "paper"):
+            continue
+        lines.append(f"{hashlib.sha256(path.read_bytes()).hexdigest()}  {rel}")
+    return "\n".join(lines) + "\n"
+
+
 def summed_compute(results: Path) -> float:
     total = 0.0
     for log in results.glob("logs/**/*.log"):
@@ -81,13 +95,18 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--configfile", help="an extra config (e.g. .test/config/config.yaml)")
+    ap.add_argument("--keep", help="run in this new directory and keep it (its results/)")
     ap.add_argument("--record", help="write the figures to this JSON file (benchmarks/record.py)")
     args = ap.parse_args(argv)
     extra = ["--configfile", args.configfile] if args.configfile else []
+    if args.keep and Path(args.keep).exists():
+        raise SystemExit(f"--keep {args.keep}: exists; name a new directory")
     with tempfile.TemporaryDirectory(prefix="bench_pipeline_") as tmp:
-        work = copy_tree(Path(tmp))
+        work = copy_tree(Path(args.keep) if args.keep else Path(tmp))
         clean, n_clean = snakemake(work, args.cores, *extra)
         compute = summed_compute(work / "results")
+        if args.keep:  # the clean run's tables, before the LPF rerun rewrites some
+            (work / "clean_csv.sha256").write_text(csv_digests(work / "results"))
         noops = [snakemake(work, args.cores, *extra)[0] for _ in range(3)]
         lpf_cfg = work / "lpf80.yaml"
         lpf_cfg.write_text("prefilter:\n  corner_hz: 80.0\n")
