@@ -36,6 +36,10 @@ def commit() -> str:
     return (rev or "unknown") + ("+dirty" if dirty else "")
 
 
+#: The commit when the benchmark started (the working tree may change while it runs).
+STARTED_AT = commit()
+
+
 def record(path, benchmark: str, values: dict, argv=None) -> None:
     """Append one run's ``values`` (name -> number) of ``benchmark`` to ``path`` (JSON: the
     benchmark's name and its runs, newest last).
@@ -67,7 +71,7 @@ def record(path, benchmark: str, values: dict, argv=None) -> None:
         runs = held["runs"]
     runs.append(
         {
-            "commit": commit(),
+            "commit": STARTED_AT,
             "date": datetime.date.today().isoformat(),
             "cpus": os.cpu_count(),
             "machine": platform.machine(),

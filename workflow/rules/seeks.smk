@@ -12,7 +12,7 @@ rule seek_runs:
     with its identification's fit: the structure monitor's reference, adaptive_safe's
     fallback)."""
     input:
-        src("stw.seeks", "stw.plant", "stw.run_config", "stw.run_files", "io"),
+        src("stw.many", "stw.plant", "stw.run_config", "stw.run_files", "io"),
         loop=LOOP_FILE,
         models=[model_file(), *[model_file(s) for s in FIDELITY_SEEDS]],
     output:
@@ -32,7 +32,7 @@ rule seek_runs:
 rule seek_run_nonadaptive:
     """The main run with the fixed inverse of the model fitted to identification {iseed}."""
     input:
-        src("stw.seeks", "stw.plant", "stw.run_config", "stw.run_files", "io"),
+        src("stw.many", "stw.plant", "stw.run_config", "stw.run_files", "io"),
         loop=LOOP_FILE,
         models="results/model/seed{iseed}/fitted_model.json",
     output:
@@ -51,7 +51,7 @@ rule seek_run_nonadaptive:
 rule fidelity_runs_nonadaptive:
     """The fidelity seeds' nonadaptive runs, each with the fit of its own identification."""
     input:
-        src("stw.seeks", "stw.plant", "stw.run_config", "stw.run_files", "io"),
+        src("stw.many", "stw.plant", "stw.run_config", "stw.run_files", "io"),
         loop=LOOP_FILE,
         models=[model_file(s) for s in FIDELITY_SEEDS],
     output:
