@@ -29,7 +29,6 @@ from record import record
 
 from adaptive_inverse.config.defaults import with_defaults
 from adaptive_inverse.config.params import seek_params
-from adaptive_inverse.config.variants import VARIANTS
 from adaptive_inverse.studies.sweeps import override, swept_variants
 from adaptive_inverse.stw.loop import PACKAGE_DATA, find_loop_file
 from adaptive_inverse.stw.many import RunSpec, run_many
@@ -87,7 +86,8 @@ def main(argv=None) -> None:
     args = ap.parse_args(argv)
     config = with_defaults({})
     study = next(s for s in config["sweeps"]["studies"] if s["key"] == KEY)
-    point = specs_for(config, [3], swept_variants(KEY, VARIANTS), args.seeks)
+    variants = list(config["seeks"]["variants"])  # the study's, as the workflow's point runs
+    point = specs_for(config, [3], swept_variants(KEY, variants), args.seeks)
     plain = ["adaptive_baseline", "adaptive_lpf", "adaptive_lpf_reset"]
     run_many(specs_for(config, [3], plain, 20))  # warm-up (imports, caches)
     p1, pm = compare("POINT", point)
