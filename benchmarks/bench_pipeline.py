@@ -82,6 +82,22 @@ def csv_digests(results: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
+def stage_times(results: Path) -> dict:
+    """Job time (s) and job count per stage, summed over the ``benchmark:`` files of a run
+    (``results/benchmarks/<stage>/...``; a stage's single job: its file's stem)."""
+    stages: dict[str, list] = {}
+    for path in sorted((results / "benchmarks").rglob("*.tsv")):
+        rows = path.read_text().splitlines()
+        if len(rows) < 2 or not rows[1].strip():
+            continue
+        rel = path.relative_to(results / "benchmarks")
+        stage = rel.parts[0] if len(rel.parts) > 1 else rel.stem
+        entry = stages.setdefault(stage, [0.0, 0])
+        entry[0] += float(rows[1].split("\t")[0])
+        entry[1] += 1
+    return {k: [round(v[0], 1), v[1]] for k, v in sorted(stages.items())}
+
+
 def summed_compute(results: Path) -> float:
     total = 0.0
     for log in results.glob("logs/**/*.log"):
@@ -105,6 +121,7 @@ def main(argv=None) -> None:
         work = copy_tree(Path(args.keep) if args.keep else Path(tmp))
         clean, n_clean = snakemake(work, args.cores, *extra)
         compute = summed_compute(work / "results")
+        stages = stage_times(work / "results")
         if args.keep:  # the clean run's tables, before the LPF rerun rewrites some
             (work / "clean_csv.sha256").write_text(csv_digests(work / "results"))
         noops = [snakemake(work, args.cores, *extra)[0] for _ in range(3)]
@@ -132,6 +149,7 @@ def main(argv=None) -> None:
             "compute_s": round(compute, 1),
             "wall_over_compute": round(clean / compute, 2),
             "cores": args.cores,
+            "stages": stages,
         },
         argv,
     )

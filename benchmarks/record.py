@@ -82,3 +82,34 @@ def record(path, benchmark: str, values: dict, argv=None) -> None:
     )
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps({"benchmark": benchmark, "runs": runs}, indent=2) + "\n")
+
+
+#: The last line a benchmark prints, and the names of its numbers (for :func:`main`).
+LINES = {
+    "pipeline_seconds": ("bench_pipeline", ("clean_s", "noop_s", "lpf_s", "compute_s")),
+}
+
+
+def main(argv=None) -> None:
+    """Record a run of an older commit's benchmark from the last line it printed (its
+    script has no ``--record``): ``record.py FILE --commit C --line "pipeline_seconds ..."``."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description=main.__doc__.splitlines()[0])
+    ap.add_argument("path")
+    ap.add_argument("--commit", required=True, help="the commit the benchmark ran at")
+    ap.add_argument("--line", required=True, help="its last line, e.g. 'pipeline_seconds ...'")
+    args = ap.parse_args(argv)
+    head, *numbers = args.line.split()
+    if head not in LINES:
+        raise SystemExit(f"--line: starts with {head!r}; known: {', '.join(LINES)}")
+    benchmark, names = LINES[head]
+    if len(numbers) != len(names):
+        raise SystemExit(f"--line: {len(numbers)} numbers, {head} has {len(names)}")
+    global STARTED_AT
+    STARTED_AT = args.commit
+    record(args.path, benchmark, dict(zip(names, map(float, numbers), strict=True)), argv)
+
+
+if __name__ == "__main__":
+    main()
