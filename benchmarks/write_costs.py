@@ -37,6 +37,7 @@ ROWS = [
     ),
     ("baseline", "noop", "no-op: this commit / 5e57b22", ("<=", 0.59)),
     ("baseline", "lpf", "LPF rerun: this commit / 5e57b22", ("<=", 0.13)),
+    ("baseline", "compute", "summed compute: this commit / 5e57b22 (the study's size)", None),
     ("bench_seeks", "ratio", "one drive, 1000 seeks: reference / fast form", (">=", 5.0)),
     ("bench_seeks", "fast", "one drive, 1000 seeks, fast form (s)", None),
     ("bench_seeks", "floor", "one seek: arithmetic (kflop), its floor, the fast form (us)", None),
@@ -91,9 +92,11 @@ def _baseline_row(records: dict, name: str, label: str, target) -> str:
     key = f"{name}_s"
     a, b = now[-1]["values"][key], then[-1]["values"][key]
     ratio = a / b
+    text = f"{a:g} s / {b:g} s = {ratio:.2f} ({now[-1]['commit']} / {then[-1]['commit']})"
+    if target is None:
+        return f"| {label} | {text} | | |"
     op, value = target
     met = "yes" if ratio <= value else "no"
-    text = f"{a:g} s / {b:g} s = {ratio:.2f} ({now[-1]['commit']} / {then[-1]['commit']})"
     return f"| {label} | {text} | {op} {value:g} | {met} |"
 
 
