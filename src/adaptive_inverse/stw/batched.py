@@ -1,39 +1,39 @@
 """The seek loop of :func:`.seeks.run_seeks`, vectorised across drives.
 
-A population of ``D`` drives, each its own closed loop (same structure, its
-own coefficients, encoder ripple and noise), runs the same variant in one
-pass: every array carries the drive as its first axis, and the loop over the
-seeks holds no loop over the drives.  Each piece mirrors one object of the
-single-drive loop and keeps its arithmetic:
+``D`` drives, each its own closed loop (same structure, its own coefficients, encoder ripple
+and noise) and each with its own variant and settings where they may differ
+(:data:`PER_DRIVE_VARIANT_FIELDS`, :data:`PER_DRIVE_SETTINGS_FIELDS`; the rest they share:
+:func:`batch_key`), run in one pass: every array carries the drive as its first axis, and the
+loop over the seeks holds no loop over the drives but for ``adaptive_safe``'s supervisors.
+Each piece mirrors one object of the single-drive loop and keeps its arithmetic:
 
-* :class:`BatchedPlantLoop` -- :class:`.seeks.PlantLoop`: the state
-  equations of :meth:`.plant.Plant.seek_maps` stepped sample by sample
-  (``x(j+1) = (F - k g h) x(j) + g (r(j) - v(j))``, ``y_m = k h x + v``),
-  the state carried as its deviation from the rest state at the new track;
-* :class:`BatchedCommand` -- :class:`.seeks.SeekCommand`: each drive's
-  inverse held over a seek, its contribution carried for ``tail_seeks``
-  seeks, computed as the single-drive loop computes it
-  (:func:`~adaptive_inverse.method.filtering.step_contributions`);
-* the prefilters are :class:`~adaptive_inverse.method.prefilter.ButterworthPrefilter` itself, with
-one
-  state per drive (``n_drives``);
+* the plant (:func:`plant_loop`, picked once): drives on a few loops step the single drive's
+  own :class:`.seeks.PlantLoop` with its seek maps (:class:`MappedPlantLoop`, bit-identical);
+  drives on many loops (a population) step stacked per-seek products (:class:`BatchedPlantLoop`,
+  ``y = O x0 + T e + v``), a round-off difference the encoder's quantisation removes;
+* :class:`BatchedCommand` -- :class:`.seeks.SeekCommand`: each drive's inverse held over a
+  seek, its contribution carried for ``tail_seeks`` seeks, computed as the single-drive loop
+  computes it (:func:`~adaptive_inverse.method.filtering.step_contributions`);
+* the prefilters are :class:`~adaptive_inverse.method.prefilter.ButterworthPrefilter` itself,
+  one per distinct order, corner and rest position, one state per drive (``n_drives``);
 * :class:`BatchedRLS` -- :class:`~adaptive_inverse.method.estimators.FastRLS`: one square-root
-  least-squares update per seek (a stacked QR), covariance resetting
-  (Section V-C), forgetting, leakage;
-* :func:`batched_inverse` -- :func:`~adaptive_inverse.method.nmp_inverses.nmp_inverse`: the zeros of
-  every estimate (stacked companion eigenvalues), the split into minimum-
-  and nonminimum-phase factors (eq. 2), and each method's inverse with the
-  fixed coefficient count of its method (padded with trailing zeros, which
-  leave a filter in powers of ``z^-1`` unchanged).
+  least-squares update per seek (a stacked QR), covariance resetting (Section V-C),
+  forgetting, leakage, each drive with its own;
+* :func:`batched_inverse` -- :func:`~adaptive_inverse.method.nmp_inverses.nmp_inverse`: the
+  zeros of every estimate (stacked companion eigenvalues), the split into minimum- and
+  nonminimum-phase factors (eq. 2), and each method's inverse with the fixed coefficient count
+  of its method (padded with trailing zeros, which leave a filter in powers of ``z^-1``
+  unchanged; every sum over the single drive's own coefficient count);
+* ``adaptive_safe``'s drives: each its own
+  :class:`~adaptive_inverse.method.acceptance.Supervisor`, fed what :func:`.seeks.run_seeks`
+  feeds it.
 
-Every step that feeds the estimator (command, prefilter, RLS, inverse) does
-the single-drive loop's operations in its order, so the results equal
-:func:`.seeks.run_seeks` on each drive alone bit for bit (tested); only the
-plant's state is stepped differently (sample by sample instead of the
-seek maps), a round-off difference the encoder's quantisation removes.  One difference is
-deliberate: a drive whose estimates could not be inverted in more than
-:data:`.seeks.MAX_INVERSE_FAILURES` of its seeks is flagged
-(:attr:`BatchedRun.run_failed`) instead of failing the whole population.
+Every step that feeds the estimator (command, prefilter, RLS, inverse) does the single-drive
+loop's operations in its order, so the results equal :func:`.seeks.run_seeks` on each drive
+alone bit for bit (tested; :func:`.many.run_many` returns them as its ``SeekRun``).  One
+difference is deliberate: a drive whose estimates could not be inverted in more than
+:data:`.seeks.MAX_INVERSE_FAILURES` of its seeks is flagged (:attr:`BatchedRun.run_failed`)
+instead of failing the whole batch.
 """
 
 from __future__ import annotations
@@ -73,6 +73,9 @@ __all__ = [
     "BATCHED_FORMS",
     "BATCHED_GUARDS",
     "BATCHED_METHODS",
+    "MAPPED_LOOPS",
+    "PER_DRIVE_SETTINGS_FIELDS",
+    "PER_DRIVE_VARIANT_FIELDS",
     "BatchError",
     "BatchedCommand",
     "BatchedFixedCovarianceRLS",
@@ -81,8 +84,13 @@ __all__ = [
     "BatchedRLS",
     "BatchedRun",
     "DriveBatch",
+    "MappedPlantLoop",
+    "batch_key",
+    "batch_problem",
     "batched_inverse",
     "inverse_length",
+    "is_supervised",
+    "plant_loop",
     "run_batched",
 ]
 
@@ -804,15 +812,17 @@ def batch_key(variant: Variant, settings: SeekSettings) -> tuple:
     if variant.adaptive and variant.rls_form == "fixed_covariance":
         per_drive -= {"covariance_reset_seek", "forgetting"}
     if not variant.adaptive:  # a fixed inverse: no estimator, prefilter or regressor
-        per_drive = set(fields_of(variant)) - {"adaptive"}
-    v = tuple((f, getattr(variant, f)) for f in fields_of(variant) if f not in per_drive)
+        per_drive = set(_fields_of(variant)) - {"adaptive"}
+    v = tuple((f, getattr(variant, f)) for f in _fields_of(variant) if f not in per_drive)
     s = tuple(
-        (f, getattr(settings, f)) for f in fields_of(settings) if f not in PER_DRIVE_SETTINGS_FIELDS
+        (f, getattr(settings, f))
+        for f in _fields_of(settings)
+        if f not in PER_DRIVE_SETTINGS_FIELDS
     )
     return v + s
 
 
-def fields_of(record) -> tuple:
+def _fields_of(record) -> tuple:
     """The field names of a dataclass instance, in order."""
     return tuple(f.name for f in dataclass_fields(record))
 
@@ -846,7 +856,7 @@ def batch_problem(variant: Variant, settings: SeekSettings, theta0=None) -> str 
         )
     if settings.inverse_method not in BATCHED_METHODS:
         return f"inverse.method {settings.inverse_method!r}: allowed {BATCHED_METHODS}"
-    if _supervised(variant) and variant.online_d:
+    if is_supervised(variant) and variant.online_d:
         return (
             f"{variant.name}: the acceptance supervisor with on-line d is not implemented "
             "for batched drives; run it drive by drive (run_seeks)"
@@ -854,9 +864,19 @@ def batch_problem(variant: Variant, settings: SeekSettings, theta0=None) -> str 
     return None
 
 
-def _supervised(variant: Variant) -> bool:
-    """The variant's estimates pass ``adaptive_safe``'s supervisor (an acceptance rule other
-    than ``always``)."""
+def is_supervised(variant: Variant) -> bool:
+    """Whether the variant's estimates pass ``adaptive_safe``'s supervisor.
+
+    Parameters
+    ----------
+    variant : Variant
+        The variant.
+
+    Returns
+    -------
+    bool
+        True for an adaptive variant with an acceptance rule other than ``always``.
+    """
     return (
         variant.adaptive and variant.acceptance is not None and variant.acceptance.rule != "always"
     )
@@ -964,7 +984,7 @@ class _GroupedUnits:
 
 #: At most this many distinct loops in a batch: its drives step the single-drive
 #: :class:`.seeks.PlantLoop` (each loop's seek maps shared by its drives); more: the stacked
-#: sample-by-sample :class:`BatchedPlantLoop`.
+#: per-seek products of :class:`BatchedPlantLoop`.
 MAPPED_LOOPS = 64
 
 
@@ -1161,7 +1181,7 @@ def run_batched(
         units = _GroupedUnits(drives)
     # adaptive_safe's drives (an acceptance rule other than "always") start from their fixed
     # models; the other adaptive drives from theta0's
-    sup_rows = np.array([_supervised(vd) for vd in drives.variants], bool)
+    sup_rows = np.array([is_supervised(vd) for vd in drives.variants], bool)
     supervised = bool(sup_rows.any())
     fixed_rows = sup_rows if v.adaptive else np.ones(D, bool)
     starts = []

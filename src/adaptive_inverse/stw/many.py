@@ -28,7 +28,7 @@ from ..method.polynomials import tf_polys, theta_to_polys
 from ..method.rls import unity_gain_theta
 from ..method.settling import settling_time
 from ..method.structure import monitor_run
-from .batched import DriveBatch, _supervised, batch_key, batch_problem, run_batched
+from .batched import DriveBatch, batch_key, batch_problem, is_supervised, run_batched
 from .plant import Plant
 from .seeks import MAX_INVERSE_FAILURES, RLS_FORM_NAMES, SeekRun, SeekSettings, Variant, run_seeks
 
@@ -114,7 +114,7 @@ def _run_batch(specs: list[RunSpec]) -> list[SeekRun]:
     )
     variants = [sp.variant for sp in specs]
     fixed = [_fixed(sp.model) for sp in specs]
-    needs_model = not variants[0].adaptive or any(_supervised(v) for v in variants)
+    needs_model = not variants[0].adaptive or any(is_supervised(v) for v in variants)
     run = run_batched(
         batch,
         variants,
@@ -136,7 +136,7 @@ def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> S
             f"inverted (more than {MAX_INVERSE_FAILURES:.0%}): the run would "
             "describe held inverses, not the method"
         )
-    if _supervised(v):
+    if is_supervised(v):
         initial = fixed
     elif v.adaptive:
         initial = theta_to_polys(np.asarray(unity_gain_theta(s.n, s.m), float), s.n, s.m)
