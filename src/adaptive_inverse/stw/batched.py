@@ -365,7 +365,8 @@ class _PerDriveRLS(_RLS):
             raise BatchError(f"need one covariance-reset seek per drive, got {len(resets)}")
         self.forgetting = per_drive(forgetting)
         self.p0 = per_drive(p0)
-        self.leaks, self.leak_seeks_, self.leak_starts = (
+        # _RLS's attributes, one per drive
+        self.leak, self.leak_seeks, self.leak_start = (
             per_drive(leak),
             per_drive(leak_seeks),
             per_drive(leak_start, int),
@@ -389,15 +390,15 @@ class _PerDriveRLS(_RLS):
                 self._reset_state = np.zeros_like(self.state)
             self._reset_state[save] = self.state[save]
             self._saved |= save
-        leaking = (self.leaks > 0) & (self._seek >= self.leak_starts)
+        leaking = (self.leak > 0) & (self._seek >= self.leak_start)
         if leaking.any():
             th = self.theta
             new, old = leaking & ~self._bar_set, leaking & self._bar_set
             bar = self._theta_bar
             bar[new] = th[new]
-            bar[old] += (th[old] - bar[old]) / self.leak_seeks_[old, None]
+            bar[old] += (th[old] - bar[old]) / self.leak_seeks[old, None]
             self._bar_set |= leaking
-            th[leaking] = th[leaking] + self.leaks[leaking, None] * (bar[leaking] - th[leaking])
+            th[leaking] = th[leaking] + self.leak[leaking, None] * (bar[leaking] - th[leaking])
 
     def traces(self) -> np.ndarray:
         """``trace P(i, k_f)`` (D, seeks) of every seek so far, each drive as its single-drive
@@ -827,7 +828,7 @@ def _fields_of(record) -> tuple:
     return tuple(f.name for f in dataclass_fields(record))
 
 
-def batch_problem(variant: Variant, settings: SeekSettings, theta0=None) -> str | None:
+def batch_problem(variant: Variant, settings: SeekSettings) -> str | None:
     """Why :func:`run_batched` cannot run ``variant`` (None: it can).
 
     Parameters
@@ -836,8 +837,6 @@ def batch_problem(variant: Variant, settings: SeekSettings, theta0=None) -> str 
         The variant.
     settings : SeekSettings
         Its settings (the inverse method).
-    theta0 : array_like, optional
-        An initial estimate other than unity gain.
 
     Returns
     -------
@@ -1116,20 +1115,21 @@ def run_batched(
         :data:`PER_DRIVE_VARIANT_FIELDS`).  Its ``rls_form`` picks the estimator of
         :data:`BATCHED_FORMS` (``square_root``: :class:`BatchedRLS`, ``rls="fast"``;
         ``fixed_covariance``: :class:`BatchedFixedCovarianceRLS`, ``rls="fixed"``); its
-        ``guard`` must be in :data:`BATCHED_GUARDS`; it has no ``acceptance`` rule.
+        ``guard`` must be in :data:`BATCHED_GUARDS` (:func:`batch_problem`).  A drive with an
+        acceptance rule (``adaptive_safe``) runs its own supervisor and needs its ``model``.
     settings : SeekSettings or sequence of SeekSettings, optional
         Default ``SeekSettings()``; or one per drive, differing only in
         :data:`PER_DRIVE_SETTINGS_FIELDS`.  Its ``inverse_method`` must be in
         :data:`BATCHED_METHODS`.
     model : (B, A) or sequence of (B, A), optional
-        The fixed inverse's model (nonadaptive; required there), the same for every drive or
-        one per drive.
+        The fixed inverse's model (nonadaptive and ``adaptive_safe``; required there), the
+        same for every drive or one per drive.
     theta0 : array_like, optional
         Initial estimate (adaptive), the same for every drive; default unity gain.
     record : bool
         Keep ``y``, ``r``, ``theta``, the held estimates, delays, ``d`` and ``trace P`` of
-        every seek (memory ``D S N``), for :meth:`BatchedRun` to :class:`.seeks.SeekRun`
-        (:func:`seek_runs`), tests and figures.
+        every seek (memory ``D S N``), for each drive's :class:`.seeks.SeekRun`
+        (:func:`.many.run_many`), tests and figures.
 
     Returns
     -------
@@ -1142,7 +1142,7 @@ def run_batched(
         implemented for batched drives, the drives differ in a field they must share, or the
         batch's noise and gains do not match the settings.
     ValueError
-        If the nonadaptive run has no ``model``.
+        If the nonadaptive run, or a drive with an acceptance rule, has no ``model``.
     InversionError
         If the first seek's model cannot be inverted.
     RunError
@@ -1276,19 +1276,20 @@ def run_batched(
             )
         if record:
             th_rec[:, i] = theta
-        if i + 1 < S and supervised:
+        if i + 1 < S:
             inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
-            adopt = inv.ok & ~sup_rows  # the other drives: every invertible estimate
-            failed[:, i + 1] = ~inv.ok & ~sup_rows
+            adopt = inv.ok.copy()  # every invertible estimate, but what a supervisor decides
+            failed[:, i + 1] = ~inv.ok
             for d in np.flatnonzero(sup_rows):
                 action = _supervise(
                     supervisors[d], i, d, theta, s, tracks, settling, censored, r_rec, y_rec
                 )
+                if action != "adapt":  # the supervisor holds another inverse, or keeps it
+                    adopt[d] = failed[d, i + 1] = False
                 if action == "fixed":
                     _hold_one(command, d, *initial[d][:4])
                     held_now[d], k_p[d] = -1, initial[d][4]
-                    continue
-                if action != "adapt":
+                elif action != "adapt":
                     rejected[d, i + 1] = True
                     if not supervisors[d].structure_ok and accepted_at[d] >= 0:
                         estimator.theta[d] = accepted_theta[d]  # projection (step 6)
@@ -1300,24 +1301,12 @@ def run_batched(
                         num1, den1 = _padded(held, max(L, held.num.size))
                         _hold_one(command, d, num1, den1, held.dc_gain, held.n_nmp)
                         held_now[d], k_p[d] = accepted_at[d], held.delay
-                    continue
-                if inv.ok[d]:
-                    adopt[d] = True
+                elif inv.ok[d]:
                     accepted_at[d] = i
                     accepted_theta[d] = theta[d]
                     supervisors[d].accept(*supervisors[d].candidate)
                 else:
-                    failed[d, i + 1] = True
                     supervisors[d].inversion_failed()
-            if adopt.any():
-                w = adopt
-                command.hold(inv.num[w], inv.den[w], inv.dc_gain[w], inv.n_nmp[w], which=w)
-                delays = _delays(s.inverse_method, s.n, s.m, s.taylor_order, inv.n_nmp)
-                k_p = np.where(adopt, delays, k_p)
-                held_now = np.where(adopt, i, held_now)
-        elif i + 1 < S:
-            inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
-            failed[:, i + 1] = ~inv.ok
             if v.online_d and i + 2 >= v.online_d_from and inv.ok.any():
                 for window, rows in windows:  # seek i + 2's d, where the estimate was inverted
                     w = inv.ok & rows
@@ -1327,14 +1316,14 @@ def run_batched(
                     command.d[w] = choose_d(
                         theta[w, s.n :], A, inv.num[w], inv.den[w], v.online_d, N, window
                     )
-            delays = _delays(s.inverse_method, s.n, s.m, s.taylor_order, inv.n_nmp)
-            if inv.ok.all():
+            if adopt.all():
                 command.hold(inv.num, inv.den, inv.dc_gain, inv.n_nmp)
-            elif inv.ok.any():
-                w = inv.ok
+            elif adopt.any():
+                w = adopt
                 command.hold(inv.num[w], inv.den[w], inv.dc_gain[w], inv.n_nmp[w], which=w)
-            k_p = np.where(inv.ok, delays, k_p)
-            held_now = np.where(inv.ok, i, held_now)
+            delays = _delays(s.inverse_method, s.n, s.m, s.taylor_order, inv.n_nmp)
+            k_p = np.where(adopt, delays, k_p)
+            held_now = np.where(adopt, i, held_now)
     recorded = {}
     if record:
         recorded = dict(

@@ -24,13 +24,20 @@ import numpy as np
 
 from ..errors import RunError
 from ..method.estimators import FixedModel
-from ..method.polynomials import tf_polys, theta_to_polys
+from ..method.polynomials import theta_to_polys
 from ..method.rls import unity_gain_theta
-from ..method.settling import settling_time
 from ..method.structure import monitor_run
 from .batched import DriveBatch, batch_key, batch_problem, is_supervised, run_batched
 from .plant import Plant
-from .seeks import MAX_INVERSE_FAILURES, RLS_FORM_NAMES, SeekRun, SeekSettings, Variant, run_seeks
+from .seeks import (
+    MAX_INVERSE_FAILURES,
+    RLS_FORM_NAMES,
+    SeekRun,
+    SeekSettings,
+    Variant,
+    model_polys,
+    run_seeks,
+)
 
 __all__ = ["MAX_BATCH_DRIVES", "RunSpec", "run_many"]
 
@@ -62,10 +69,6 @@ class RunSpec:
     settings: SeekSettings
     seed: int
     model: object = None
-
-
-def _fixed(model):
-    return None if model is None else tf_polys(model) if hasattr(model, "num") else model
 
 
 def run_many(specs, max_drives: int = MAX_BATCH_DRIVES) -> list[SeekRun]:
@@ -113,7 +116,7 @@ def _run_batch(specs: list[RunSpec]) -> list[SeekRun]:
         [sp.plant for sp in specs], settings, [int(sp.seed) for sp in specs]
     )
     variants = [sp.variant for sp in specs]
-    fixed = [_fixed(sp.model) for sp in specs]
+    fixed = [model_polys(sp.model) for sp in specs]
     needs_model = not variants[0].adaptive or any(is_supervised(v) for v in variants)
     run = run_batched(
         batch,
@@ -142,8 +145,6 @@ def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> S
         initial = theta_to_polys(np.asarray(unity_gain_theta(s.n, s.m), float), s.n, s.m)
     else:
         initial = FixedModel(*fixed).model()
-    y = run.y[d]
-    st = settling_time(y, 1.0, s.window)
     monitor = monitor_run(
         run.n_nmp[d], run.held[d], run.theta[d], initial, s.n, s.m, fixed, v.guard_cancellation
     )
@@ -152,10 +153,10 @@ def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> S
         variant=v.name,
         track=tracks,
         encoder_gain=gains,
-        y=y,
+        y=run.y[d],
         r=run.r[d],
-        settling=st.samples,
-        censored=st.censored,
+        settling=run.settling[d],
+        censored=run.censored[d],
         n_nmp=run.n_nmp[d],
         inverse_failed=failed,
         estimate_rejected=run.rejected[d],

@@ -74,6 +74,7 @@ __all__ = [
     "acceptance_supervisor",
     "ideal_response",
     "ideal_settling_time",
+    "model_polys",
     "paper_variant",
     "run_seeks",
 ]
@@ -539,12 +540,28 @@ class PlantLoop:
 RLS_FORM_NAMES = {"square_root": "fast", "covariance": "reference", "fixed_covariance": "fixed"}
 
 
+def model_polys(model):
+    """The identified model as ``(B, A)``, from a pair or a ``control.TransferFunction``.
+
+    Parameters
+    ----------
+    model : (B, A), control.TransferFunction or None
+        What :func:`run_seeks` takes as ``model``.
+
+    Returns
+    -------
+    (B, A) or None
+        ``model`` itself when it is a pair (or None), else its polynomials
+        (:func:`~adaptive_inverse.method.polynomials.tf_polys`).
+    """
+    return None if model is None else tf_polys(model) if hasattr(model, "num") else model
+
+
 def _estimator(variant: Variant, settings: SeekSettings, model, theta0, rls, rls_dtype):
     if not variant.adaptive:
         if model is None:
             raise ValueError("the nonadaptive run needs a model for its fixed inverse")
-        B, A = tf_polys(model) if hasattr(model, "num") else model
-        return FixedModel(B, A)
+        return FixedModel(*model)  # (B, A): run_seeks passes model_polys(model)
     if not callable(rls) and rls not in RLS_FORMS:
         raise ValueError(f"rls must be one of {tuple(RLS_FORMS)} or a factory, got {rls!r}")
     kwargs = dict(
@@ -641,7 +658,7 @@ def run_seeks(
     s = settings
     rls = RLS_FORM_NAMES[variant.rls_form] if rls is None else rls
     plant = plant.seeking()  # linearised at a single-track seek's motion (pivot friction)
-    fixed = None if model is None else tf_polys(model) if hasattr(model, "num") else model
+    fixed = model_polys(model)
     estimator = _estimator(variant, s, fixed, theta0, rls, rls_dtype)
     prefilter = _prefilter(variant, s, plant.sample_time) if estimator.adaptive else None
     supervisor = acceptance_supervisor(variant, s, fixed) if estimator.adaptive else None
