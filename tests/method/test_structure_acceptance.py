@@ -60,6 +60,48 @@ def test_stacked_roots_are_the_single_polynomial_roots():
     assert np.isinf(got[3]).sum() == 1
 
 
+def test_structure_of_rows_is_structure_of_each_row_exactly():
+    """The batch's stacked structure gate gives every row's Structure.of values bit for bit,
+    with each row's own cancellation distance; rows with a zero end coefficient (done alone)
+    and near-cancelled pairs included."""
+    rng = np.random.default_rng(0)
+    for trial in range(200):
+        D, m, n = rng.integers(1, 12), rng.integers(1, 9), rng.integers(1, 9)
+        B = rng.normal(size=(D, m + 1)) * 10.0 ** rng.uniform(-3, 1, size=(D, 1))
+        A = np.concatenate((np.ones((D, 1)), 0.5 * rng.normal(size=(D, n))), axis=1)
+        if trial % 5 == 0:
+            B[0, -1] = 0.0  # a zero at the origin: _roots splits it off
+        if trial % 7 == 0:
+            B[-1, 0] = 0.0  # a lower degree
+        if trial % 3 == 0:  # a pole and a zero nearly cancelled
+            A = np.tile(np.poly(np.r_[0.9, 0.5 * rng.uniform(-1, 1, n - 1)]), (D, 1))
+            B = np.tile(np.poly(np.r_[0.9 + 1e-4, rng.normal(size=m - 1)]), (D, 1))
+        cancellation = rng.uniform(1e-5, 1e-2, size=D)
+        rows = Structure.of_rows(B, A, cancellation)
+        assert rows == [Structure.of(B[i], A[i], cancellation[i]) for i in range(D)]
+
+
+def test_the_prediction_gate_with_a_given_inverse_is_the_one_it_computes():
+    """The batch hands the gate its own (trailing-zero padded) inverse: the same prediction."""
+    from scipy import signal
+
+    from adaptive_inverse.method.nmp_inverses import nmp_inverse
+    from adaptive_inverse.method.trajectory import desired_trajectory
+
+    Nk = 50
+    r = np.concatenate([desired_trajectory(3, Nk) + k for k in range(4)])
+    Bp = np.concatenate((np.zeros(len(A_TRUE) - len(B_TRUE)), B_TRUE))
+    y = signal.lfilter(Bp, A_TRUE, r) + 1e-3 * np.random.default_rng(1).normal(size=r.size)
+    for method, order in (("taylor", 0), ("taylor", 2), ("zpetc", 0)):
+        for B in (B_TRUE, 1.02 * B_TRUE):
+            inv = nmp_inverse(B, A_TRUE, method, order)
+            L = max(inv.num.size, inv.den.size) + 3
+            num, den = np.zeros(L), np.zeros(L)
+            num[: inv.num.size], den[: inv.den.size] = inv.num, inv.den
+            want = SeekPredictor(Nk, 3, method, order, 0.05)(B, A_TRUE, r, y)
+            assert SeekPredictor(Nk, 3, method, order, 0.05)(B, A_TRUE, r, y, (num, den)) == want
+
+
 def test_monitor_of_a_run_follows_the_held_estimates():
     """Seek 1 holds the initial model, seek k the estimate made after seek k-1 (or an older one
     when the new one was not inverted); the monitor reads the held one's structure."""

@@ -140,7 +140,7 @@ class SeekPredictor:
         lB, lA, inv = self._last
         return inv if (B is lB and A is lA) else None
 
-    def __call__(self, B, A, u, y) -> int | None:
+    def __call__(self, B, A, u, y, inverse=None) -> int | None:
         """The predicted settling time (samples) of ``B/A`` with its own inverse, or ``None``.
 
         Parameters
@@ -150,6 +150,11 @@ class SeekPredictor:
         u, y : ndarray, shape (k N,)
             The measured loop input ``r`` and output ``y`` (tracks) of the last ``k`` seeks,
             one after the other, each shifted to the first seek's start position.
+        inverse : tuple of ndarray, optional
+            ``(num, den)`` of ``B/A``'s inverse (powers of ``z^-1``, trailing zeros allowed:
+            they leave the filter's output unchanged) when the caller has already computed it
+            (the batched loop inverts every drive's estimate at once); else it is computed
+            here and kept for :meth:`inverse`.
 
         Returns
         -------
@@ -163,13 +168,15 @@ class SeekPredictor:
         from .nmp_inverses import nmp_inverse
         from .settling import settling_time
 
-        try:
-            inv = nmp_inverse(B, A, self.method, self.taylor_order)
-        except InversionError:
-            return None
-        self._last = (B, A, inv)
+        if inverse is None:
+            try:
+                inv = nmp_inverse(B, A, self.method, self.taylor_order)
+            except InversionError:
+                return None
+            self._last = (B, A, inv)
+            inverse = (inv.num, inv.den)
         Bp = np.concatenate((np.zeros(len(A) - len(B)), B))
-        ideal = signal.lfilter(Bp, A, signal.lfilter(inv.num, inv.den, self.yd))
+        ideal = signal.lfilter(Bp, A, signal.lfilter(*inverse, self.yd))
         N = self.N
         error = (y - signal.lfilter(Bp, A, u)).reshape(-1, N)[-PREDICTED_SEEKS:]
         st = settling_time(ideal[None] + error, 1.0, self.window)
@@ -274,18 +281,21 @@ class Supervisor:
         self.accepted = None  # the last estimate accepted (B, A)
         self.structure_ok = True  # the last estimate passed the structure gate
         self._fixed = deque(maxlen=rule.window)
+        self._fixed_cache = None  # _fixed_stats() of _fixed as it is
         self._adapt = deque(maxlen=rule.window)
         self._seek = 0
         self._next_probe = 0
         self._wait = rule.probe_seeks
 
-    def admissible(self, B, A) -> bool:
+    def admissible(self, B, A, structure: Structure | None = None) -> bool:
         """The structure gate (step 1): ``B/A`` has the identified model's structure.
 
         Parameters
         ----------
         B, A : array_like
             The estimate's numerator and denominator (descending powers of ``z``).
+        structure : Structure, optional
+            ``B/A``'s structure (with :attr:`cancellation`) when already computed.
 
         Returns
         -------
@@ -293,14 +303,14 @@ class Supervisor:
             True if ``B/A`` has the reference's number of NMP zeros, no more nearly cancelled
             pole-zero pairs than it and every pole of modulus below ``pole_radius``.
         """
-        s = Structure.of(B, A, cancellation=self.cancellation)
+        s = structure or Structure.of(B, A, cancellation=self.cancellation)
         return (
             s.n_nmp == self.reference.n_nmp
             and s.cancelled_pairs <= self.reference.cancelled_pairs
             and s.max_pole < self.pole_radius
         )
 
-    def passes(self, B, A, u=None, y=None, admissible: bool | None = None) -> bool:
+    def passes(self, B, A, u=None, y=None, admissible: bool | None = None, inverse=None) -> bool:
         """The structure gate (step 1) and, with a predictor and the last seeks' data, the
         prediction gate (step 2): the predicted settling time below the fixed inverse's mean.
 
@@ -313,6 +323,9 @@ class Supervisor:
             without ``u`` the prediction gate is skipped.
         admissible : bool, optional
             The structure gate's result when already known (:meth:`admissible` is not run).
+        inverse : tuple of ndarray, optional
+            ``(num, den)`` of the candidate's inverse when already known
+            (:meth:`SeekPredictor.__call__`).
 
         Returns
         -------
@@ -323,21 +336,34 @@ class Supervisor:
             return False
         if self.predictor is None or u is None:
             return True
-        predicted = self.predictor(B, A, u, y)
-        return predicted is not None and predicted < float(np.mean(self._fixed))
+        predicted = self.predictor(B, A, u, y, inverse)
+        return predicted is not None and predicted < self._fixed_stats()[0]
 
     def _worse(self) -> bool:
         """Step 5: the mean of the adaptive branch's last ``k`` seeks, for every ``k`` up to
         ``window``, against the fixed inverse's (so one seek far worse reverts at once, and a
         small excess reverts once enough seeks show it)."""
-        a, f = np.asarray(self._adapt, float)[::-1], np.asarray(self._fixed, float)
-        spread = max(float(f.std(ddof=1)) if f.size > 1 else 0.0, STD_FLOOR)
+        a = np.asarray(self._adapt, float)[::-1]
+        f_mean, spread, f_size = self._fixed_stats()
         k = np.arange(1, a.size + 1)
         means = np.cumsum(a) / k
-        margin = self.rule.confidence * spread * np.sqrt(1.0 / k + 1.0 / f.size)
-        return bool(np.any(means > f.mean() + margin))
+        margin = self.rule.confidence * spread * np.sqrt(1.0 / k + 1.0 / f_size)
+        return bool(np.any(means > f_mean + margin))
 
-    def after_seek(self, settling: int, censored: bool, B, A, u=None, y=None) -> str:
+    def _fixed_stats(self) -> tuple[float, float, int]:
+        """The fixed branch's mean settling time, its spread (``std``, ``ddof=1``, floored at
+        :data:`STD_FLOOR`) and its seek count, over its last ``window`` seeks.  They change
+        only when a fixed-inverse seek is recorded, so they are computed once per change (the
+        adaptive branch compares against them after every one of its seeks)."""
+        if self._fixed_cache is None:
+            f = np.asarray(self._fixed, float)
+            spread = max(float(f.std(ddof=1)) if f.size > 1 else 0.0, STD_FLOOR)
+            self._fixed_cache = (float(f.mean()), spread, f.size)
+        return self._fixed_cache
+
+    def after_seek(
+        self, settling: int, censored: bool, B, A, u=None, y=None, inverse=None, structure=None
+    ) -> str:
         """Record the seek just run; decide the next seek's inverse.
 
         Also sets :attr:`structure_ok` (whether the estimate passed the structure gate; always
@@ -353,6 +379,12 @@ class Supervisor:
             The new RLS estimate's numerator and denominator (descending powers of ``z``).
         u, y : ndarray, optional
             The last seeks' measured input and output, for the prediction gate.
+        inverse : tuple of ndarray, optional
+            ``(num, den)`` of the new estimate's inverse when the caller has computed it
+            (:meth:`SeekPredictor.__call__`).
+        structure : Structure, optional
+            ``Structure.of(B, A, cancellation)`` when the caller has computed it
+            (:meth:`.structure.Structure.of_rows` for a batch's drives at once).
 
         Returns
         -------
@@ -360,10 +392,15 @@ class Supervisor:
             ``"fixed"``, ``"adapt"``, ``"readopt"`` or ``"keep"`` (the class doc).
         """
         self._seek += 1
-        admissible = self.admissible(B, A)  # once per seek: the gate and the projection
+        # once per seek: the gate and the projection
+        admissible = self.admissible(B, A, structure)
         self.structure_ok = admissible if self.rule.projection else True
         t = self.censored_value if censored else int(settling)
-        (self._adapt if self.adaptive else self._fixed).append(t)
+        if self.adaptive:
+            self._adapt.append(t)
+        else:
+            self._fixed.append(t)
+            self._fixed_cache = None
         if self.adaptive and len(self._adapt) == self.rule.window:
             self._wait = self.rule.probe_seeks  # it held a whole window: back-off forgiven
         if self.adaptive and self._worse():
@@ -376,7 +413,7 @@ class Supervisor:
             len(self._fixed) < self.rule.min_fixed_seeks or self._seek < self._next_probe
         ):
             return "keep"
-        if self.passes(B, A, u, y, admissible):
+        if self.passes(B, A, u, y, admissible, inverse):
             self.adaptive = True
             return "adapt"
         if not self.adaptive and self.accepted is not None and self.passes(*self.accepted, u, y):

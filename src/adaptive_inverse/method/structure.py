@@ -86,6 +86,51 @@ class Structure:
             max_pole=float(np.abs(p).max()) if p.size else 0.0,
         )
 
+    @classmethod
+    def of_rows(cls, B, A, cancellation=CANCELLATION) -> list[Structure]:
+        """:meth:`of` of every row of ``B`` (D, m+1) and ``A`` (D, n+1), the same values: the
+        rows' companion eigenvalues in one stacked LAPACK ``dgeev`` call and their cancelled
+        pairs at once.  A row with a zero leading or trailing coefficient (a lower degree, or
+        a root :func:`.inversion._roots` splits off at the origin) or a value that is not
+        finite is done alone by :meth:`of`.
+
+        Parameters
+        ----------
+        B, A : array_like, shape (D, m+1) and (D, n+1)
+            One model per row, descending powers of ``z``.
+        cancellation : float or array_like, shape (D,)
+            Each row's cancellation distance (:meth:`of`).
+
+        Returns
+        -------
+        list of Structure
+            One per row.
+        """
+        B, A = np.asarray(B, float), np.asarray(A, float)
+        D = B.shape[0]
+        cancellation = np.broadcast_to(np.asarray(cancellation, float), (D,))
+        plain = (
+            np.all(np.isfinite(B), axis=1)
+            & np.all(np.isfinite(A), axis=1)
+            & (B[:, 0] != 0.0)
+            & (B[:, -1] != 0.0)
+            & (A[:, 0] != 0.0)
+            & (A[:, -1] != 0.0)
+        )
+        out = [None] * D
+        rows = np.flatnonzero(plain) if B.shape[1] > 2 and A.shape[1] > 2 else np.zeros(0, int)
+        if rows.size:
+            z, p = _companion_roots(B[rows]), _companion_roots(A[rows])
+            n_nmp = np.sum(is_nmp(z, -UNIT_CIRCLE_TOL), axis=1)
+            pairs = _cancelled(z, A[rows], cancellation[rows][:, None])
+            max_pole = np.abs(p).max(axis=1)
+            for j, row in enumerate(rows.tolist()):
+                out[row] = cls(int(n_nmp[j]), int(pairs[j]), float(max_pole[j]))
+        for row in range(D):
+            if out[row] is None:
+                out[row] = cls.of(B[row], A[row], float(cancellation[row]))
+        return out
+
     def differs(self, n_nmp, cancelled_pairs):
         """Where a model with ``n_nmp`` NMP zeros and ``cancelled_pairs`` pairs has a changed
         structure against this one (elementwise).
@@ -108,7 +153,19 @@ class Structure:
         )
 
 
-def _cancelled(z: np.ndarray, A: np.ndarray, cancellation: float) -> np.ndarray:
+def _companion_roots(P: np.ndarray) -> np.ndarray:
+    """Roots (S, L-1) of the rows of ``P`` (S, L), ``L >= 3``, leading and trailing
+    coefficients nonzero: :func:`.inversion._roots`'s companion matrices, their eigenvalues in
+    one stacked call (LAPACK ``dgeev`` per matrix, as there)."""
+    deg = P.shape[1] - 1
+    C = np.zeros((P.shape[0], deg, deg))
+    C[:, 0, :] = -P[:, 1:] / P[:, :1]
+    idx = np.arange(1, deg)
+    C[:, idx, idx - 1] = 1.0
+    return np.linalg.eigvals(C).astype(complex)
+
+
+def _cancelled(z: np.ndarray, A: np.ndarray, cancellation) -> np.ndarray:
     """Per row: zeros ``z`` (S, m) within ``cancellation`` of a root of ``A`` (S, n + 1).
 
     The distance from a zero to the nearest pole is taken as the Newton step

@@ -60,6 +60,7 @@ from ..method.rls import (
     unity_gain_theta,
 )
 from ..method.settling import settling_time
+from ..method.structure import Structure
 from .seeks import (
     MAX_INVERSE_FAILURES,
     PlantLoop,
@@ -1280,9 +1281,20 @@ def run_batched(
             inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
             adopt = inv.ok.copy()  # every invertible estimate, but what a supervisor decides
             failed[:, i + 1] = ~inv.ok
+            if supervised:  # the structure gates of every supervised drive at once
+                rows = np.flatnonzero(sup_rows)
+                found = _structures(theta[rows], s, supervisors, rows)
+                gates = dict(zip(rows.tolist(), found, strict=True))
             for d in np.flatnonzero(sup_rows):
                 action = _supervise(
-                    supervisors[d], i, d, theta, s, tracks, settling, censored, r_rec, y_rec
+                    supervisors[d],
+                    i,
+                    d,
+                    theta,
+                    s,
+                    (tracks, settling, censored, r_rec, y_rec),
+                    (inv.num[d], inv.den[d]) if inv.ok[d] else None,
+                    gates[d],
                 )
                 if action != "adapt":  # the supervisor holds another inverse, or keeps it
                     adopt[d] = failed[d, i + 1] = False
@@ -1348,10 +1360,24 @@ def run_batched(
     )
 
 
-def _supervise(sup, i, d, theta, s, tracks, settling, censored, r_rec, y_rec) -> str:
+def _structures(theta, s, supervisors, rows) -> list:
+    """:meth:`.structure.Structure.of_rows` of the estimates ``theta`` (R, n+m+1) of the drives
+    ``rows``, each with its supervisor's cancellation distance: what each supervisor's
+    structure gate computes for its estimate (:meth:`.acceptance.Supervisor.admissible`)."""
+    A = np.concatenate((np.ones((theta.shape[0], 1)), theta[:, : s.n]), axis=1)
+    cancellation = [supervisors[d].cancellation for d in rows.tolist()]
+    return Structure.of_rows(theta[:, s.n :], A, cancellation)
+
+
+def _supervise(sup, i, d, theta, s, history, inverse, structure) -> str:
     """Drive ``d``'s supervisor after seek ``i``: what :func:`.seeks.run_seeks` hands it (the
     new estimate as ``(B, A)``, the seek's settling time, the last seeks' ``r`` and ``y``
-    shifted to the first one's start), its action; the candidate kept in ``sup.candidate``."""
+    shifted to the first one's start), its action; the candidate kept in ``sup.candidate``.
+    ``history`` is ``(tracks, settling, censored, r_rec, y_rec)``; ``inverse`` the batch's
+    ``(num, den)`` of the estimate (the prediction gate filters with it instead of inverting
+    the estimate again), or None where the batch could not invert it (the gate then tries,
+    as the single drive's does); ``structure`` the estimate's (:func:`_structures`)."""
+    tracks, settling, censored, r_rec, y_rec = history
     B, A = theta_to_polys(np.asarray(theta[d], float), s.n, s.m)
     sup.candidate = (B, A)
     first = max(0, i + 1 - HISTORY_SEEKS)  # the prediction gate's data
@@ -1364,6 +1390,8 @@ def _supervise(sup, i, d, theta, s, tracks, settling, censored, r_rec, y_rec) ->
         A,
         (r_rec[d, first : i + 1] + shift).ravel(),
         (y_rec[d, first : i + 1] + shift).ravel(),
+        inverse,
+        structure,
     )
 
 
