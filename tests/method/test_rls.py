@@ -147,19 +147,23 @@ def test_the_prefilter_is_the_butterworth_design_at_every_order(order, corner_hz
     assert got == pytest.approx(want, abs=1e-6)
 
 
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("forgetting,scale", [(1.0, 1.0), (0.97, 1.0), (1.0, 1e3), (0.99, 1e3)])
-def test_the_ud_block_in_float64_equals_ud_step_sample_by_sample_bit_for_bit(forgetting, scale):
-    """rls_ud's float64 path (the column recursion in Python floats) is ud_step's arithmetic."""
+def test_the_ud_block_equals_ud_step_sample_by_sample_bit_for_bit(forgetting, scale, dtype):
+    """rls_ud's scalar path (the column recursion on Python floats, or numpy float32 scalars)
+    is ud_step's arithmetic on arrays of the same dtype."""
     from adaptive_inverse.method.rls import rls_ud, ud_step
 
     rng = np.random.default_rng(int(scale) + int(forgetting * 100))
     q, n = 13, 43
-    U = np.triu(rng.standard_normal((q, q)) * 0.1, 1) + np.eye(q)
-    D = rng.uniform(0.1, 2.0, q)
-    Phi, Y = rng.standard_normal((n, q)) * scale, rng.standard_normal(n)
-    theta = rng.standard_normal(q)
+    U = (np.triu(rng.standard_normal((q, q)) * 0.1, 1) + np.eye(q)).astype(dtype)
+    D = rng.uniform(0.1, 2.0, q).astype(dtype)
+    Phi = (rng.standard_normal((n, q)) * scale).astype(dtype)
+    Y = rng.standard_normal(n).astype(dtype)
+    theta = rng.standard_normal(q).astype(dtype)
     got_theta, got_UD = rls_ud(theta, np.column_stack((U, D)), Phi, Y, forgetting)
     for phi, y in zip(Phi, Y, strict=True):
         U, D, theta = ud_step(U, D, theta, phi, y, forgetting)
+    assert got_theta.dtype == got_UD.dtype == dtype
     np.testing.assert_array_equal(got_theta, theta)
     np.testing.assert_array_equal(got_UD, np.column_stack((U, D)))

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -433,7 +434,7 @@ def reciprocal(d: int, fd: int, fr: int, sat: Saturation) -> int | None:
         num = 1 << (fr + fd)
     else:  # 2^(fr + fd) < 1: scale the divisor instead
         num, d = 1, d << -(fr + fd)
-    return int(sat(np.array((2 * num + d) // (2 * d), dtype=object)))
+    return sat.scalar((2 * num + d) // (2 * d))
 
 
 # --- the RLS of eq. (14)-(16), the float64 range recording and the fixed-point run
@@ -493,17 +494,24 @@ class RangeRecordingRLS:
         theta, P = np.array(theta, float), np.array(P, float)
         self._note(phi=Phi, theta=theta, P=P)
         self._note(phi=Y)
+        seen = {k: [] for k in ("Pphi", "den", "rec", "k", "e", "P", "theta")}
         for phi, y in zip(Phi, Y, strict=True):
             Pphi = P @ phi
             den = forgetting + phi @ Pphi
             e = y - phi @ theta
-            self._note(Pphi=Pphi, den=den, rec=1.0 / den, k=Pphi / den, e=e)
+            seen["Pphi"].append(Pphi)
+            seen["den"].append(den)
+            seen["rec"].append(1.0 / den)
+            seen["k"].append(Pphi / den)
+            seen["e"].append(e)
             if hold:  # fixed_gain_block's arithmetic
                 theta = fixed_gain_step(theta, P, phi, y, forgetting)
             else:
                 theta, P = rls_step(theta, P, phi, y, forgetting)
-                self._note(P=P)
-            self._note(theta=theta)
+                seen["P"].append(P)
+            seen["theta"].append(theta)
+        # the block's largest magnitudes at once (a maximum does not depend on the order)
+        self._note(**{k: np.array(v) for k, v in seen.items() if v})
         self.p_diag_min = min(self.p_diag_min, float(np.min(np.diag(P))))
         return theta, P
 
@@ -600,10 +608,9 @@ class FixedPointKernel:
             return theta, P
         k = mul(Pphi, rec, f["Pphi"] + f["rec"] - f["k"], sat)  # eq. (15)
         theta = np.array(self._estimate(theta.tolist(), phi.tolist(), int(y), k.tolist()))
-        if not hold:  # eq. (16), symmetric: the upper triangle mirrored
+        if not hold:  # eq. (16), symmetric: the upper triangle (diagonal included) mirrored
             dP = mul(k[:, None], Pphi[None, :], f["k"] + f["Pphi"] - f["P"], sat)
-            upper = np.triu(dP)
-            P = sat(P - upper - np.triu(dP, 1).T)
+            P = sat(P - np.where(_upper(dP.shape[0]), dP, dP.T))
             if self.inv_lam is not None:
                 P = mul(P, self.inv_lam, self.f_lam, sat)
         return theta, P
@@ -665,6 +672,14 @@ class FixedPointKernel:
         for phi, y, k in zip(Phi[ok].tolist(), np.asarray(Y)[ok].tolist(), K.tolist(), strict=True):
             th = self._estimate(th, phi, y, k)
         return np.array(th, np.int64)
+
+
+@lru_cache(maxsize=8)
+def _upper(q: int) -> np.ndarray:
+    """The upper triangle, diagonal included, of a ``q x q`` matrix (read-only mask)."""
+    mask = np.triu(np.ones((q, q), bool))
+    mask.setflags(write=False)
+    return mask
 
 
 def scaling(ranges: dict, word: WordFormat) -> dict:

@@ -366,23 +366,28 @@ def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0):
     Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
     if Phi.shape[0] != Y.shape[0]:
         raise ValueError(f"Phi has {Phi.shape[0]} rows, Y {Y.shape[0]} targets")
-    if dtype == np.float64:
-        U, D, theta = _ud_steps_float64(U, D, theta, Phi, Y, forgetting)
+    if dtype in (np.float64, np.float32):
+        U, D, theta = _ud_steps_scalar(U, D, theta, Phi, Y, forgetting)
     else:
         for phi, y in zip(Phi, Y, strict=True):
             U, D, theta = ud_step(U, D, theta, phi, y, forgetting)
     return theta, np.column_stack((U, D))
 
 
-def _ud_steps_float64(U, D, theta, Phi, Y, forgetting: float):
-    """:func:`ud_step` over every row, in float64: the same operations in the same order, the
-    recursion over the columns in Python floats (IEEE double, as numpy's float64 elementwise)
-    and the two dot products (``U^T phi``, ``phi^T theta``) in numpy as there, so the results
-    are :func:`ud_step`'s bit for bit (tested), a few times faster for a dozen parameters."""
-    p = D.size
-    Ul, Dl = U.tolist(), D.tolist()
+def _ud_steps_scalar(U, D, theta, Phi, Y, forgetting: float):
+    """:func:`ud_step` over every row, in ``U``'s float64 or float32: the same operations in
+    the same order, the recursion over the columns on scalars (Python floats for float64, IEEE
+    double as numpy's float64 elementwise; numpy float32 scalars for float32, whose operations
+    with a Python float are float32 ones, as the arrays' are) and the two dot products
+    (``U^T phi``, ``phi^T theta``) in numpy as there, so the results are :func:`ud_step`'s bit
+    for bit (tested), a few times faster for a dozen parameters."""
+    p, dtype = D.size, U.dtype
+    if dtype == np.float64:
+        Ul, Dl = U.tolist(), D.tolist()
+    else:
+        Ul, Dl = [list(row) for row in U], list(D)
     for phi, y in zip(Phi, Y, strict=True):
-        f = (U.T @ phi).tolist()
+        f = (U.T @ phi).tolist() if dtype == np.float64 else list(U.T @ phi)
         v = [d * fi for d, fi in zip(Dl, f, strict=True)]
         alpha = forgetting + v[0] * f[0]
         Dl[0] *= forgetting / alpha
@@ -400,11 +405,11 @@ def _ud_steps_float64(U, D, theta, Phi, Y, forgetting: float):
                 row[j] = c + b[i] * lam
                 b[i] = b[i] + vj * c
             b[j] = vj
-        theta = theta + np.array(b) * ((y - phi @ theta) / alpha)
+        theta = theta + np.array(b, dtype) * ((y - phi @ theta) / alpha)
         if forgetting != 1.0:
             Dl = [d / forgetting for d in Dl]
-        U = np.array(Ul)
-    return U, np.array(Dl), theta
+        U = np.array(Ul, dtype)
+    return U, np.array(Dl, dtype), theta
 
 
 @lru_cache(maxsize=8)
