@@ -162,3 +162,36 @@ def test_nmp_tracking_counts_and_distances_seek_by_seek():
     )
     assert row["worst_distance"] == pytest.approx(0.1)
     assert row["median_spurious_modulus"] == pytest.approx(1.05)
+
+
+def test_nmp_tracking_of_stacked_zeros_is_np_roots_seek_by_seek_bit_for_bit():
+    """nmp_tracking takes every seek's zeros in one stacked call: the same values as np.roots
+    of each estimate, rows np.roots trims (a zero first or last coefficient) included."""
+    from types import SimpleNamespace
+
+    from paper_loop import B as B_paper
+
+    from adaptive_inverse.method.polynomials import is_nmp, nmp_zeros
+    from adaptive_inverse.studies.fidelity import nmp_tracking
+
+    rng = np.random.default_rng(3)
+    n, m = 7, 5
+    theta = rng.normal(size=(400, n + m + 1))
+    theta[:, n:] = B_paper * (1 + 0.3 * rng.normal(size=(400, m + 1)))
+    theta[3, n], theta[5, -1], theta[7, n : n + 2] = 0.0, 0.0, 0.0
+    run = SimpleNamespace(meta={"n": n, "m": m}, theta=theta)
+    for B_true in (B_paper, np.array([1.0, -0.5])):  # two NMP zeros; none
+        true = nmp_zeros(B_true)
+        want = {"n_nmp": [], "distance": [], "spurious_modulus": []}
+        for row in theta:
+            zeros = np.roots(row[n:])
+            est = zeros[is_nmp(zeros)]
+            want["n_nmp"].append(est.size)
+            want["distance"].append(
+                max(np.abs(zeros - z).min() for z in true) if true.size else 0.0
+            )
+            extra = np.sort(np.abs(est))[: max(est.size - true.size, 0)]
+            want["spurious_modulus"].append(extra.min() if extra.size else np.nan)
+        got = nmp_tracking(run, B_true)
+        for key, values in want.items():
+            np.testing.assert_array_equal(got[key], np.asarray(values, float), err_msg=key)

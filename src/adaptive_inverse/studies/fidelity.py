@@ -619,22 +619,41 @@ def nmp_tracking(run: SeekRun, B_true) -> dict:
     dict
         ``n_nmp``, ``distance`` and ``spurious_modulus``, each a (S,) array.
     """
-    from ..method.polynomials import theta_to_polys
-
-    n, m = int(run.meta["n"]), int(run.meta["m"])
+    n = int(run.meta["n"])
     true = nmp_zeros(B_true)
-    rows = {"n_nmp": [], "distance": [], "spurious_modulus": []}
-    for theta in run.theta:
-        B, _ = theta_to_polys(theta, n, m)
-        zeros = np.roots(B)
-        est = zeros[is_nmp(zeros)]
-        rows["n_nmp"].append(int(est.size))
-        rows["distance"].append(
-            float(max(np.abs(zeros - z).min() for z in true)) if true.size else 0.0
-        )
-        extra = np.sort(np.abs(est))[: max(est.size - true.size, 0)]
-        rows["spurious_modulus"].append(float(extra.min()) if extra.size else np.nan)
-    return {k: np.asarray(v) for k, v in rows.items()}
+    zeros = _estimate_zeros(np.asarray(run.theta, float)[:, n:])  # (S, m), NaN: no zero
+    found = np.isfinite(zeros)
+    nmp = found & is_nmp(np.where(found, zeros, 0.0))
+    count = nmp.sum(axis=1)
+    if true.size:  # the true zeros' worst distance to the nearest zero of the estimate
+        gap = np.abs(zeros[:, :, None] - true[None, None, :])
+        distance = np.where(found[:, :, None], gap, np.inf).min(axis=1).max(axis=1)
+    else:
+        distance = np.zeros(zeros.shape[0])
+    # beyond the true count, the estimate's NMP zero nearest the unit circle
+    nearest = np.where(nmp, np.abs(zeros), np.inf).min(axis=1, initial=np.inf)
+    spurious = np.where(count > true.size, nearest, np.nan)
+    return {"n_nmp": count.astype(int), "distance": distance, "spurious_modulus": spurious}
+
+
+def _estimate_zeros(B: np.ndarray) -> np.ndarray:
+    """``np.roots`` of every row of ``B`` (S, m+1) as a row of ``m`` zeros (complex; NaN
+    where a row has fewer): the companion matrices ``np.roots`` builds, their eigenvalues in
+    one stacked LAPACK call, the same values; a row ``np.roots`` trims first (a zero leading
+    or trailing coefficient) or that is not finite is done by it alone."""
+    S, m1 = B.shape
+    out = np.full((S, m1 - 1), np.nan, complex)
+    plain = np.all(np.isfinite(B), axis=1) & (B[:, 0] != 0.0) & (B[:, -1] != 0.0)
+    if m1 > 2 and plain.any():
+        C = np.zeros((int(plain.sum()), m1 - 1, m1 - 1))
+        C[:, 0, :] = -B[plain, 1:] / B[plain, :1]
+        idx = np.arange(1, m1 - 1)
+        C[:, idx, idx - 1] = 1.0
+        out[plain] = np.linalg.eigvals(C)
+    for i in np.flatnonzero(~plain if m1 > 2 else np.ones(S, bool)):
+        r = np.roots(B[i])
+        out[i, : r.size] = r
+    return out
 
 
 def nmp_tracking_summary(tracks: dict, true_count: int) -> list[dict]:
