@@ -925,13 +925,22 @@ def extension_table(cfgs: dict, loop_file, model, seeds, startup_seeks: int, cyc
         One row per variant: ``variant``, the :func:`extension_row` columns,
         ``cycles_per_seek`` and ``steady_vs_first`` (samples).
     """
+    from ..stw.many import RunSpec, run_many
     from ..stw.run_config import run_setup_from_config
-    from ..stw.seeks import ideal_settling_time, run_seeks
+    from ..stw.seeks import ideal_settling_time
 
+    setups = {name: run_setup_from_config(cfg, loop_file) for name, cfg in cfgs.items()}
+    seeds = [int(s) for s in seeds]
+    # every variant on every seed, batched where the batched loop can run them
+    specs = [
+        RunSpec(plant, variant, settings, seed, model)
+        for plant, settings, variant in setups.values()
+        for seed in seeds
+    ]
+    every = run_many(specs)
     rows = []
-    for name, cfg in cfgs.items():
-        plant, settings, variant = run_setup_from_config(cfg, loop_file)
-        runs = [run_seeks(plant, variant, settings, seed=int(s), model=model) for s in seeds]
+    for j, (name, (_, settings, _)) in enumerate(setups.items()):
+        runs = every[j * len(seeds) : (j + 1) * len(seeds)]
 
         def ideal_at(d, settings=settings):
             return ideal_settling_time(*model, replace(settings, d=int(d)))
