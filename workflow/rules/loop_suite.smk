@@ -1,7 +1,8 @@
 # The loop suite (config loop_suite): the study's seek runs on other closed loops, each with
 # and without the paper drive's STW effects.  One job builds each loop from its physical
-# parameters, one job per loop, STW setting and prefilter corner runs every seed and variant,
-# one job makes the table, adaptive_safe's check against the fixed inverse and Fig. S10.
+# parameters, one job per loop and prefilter corner runs every seed and variant without and
+# with the STW effects, one job makes the table, adaptive_safe's check against the fixed
+# inverse and Fig. S10.
 from adaptive_inverse.pipeline.loop_suite import RUN_SECTIONS as SUITE_RUN_SECTIONS
 from adaptive_inverse.pipeline.loop_suite import STW_NAMES, corner_label, selected_loops
 from adaptive_inverse.stw.loop import find_loop_file
@@ -21,7 +22,6 @@ LOOP_SUITE_CHECK = "results/tables/loop_suite_check.csv"
 
 wildcard_constraints:
     suite_loop="|".join(SUITE_NAMES) or "none",
-    stw="|".join(SUITE_STW) or "none",
     corner="|".join(SUITE_CORNERS) or "none",
 
 
@@ -42,16 +42,20 @@ rule loop_suite_loop:
 
 
 rule loop_suite_run:
-    """Every seed and variant of the suite on one loop, without or with the STW effects, at
-    one prefilter corner."""
+    """Every seed and variant of the suite on one loop at one prefilter corner, without and
+    with the STW effects: one batch of drives, one table per STW setting (both settings read
+    the same config, so one job reruns exactly when either would)."""
     input:
         unpack(suite_run_inputs),
     output:
-        "results/loop_suite/runs/{suite_loop}/{stw}/{corner}.csv",
+        expand(
+            "results/loop_suite/runs/{{suite_loop}}/{stw}/{{corner}}.csv",
+            stw=SUITE_STW,
+        ),
     log:
-        "results/logs/loop_suite/{suite_loop}/{stw}/{corner}.log",
+        "results/logs/loop_suite/runs/{suite_loop}/{corner}.log",
     benchmark:
-        "results/benchmarks/loop_suite/{suite_loop}/{stw}/{corner}.tsv"
+        "results/benchmarks/loop_suite/runs/{suite_loop}/{corner}.tsv"
     params:
         cfg=suite_run_params,
     script:

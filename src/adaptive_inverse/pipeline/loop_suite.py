@@ -469,7 +469,7 @@ def run_loop(
     base: dict,
     loop: SuiteLoop,
     loop_file,
-    stw_effects: bool,
+    stw_effects,
     seeds,
     variants,
     startup_seeks: int,
@@ -477,11 +477,12 @@ def run_loop(
     corner="study",
 ) -> list[dict]:
     """Every seed's runs of ``variants`` on one loop of the suite, at the prefilter
-    ``corner`` (a ``loop_suite.corners`` entry): rows of :func:`run_rows`.
+    ``corner`` (a ``loop_suite.corners`` entry), for each STW setting: rows of
+    :func:`run_rows`.
 
-    Each seed's config is :func:`suite_config`'s, checked (:func:`.validation.cross_problems`,
-    every seed before any work) and run as a study, the seeds' runs as one batch of drives
-    (:func:`.study.run_resolved_many`).
+    Each setting's and seed's config is :func:`suite_config`'s, checked
+    (:func:`.validation.cross_problems`, every one before any work) and run as a study, all of
+    their runs as one batch of drives (:func:`.study.run_resolved_many`).
 
     Parameters
     ----------
@@ -492,8 +493,9 @@ def run_loop(
         The suite entry: its name labels the rows, its ``fit`` keys go into the config.
     loop_file : str or Path
         The loop's model file.
-    stw_effects : bool
-        The paper drive's STW effects on or off (:func:`suite_config`).
+    stw_effects : bool or iterable of bool
+        The paper drive's STW effects on or off (:func:`suite_config`), or several such
+        settings (the rows of each in turn).
     seeds : iterable of int
         The identification and seek-noise seeds, one study each.
     variants : iterable of str
@@ -527,22 +529,26 @@ def run_loop(
     from .validation import ConfigError, cross_problems
 
     closed = load_closed_loop(loop_file, normalise_dc=base["plant"]["normalise_dc"])
-    cfgs, wheres = [], []
-    for seed in seeds:  # every seed's config checked before any work
-        cfg = suite_config(base, loop_file, closed, stw_effects, int(seed), loop.fit, corner)
-        where = (
-            f"loop suite: {loop.name}, {STW_NAMES[stw_effects]}, corner "
-            f"{corner_label(corner)}, seed {seed}"
-        )
-        problems = cross_problems(cfg, closed)
-        if problems:
-            raise ConfigError(f"{where}: invalid configuration:\n  " + "\n  ".join(problems))
-        cfgs.append(cfg)
-        wheres.append(where)
-    # the seeds' runs as one batch of drives (each seed's study as run_resolved runs it)
+    settings_stw = [bool(stw_effects)] if isinstance(stw_effects, bool) else list(stw_effects)
+    seeds = [int(s) for s in seeds]
+    cfgs, wheres, cases = [], [], []
+    for stw in settings_stw:  # every setting's and seed's config checked before any work
+        for seed in seeds:
+            cfg = suite_config(base, loop_file, closed, stw, seed, loop.fit, corner)
+            where = (
+                f"loop suite: {loop.name}, {STW_NAMES[stw]}, corner "
+                f"{corner_label(corner)}, seed {seed}"
+            )
+            problems = cross_problems(cfg, closed)
+            if problems:
+                raise ConfigError(f"{where}: invalid configuration:\n  " + "\n  ".join(problems))
+            cfgs.append(cfg)
+            wheres.append(where)
+            cases.append((stw, seed))
+    # all the runs as one batch of drives (each config's study as run_resolved runs it)
     studies = run_resolved_many(cfgs, loop_file, list(variants), wheres=wheres)
     rows = []
-    for seed, study in zip(seeds, studies, strict=True):
+    for (stw_effects, seed), study in zip(cases, studies, strict=True):
         settings = settings_from_params(step_params.settings_params(study.config))
         ideal = ideal_settling_time(study.fit.B, study.fit.A, settings)
         mode_off = stw_effects and study.config["plant"]["mode_freq_hz"] == 0.0
