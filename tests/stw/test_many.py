@@ -142,3 +142,26 @@ def test_a_batch_on_few_loops_steps_the_single_drive_maps(plant):
     loop = plant_loop(batch, 70)
     assert isinstance(loop, MappedPlantLoop)
     assert loop.loops[0].maps is loop.loops[2].maps  # one loop's maps, computed once
+
+
+def test_the_mapped_loop_steps_each_drive_as_its_own_plant_loop_bit_for_bit(plant):
+    """Drives on two loops, at gains that differ between them and within one seek: the stacked
+    per-map products give each drive's PlantLoop.seek, seek after seek, state carried."""
+    from dataclasses import replace
+
+    from adaptive_inverse.stw.seeks import PlantLoop
+
+    other = Plant(params=replace(plant.params, mode_freq_hz=0.9 * plant.params.mode_freq_hz))
+    other = other.seeking()
+    plants = [plant.seeking(), other, plant.seeking(), other, plant.seeking()]
+    N, rng = 70, np.random.default_rng(5)
+    mapped = MappedPlantLoop(plants, N)
+    alone = [PlantLoop(p, N) for p in plants]
+    gains = plant.gain(np.arange(1, 7))
+    for i in range(12):
+        k = np.array([gains[(i + d % 2) % gains.size] for d in range(len(plants))])
+        r, v = rng.normal(size=(len(plants), N)), 1e-3 * rng.normal(size=(len(plants), N))
+        want = np.stack([loop.seek(k[d], r[d], v[d]) for d, loop in enumerate(alone)])
+        np.testing.assert_array_equal(mapped.seek(k, r, v), want)
+        # and the loop states carried to the next seek (which the quantised y could hide)
+        np.testing.assert_array_equal(mapped._x, np.stack([loop._x for loop in alone]))

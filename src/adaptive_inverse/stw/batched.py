@@ -989,30 +989,62 @@ MAPPED_LOOPS = 64
 
 
 class MappedPlantLoop:
-    """The single drive's :class:`.seeks.PlantLoop` for each drive of a batch whose drives
-    share a few loops: each loop's seek maps computed once for all of its drives, each
-    drive's seek one pair of matrix-vector products, the single-drive loop's own arithmetic
-    (so its measured positions equal :func:`.seeks.run_seeks`'s bit for bit).
+    """The single drive's :class:`.seeks.PlantLoop` arithmetic for the drives of a batch that
+    share a few loops: each loop's seek maps computed once for all of its drives (the single
+    drive's own cache, :meth:`.plant.Plant.seek_maps`), and the drives at the same map in one
+    seek stepped by one stacked product ``matmul(map, u[..., None])``, which numpy does as one
+    BLAS matrix-vector product per drive -- the single drive's own ``map @ u`` (so the measured
+    positions equal :func:`.seeks.run_seeks`'s bit for bit; a matrix-matrix product would sum
+    in another order).
 
     Parameters
     ----------
     plants : sequence of Plant
-        Each drive's plant, as the seeks see it (:meth:`.plant.Plant.seeking`).
+        Each drive's plant, as the seeks see it (:meth:`.plant.Plant.seeking`), all with the
+        same state dimension.
     n_samples : int
         Samples per seek, ``N = kf + 1``.
     """
 
     def __init__(self, plants, n_samples: int):
-        shared = {}
-        self.loops = []
-        for p in plants:
+        shared, index = {}, {}
+        self.loops = []  # each drive's PlantLoop (its plant and its loop's map cache)
+        self._loop = np.empty(len(plants), int)  # each drive's loop, as an index
+        for d, p in enumerate(plants):
             loop = PlantLoop(p, n_samples)
-            loop.maps = shared.setdefault(_loop_key(p), {})
+            key = _loop_key(p)
+            loop.maps = shared.setdefault(key, {})
+            self._loop[d] = index.setdefault(key, d)
             self.loops.append(loop)
+        nx = {loop._nx for loop in self.loops}
+        if len(nx) != 1:
+            raise BatchError(f"the drives' loops have different state dimensions {sorted(nx)}")
+        self._nx, self.N = nx.pop(), n_samples
+        self._x = np.zeros((len(plants), self._nx))  # each drive's loop state (at rest)
+
+    def _map(self, d: int, gain):
+        """Drive ``d``'s loop's seek maps at ``gain`` (computed once per loop and gain)."""
+        loop = self.loops[d]
+        mp = loop.maps.get(gain)
+        if mp is None:
+            mp = loop.maps[gain] = loop.plant.seek_maps(gain, self.N)
+        return mp
 
     def seek(self, k: np.ndarray, r: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Measured positions (D, N) of one seek at gains ``k`` (D,), inputs ``r``, noise ``v``."""
-        return np.stack([loop.seek(k[d], r[d], v[d]) for d, loop in enumerate(self.loops)])
+        nx, N = self._nx, self.N
+        u = np.empty((k.size, nx + 2 * N))
+        u[:, :nx], u[:, nx : nx + N], u[:, nx + N :] = self._x, r, v
+        y = np.empty((k.size, N))
+        groups = {}
+        for d, key in enumerate(zip(self._loop.tolist(), k.tolist(), strict=True)):
+            groups.setdefault(key, []).append(d)
+        for rows in groups.values():
+            mp = self._map(rows[0], k[rows[0]])
+            ur = u[rows][:, :, None]
+            y[rows] = self.loops[rows[0]].plant.quantise(np.matmul(mp.out, ur)[:, :, 0])
+            self._x[rows] = np.matmul(mp.end, ur)[:, :, 0] - mp.equilibrium
+        return y
 
 
 def _loop_key(plant) -> tuple:
