@@ -45,6 +45,12 @@ ROWS = [
     ("bench_population", "vs", "batched / single drive", (">=", 15.0)),
     ("bench_studies", "point", "a sweep point's 15 runs: one by one / batched (s)", None),
     ("bench_studies", "batch45", "45 drives of one sweep: one by one / batched (s)", None),
+    (
+        "bench_startup",
+        "startup",
+        "one job's start-up: every job / simulating / drawing (s); the study's floor",
+        None,
+    ),
 ]
 
 
@@ -80,6 +86,12 @@ def _figure(name: str, v: dict) -> tuple[str, float | None]:
     if name == "batch45":
         s, m = v["batch45_single_s"], v["batch45_many_s"]
         return f"{s:.2f} / {m:.2f} ({s / m:.1f}x)", None
+    if name == "startup":
+        return (
+            f"{v['job_s']:.2f} / {v['sim_s']:.2f} / {v['fig_s']:.2f} s; {v['jobs']} jobs: "
+            f"{v['floor_s']:.0f} s of job time",
+            None,
+        )
     raise KeyError(name)
 
 

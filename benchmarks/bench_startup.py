@@ -1,0 +1,140 @@
+"""What one job pays before its own work: a fresh Python process and the imports of its kind.
+
+Run on demand (not a test)::
+
+    python benchmarks/bench_startup.py [--repeat 5]
+
+Each Snakemake ``script:`` job is a new Python process that unpickles its ``snakemake`` object
+and imports what its script and the package functions it calls import.  This times, in fresh
+processes (best of ``--repeat``), one after the other on this machine:
+
+* BARE: ``python -c pass``;
+* JOB: the script preamble (``snakemake.script``) and the package's I/O (pandas): every job;
+* SIM: JOB and ``scipy.signal`` (``lfilter``, ``sosfilt``, ``butter``, ``cont2discrete``): every
+  job that identifies, fits or runs seeks;
+* FIG: SIM and ``matplotlib.pyplot``: a figure job.
+
+Then the default study's jobs (``snakemake -n``) are counted by the most each pays
+(:data:`FIGURE_RULES` FIG, :data:`LIGHT_RULES` JOB, the others SIM) and the start-up floor of the
+clean run is their sum: job time that no engine change removes, only fewer jobs.
+Ends with the line ``startup_seconds BARE JOB SIM FIG FLOOR JOBS``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+from record import record
+
+ROOT = Path(__file__).resolve().parents[1]
+
+KINDS = {
+    "bare": "pass",
+    "job": "import snakemake.script, adaptive_inverse.io",
+    "sim": "import snakemake.script, adaptive_inverse.io, scipy.signal",
+    "fig": "import snakemake.script, adaptive_inverse.io, scipy.signal, matplotlib.pyplot",
+}
+
+
+def best(code: str, repeat: int) -> float:
+    """The shortest wall time of ``python -c code`` in a fresh process, over ``repeat`` runs."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    t = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", code], check=True, env=env, cwd=ROOT)
+        t = min(t, time.perf_counter() - t0)
+    return t
+
+
+#: Rules that draw (a PNG among their outputs: pay FIG, and ``figure_*``); rules that neither
+#: simulate nor draw (pay JOB).  Any other rule
+#: is counted as SIM: it identifies, fits, runs seeks or reads what they wrote with the
+#: package's simulation modules (an upper bound for the few that do not import scipy.signal).
+FIGURE_RULES = {
+    "block_diagram",
+    "inverse_comparison",
+    "longrun_table",
+    "loop_suite",
+    "mechanism",
+    "nmp_tracking",
+    "population_table",
+    "seek_figure",
+    "sweep_table",
+}
+LIGHT_RULES = {
+    "config_used",
+    "dsp",
+    "fitted_model_table",
+    "paper",
+    "report_table",
+    "seek_table",
+    "settling_summary",
+    "study_scope",
+}
+
+
+def job_kinds() -> Counter:
+    """The default study's planned jobs (``snakemake -n -F``) by what they import at most."""
+    snakemake = Path(sys.executable).with_name("snakemake")
+    out = subprocess.run(
+        [str(snakemake), "-n", "-F", "--nolock", "--cores", "1", "--quiet", "rules"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    stats = out.split("Job stats:", 2)[1]  # the first table (Snakemake prints it twice)
+    counts = Counter()
+    for rule, n in re.findall(r"^(\w+)\s+(\d+)$", stats, flags=re.M):
+        if rule in ("total", "all"):
+            continue
+        kind = (
+            "fig"
+            if rule in FIGURE_RULES or rule.startswith("figure")
+            else "job"
+            if rule in LIGHT_RULES
+            else "sim"
+        )
+        counts[kind] += int(n)
+    return counts
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--record", help="write the figures to this JSON file (benchmarks/record.py)")
+    args = ap.parse_args(argv)
+    times = {kind: best(code, args.repeat) for kind, code in KINDS.items()}
+    kinds = job_kinds()
+    floor = sum(times[k] * n for k, n in kinds.items())
+    jobs = sum(kinds.values())
+    for kind, code in KINDS.items():
+        print(f"{kind:5s} {times[kind]:6.3f} s  ({code})")
+    print(
+        f"default study: {jobs} jobs ({', '.join(f'{n} {k}' for k, n in sorted(kinds.items()))}): "
+        f"start-up floor {floor:.0f} s of job time"
+    )
+    print("startup_seconds " + " ".join(f"{times[k]:.3f}" for k in KINDS) + f" {floor:.1f} {jobs}")
+    record(
+        args.record,
+        "bench_startup",
+        {
+            **{f"{k}_s": round(times[k], 3) for k in KINDS},
+            **{f"{k}_jobs": int(n) for k, n in kinds.items()},
+            "floor_s": round(floor, 1),
+            "jobs": jobs,
+        },
+        argv,
+    )
+
+
+if __name__ == "__main__":
+    main()
