@@ -167,3 +167,25 @@ def test_the_ud_block_equals_ud_step_sample_by_sample_bit_for_bit(forgetting, sc
     assert got_theta.dtype == got_UD.dtype == dtype
     np.testing.assert_array_equal(got_theta, theta)
     np.testing.assert_array_equal(got_UD, np.column_stack((U, D)))
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("stack", [(), (5,)])
+def test_the_fixed_gain_block_is_fixed_gain_step_row_by_row_bit_for_bit(stack, dtype):
+    """fixed_gain_block computes every row's gain at once (P is held): the same bits as
+    fixed_gain_step sample by sample, for one drive and a stack, in float64 and float32."""
+    from adaptive_inverse.method.rls import fixed_gain_block, fixed_gain_step
+
+    rng = np.random.default_rng(len(stack) + (dtype == np.float32))
+    q, n = 13, 43
+    A = rng.standard_normal(stack + (q, q))
+    P = (A @ np.swapaxes(A, -1, -2)).astype(dtype)
+    theta = rng.standard_normal(stack + (q,)).astype(dtype)
+    Phi = (100.0 * rng.standard_normal(stack + (n, q))).astype(dtype)
+    Y = rng.standard_normal(stack + (n,)).astype(dtype)
+    want = theta.copy()
+    for j in range(n):
+        want = fixed_gain_step(want, P, Phi[..., j, :], Y[..., j], 0.99)
+    got = fixed_gain_block(theta, P, Phi, Y, 0.99)
+    assert got.dtype == dtype
+    np.testing.assert_array_equal(got, want)

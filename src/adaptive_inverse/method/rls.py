@@ -278,8 +278,13 @@ def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
     dtype = _float_dtype(P)
     theta = np.array(theta, dtype)
     Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
+    # the gains do not depend on theta: every row's P phi and denominator at once, each the
+    # same elementwise products and last-axis sums as fixed_gain_step's (so the same bits)
+    Pphi = np.sum(P[..., None, :, :] * Phi[..., :, None, :], axis=-1)  # (..., N, q)
+    den = forgetting + np.sum(Phi * Pphi, axis=-1)  # (..., N)
     for j in range(Phi.shape[-2]):
-        theta = fixed_gain_step(theta, P, Phi[..., j, :], Y[..., j], forgetting)
+        e = Y[..., j] - np.sum(Phi[..., j, :] * theta, axis=-1)
+        theta = theta + Pphi[..., j, :] * (e / den[..., j])[..., None]
     return theta
 
 
