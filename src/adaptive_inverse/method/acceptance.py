@@ -303,7 +303,7 @@ class Supervisor:
             True if ``B/A`` has the reference's number of NMP zeros, no more nearly cancelled
             pole-zero pairs than it and every pole of modulus below ``pole_radius``.
         """
-        s = structure or Structure.of(B, A, cancellation=self.cancellation)
+        s = Structure.of(B, A, cancellation=self.cancellation) if structure is None else structure
         return (
             s.n_nmp == self.reference.n_nmp
             and s.cancelled_pairs <= self.reference.cancelled_pairs

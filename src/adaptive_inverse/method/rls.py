@@ -387,12 +387,10 @@ def _ud_steps_scalar(U, D, theta, Phi, Y, forgetting: float):
     (``U^T phi``, ``phi^T theta``) in numpy as there, so the results are :func:`ud_step`'s bit
     for bit (tested), a few times faster for a dozen parameters."""
     p, dtype = D.size, U.dtype
-    if dtype == np.float64:
-        Ul, Dl = U.tolist(), D.tolist()
-    else:
-        Ul, Dl = [list(row) for row in U], list(D)
+    scalars = np.ndarray.tolist if dtype == np.float64 else list  # a vector's elements
+    Ul, Dl = [scalars(row) for row in U], scalars(D)
     for phi, y in zip(Phi, Y, strict=True):
-        f = (U.T @ phi).tolist() if dtype == np.float64 else list(U.T @ phi)
+        f = scalars(U.T @ phi)
         v = [d * fi for d, fi in zip(Dl, f, strict=True)]
         alpha = forgetting + v[0] * f[0]
         Dl[0] *= forgetting / alpha

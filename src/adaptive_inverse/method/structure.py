@@ -34,6 +34,7 @@ __all__ = [
     "Monitor",
     "Structure",
     "changed_percent",
+    "companion_roots",
     "monitor_run",
     "stacked_roots",
 ]
@@ -120,7 +121,7 @@ class Structure:
         out = [None] * D
         rows = np.flatnonzero(plain) if B.shape[1] > 2 and A.shape[1] > 2 else np.zeros(0, int)
         if rows.size:
-            z, p = _companion_roots(B[rows]), _companion_roots(A[rows])
+            z, p = companion_roots(B[rows]), companion_roots(A[rows])
             n_nmp = np.sum(is_nmp(z, -UNIT_CIRCLE_TOL), axis=1)
             pairs = _cancelled(z, A[rows], cancellation[rows][:, None])
             max_pole = np.abs(p).max(axis=1)
@@ -153,10 +154,24 @@ class Structure:
         )
 
 
-def _companion_roots(P: np.ndarray) -> np.ndarray:
-    """Roots (S, L-1) of the rows of ``P`` (S, L), ``L >= 3``, leading and trailing
-    coefficients nonzero: :func:`.inversion._roots`'s companion matrices, their eigenvalues in
-    one stacked call (LAPACK ``dgeev`` per matrix, as there)."""
+def companion_roots(P) -> np.ndarray:
+    """Roots (S, L-1) of the rows of ``P`` (S, L), ``L >= 2``, each leading coefficient nonzero
+    and every value finite: the companion matrices :func:`.inversion._roots` and ``np.roots``
+    build, their eigenvalues in one stacked call (LAPACK ``dgeev`` per matrix, as theirs), so
+    the same values as theirs for rows without a zero last coefficient (which both split off
+    as roots at the origin first).
+
+    Parameters
+    ----------
+    P : array_like, shape (S, L)
+        One polynomial per row, descending powers.
+
+    Returns
+    -------
+    ndarray of complex, shape (S, L - 1)
+        The roots of each row, in LAPACK's order.
+    """
+    P = np.asarray(P, float)
     deg = P.shape[1] - 1
     C = np.zeros((P.shape[0], deg, deg))
     C[:, 0, :] = -P[:, 1:] / P[:, :1]
@@ -210,11 +225,7 @@ def stacked_roots(P) -> np.ndarray:
         return out
     good = (P[:, 0] != 0.0) & np.all(np.isfinite(P), axis=1)
     if good.any():
-        C = np.zeros((int(good.sum()), deg, deg))
-        C[:, 0, :] = -P[good, 1:] / P[good, :1]
-        idx = np.arange(1, deg)
-        C[:, idx, idx - 1] = 1.0
-        out[good] = np.linalg.eigvals(C)
+        out[good] = companion_roots(P[good])
     for i in np.flatnonzero(~good):
         row = P[i]
         if not np.all(np.isfinite(row)) or not np.any(row):

@@ -548,10 +548,10 @@ def run_loop(
     # all the runs as one batch of drives (each config's study as run_resolved runs it)
     studies = run_resolved_many(cfgs, loop_file, list(variants), wheres=wheres)
     rows = []
-    for (stw_effects, seed), study in zip(cases, studies, strict=True):
+    for (stw, seed), study in zip(cases, studies, strict=True):
         settings = settings_from_params(step_params.settings_params(study.config))
         ideal = ideal_settling_time(study.fit.B, study.fit.A, settings)
-        mode_off = stw_effects and study.config["plant"]["mode_freq_hz"] == 0.0
+        mode_off = stw and study.config["plant"]["mode_freq_hz"] == 0.0
         for name in variants:
             rows.append(
                 run_rows(
@@ -559,17 +559,17 @@ def run_loop(
                     startup_seeks,
                     ideal,
                     loop=loop.name,
-                    stw_effects=STW_NAMES[stw_effects],
+                    stw_effects=STW_NAMES[stw],
                     corner=corner_label(corner),
                     corner_hz=float(study.config["prefilter"]["corner_hz"]),
                     seed=int(seed),
-                    structural_mode="off" if (mode_off or not stw_effects) else "on",
+                    structural_mode="off" if (mode_off or not stw) else "on",
                 )
             )
             if log is not None:
                 r = rows[-1]
                 log(
-                    f"{loop.name} {STW_NAMES[stw_effects]} corner {r['corner_hz']:g} Hz "
+                    f"{loop.name} {STW_NAMES[stw]} corner {r['corner_hz']:g} Hz "
                     f"seed {seed} {name}: steady "
                     f"{r['steady_mean']:.3f}, censored {r['censored']}, changed "
                     f"{r['structure_changed_percent']:.1f} %"

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..method.polynomials import is_nmp, nmp_zeros
 from ..method.settling import periodicity_peak_ratio, settling_time
-from ..method.structure import changed_percent
+from ..method.structure import changed_percent, companion_roots
 from ..stw.seeks import SeekRun
 
 __all__ = [
@@ -645,11 +645,7 @@ def _estimate_zeros(B: np.ndarray) -> np.ndarray:
     out = np.full((S, m1 - 1), np.nan, complex)
     plain = np.all(np.isfinite(B), axis=1) & (B[:, 0] != 0.0) & (B[:, -1] != 0.0)
     if m1 > 2 and plain.any():
-        C = np.zeros((int(plain.sum()), m1 - 1, m1 - 1))
-        C[:, 0, :] = -B[plain, 1:] / B[plain, :1]
-        idx = np.arange(1, m1 - 1)
-        C[:, idx, idx - 1] = 1.0
-        out[plain] = np.linalg.eigvals(C)
+        out[plain] = companion_roots(B[plain])
     for i in np.flatnonzero(~plain if m1 > 2 else np.ones(S, bool)):
         r = np.roots(B[i])
         out[i, : r.size] = r

@@ -60,7 +60,7 @@ from ..method.rls import (
     unity_gain_theta,
 )
 from ..method.settling import settling_time
-from ..method.structure import Structure
+from ..method.structure import Structure, companion_roots
 from .seeks import (
     MAX_INVERSE_FAILURES,
     PlantLoop,
@@ -544,10 +544,7 @@ def _zeros(B: np.ndarray) -> np.ndarray:
         return np.zeros((D, 0), complex)
     if deg == 1:
         return (-B[:, 1] / B[:, 0])[:, None].astype(complex)
-    C = np.zeros((D, deg, deg))
-    C[:, 0, :] = -B[:, 1:] / B[:, :1]
-    C[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
-    return np.linalg.eigvals(C).astype(complex)
+    return companion_roots(B)
 
 
 def _poly_left(zeros: np.ndarray, use: np.ndarray) -> np.ndarray:
@@ -1263,6 +1260,8 @@ def run_batched(
         ]
         accepted_at = np.full(D, -1)
         accepted_theta = np.zeros((D, s.n + s.m + 1))
+    sup_drives = np.flatnonzero(sup_rows).tolist()  # adaptive_safe's drives
+    sup_cancellation = [supervisors[d].cancellation for d in sup_drives] if supervised else []
     keep = record or supervised  # the supervisor's prediction gate reads the last seeks
     loop = plant_loop(batch, N)
     windows = drives.windows()
@@ -1313,11 +1312,9 @@ def run_batched(
             inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
             adopt = inv.ok.copy()  # every invertible estimate, but what a supervisor decides
             failed[:, i + 1] = ~inv.ok
-            if supervised:  # the structure gates of every supervised drive at once
-                rows = np.flatnonzero(sup_rows)
-                found = _structures(theta[rows], s, supervisors, rows)
-                gates = dict(zip(rows.tolist(), found, strict=True))
-            for d in np.flatnonzero(sup_rows):
+            # the structure gates of every supervised drive at once
+            gates = _structures(theta[sup_drives], s, sup_cancellation) if supervised else []
+            for d, gate in zip(sup_drives, gates, strict=True):
                 action = _supervise(
                     supervisors[d],
                     i,
@@ -1326,7 +1323,7 @@ def run_batched(
                     s,
                     (tracks, settling, censored, r_rec, y_rec),
                     (inv.num[d], inv.den[d]) if inv.ok[d] else None,
-                    gates[d],
+                    gate,
                 )
                 if action != "adapt":  # the supervisor holds another inverse, or keeps it
                     adopt[d] = failed[d, i + 1] = False
@@ -1392,12 +1389,11 @@ def run_batched(
     )
 
 
-def _structures(theta, s, supervisors, rows) -> list:
-    """:meth:`.structure.Structure.of_rows` of the estimates ``theta`` (R, n+m+1) of the drives
-    ``rows``, each with its supervisor's cancellation distance: what each supervisor's
-    structure gate computes for its estimate (:meth:`.acceptance.Supervisor.admissible`)."""
+def _structures(theta, s, cancellation) -> list:
+    """:meth:`.structure.Structure.of_rows` of the estimates ``theta`` (R, n+m+1), each with
+    its supervisor's cancellation distance: what each supervisor's structure gate computes for
+    its estimate (:meth:`.acceptance.Supervisor.admissible`)."""
     A = np.concatenate((np.ones((theta.shape[0], 1)), theta[:, : s.n]), axis=1)
-    cancellation = [supervisors[d].cancellation for d in rows.tolist()]
     return Structure.of_rows(theta[:, s.n :], A, cancellation)
 
 
