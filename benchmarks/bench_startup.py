@@ -10,8 +10,10 @@ processes (best of ``--repeat``), one after the other on this machine:
 
 * BARE: ``python -c pass``;
 * JOB: the script preamble (``snakemake.script``) and the package's I/O (pandas): every job;
-* SIM: JOB and ``scipy.signal`` (``lfilter``, ``sosfilt``, ``butter``, ``cont2discrete``): every
-  job that identifies, fits or runs seeks;
+* SIM: JOB and ``scipy.signal`` (``lfilter``, ``sosfilt``, ``butter``, ``cont2discrete``) as the
+  package imports it (:mod:`adaptive_inverse.method.libraries`, without SciPy's docstring
+  rewriting): every job that identifies, fits or runs seeks; and, for comparison, with
+  SciPy's own import;
 * FIG: SIM and ``matplotlib.pyplot``: a figure job.
 
 Then the default study's jobs (``snakemake -n``) are counted by the most each pays
@@ -35,12 +37,17 @@ from record import record
 
 ROOT = Path(__file__).resolve().parents[1]
 
+_JOB = "import snakemake.script, adaptive_inverse.io"
+#: scipy.signal as the package imports it (adaptive_inverse.method.libraries)
+_SIGNAL = "from adaptive_inverse.method.libraries import scipy_signal; scipy_signal()"
 KINDS = {
     "bare": "pass",
-    "job": "import snakemake.script, adaptive_inverse.io",
-    "sim": "import snakemake.script, adaptive_inverse.io, scipy.signal",
-    "fig": "import snakemake.script, adaptive_inverse.io, scipy.signal, matplotlib.pyplot",
+    "job": _JOB,
+    "sim": f"{_JOB}; {_SIGNAL}",
+    "fig": f"{_JOB}; {_SIGNAL}; import matplotlib.pyplot",
 }
+#: SIM with SciPy's own import (its docstring rewriting included): what the helper saves
+SIM_PLAIN = f"{_JOB}, scipy.signal"
 
 
 def best(code: str, repeat: int) -> float:
@@ -113,11 +120,16 @@ def main(argv=None) -> None:
     ap.add_argument("--record", help="write the figures to this JSON file (benchmarks/record.py)")
     args = ap.parse_args(argv)
     times = {kind: best(code, args.repeat) for kind, code in KINDS.items()}
+    sim_plain = best(SIM_PLAIN, args.repeat)
     kinds = job_kinds()
     floor = sum(times[k] * n for k, n in kinds.items())
     jobs = sum(kinds.values())
     for kind, code in KINDS.items():
         print(f"{kind:5s} {times[kind]:6.3f} s  ({code})")
+    print(
+        f"sim with SciPy's own import {sim_plain:6.3f} s: the helper saves "
+        f"{sim_plain - times['sim']:.3f} s per simulating job"
+    )
     print(
         f"default study: {jobs} jobs ({', '.join(f'{n} {k}' for k, n in sorted(kinds.items()))}): "
         f"start-up floor {floor:.0f} s of job time"
@@ -129,6 +141,7 @@ def main(argv=None) -> None:
         {
             **{f"{k}_s": round(times[k], 3) for k in KINDS},
             **{f"{k}_jobs": int(n) for k, n in kinds.items()},
+            "sim_plain_s": round(sim_plain, 3),
             "floor_s": round(floor, 1),
             "jobs": jobs,
         },

@@ -189,3 +189,43 @@ def test_the_fixed_gain_block_is_fixed_gain_step_row_by_row_bit_for_bit(stack, d
     got = fixed_gain_block(theta, P, Phi, Y, 0.99)
     assert got.dtype == dtype
     np.testing.assert_array_equal(got, want)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("q", [5, 13])
+def test_the_stacked_covariance_rls_is_each_drives_rls_reference_bit_for_bit(q, dtype):
+    """rls_reference_rows steps every drive's row with the single drive's products (gemv and
+    dot per drive): each row equals rls_reference on that drive alone, with its own forgetting
+    factor, at any stack size, in float64 and float32 (a dot done by einsum or a GEMM would
+    differ in the last bits, and this test fails)."""
+    from adaptive_inverse.method.rls import rls_reference_rows
+
+    rng = np.random.default_rng(q + (dtype == np.float32))
+    n = 43
+    for D in (1, 3, 8):
+        A = rng.standard_normal((D, q, q))
+        P = (A @ np.swapaxes(A, -1, -2) + np.eye(q)).astype(dtype)
+        theta = rng.standard_normal((D, q)).astype(dtype)
+        Phi = (2e3 * rng.standard_normal((D, n, q))).astype(dtype)
+        Y = (2e3 * rng.standard_normal((D, n))).astype(dtype)
+        lam = rng.choice([1.0, 0.99, 0.95], D)
+        got_theta, got_P = rls_reference_rows(theta, P, Phi, Y, lam)
+        assert got_theta.dtype == got_P.dtype == dtype
+        for d in range(D):
+            want_theta, want_P = rls_reference(theta[d], P[d], Phi[d], Y[d], float(lam[d]))
+            np.testing.assert_array_equal(got_theta[d], want_theta)
+            np.testing.assert_array_equal(got_P[d], want_P)
+    # regressors laid out column-major (the batched loop's may be views): the same bits
+    strided = np.swapaxes(np.ascontiguousarray(np.swapaxes(Phi, 1, 2)), 1, 2)
+    assert not strided.flags.c_contiguous
+    got_theta, got_P = rls_reference_rows(theta, P, strided, Y, lam)
+    for d in range(len(P)):
+        want_theta, want_P = rls_reference(theta[d], P[d], Phi[d], Y[d], float(lam[d]))
+        np.testing.assert_array_equal(got_theta[d], want_theta)
+        np.testing.assert_array_equal(got_P[d], want_P)
+    # the inputs are not changed; a scalar lambda is every drive's
+    before = P.copy()
+    a = rls_reference_rows(theta, P, Phi, Y, 0.99)
+    np.testing.assert_array_equal(P, before)
+    b = rls_reference_rows(theta, P, Phi, Y, np.full(len(P), 0.99))
+    np.testing.assert_array_equal(a[1], b[1])

@@ -372,10 +372,10 @@ def test_each_distinct_plant_is_checked_once(monkeypatch):
     assert len(calls) == len(keys)
 
 
-def test_the_population_refuses_the_covariance_form_it_does_not_batch():
+def test_the_population_takes_the_covariance_form_it_now_batches():
+    """``BatchedCovarianceRLS``: the covariance form is batched, so no check refuses it."""
     cfg = with_defaults({"rls": {"form": "covariance"}})
-    with pytest.raises(ConfigError, match="rls.form = 'covariance': the population's batched"):
-        check_consistency(cfg, LOOP)
+    check_consistency(cfg, LOOP)
     # the sensitivity scenarios measure the covariance form instead (the default config does)
     scenario = {"name": "c", "rls": {"form": "covariance"}}
     assert problems({"sensitivity": {"scenarios": [scenario]}}) == []

@@ -53,6 +53,20 @@ def _specs(plant):
             ("adaptive_lpf_reset", {}, SeekSettings(n_seeks=S, window=0.02)),
             ("adaptive_lpf", {}, SeekSettings(n_seeks=S, taylor_order=2)),
             ("adaptive_fixed_covariance", {}, base),
+            ("adaptive_lpf_reset", {"rls_form": "covariance"}, base),
+            ("adaptive_lpf", {"rls_form": "covariance", "regressor": "relative", "p0": 4e6}, base),
+            (
+                "adaptive_lpf_reset",
+                {
+                    "rls_form": "covariance",
+                    "forgetting": 0.99,
+                    "leak": 0.5,
+                    "leak_seeks": 20.0,
+                    "leak_start": 30,
+                },
+                base,
+            ),
+            ("adaptive_baseline", {"rls_form": "covariance"}, SeekSettings(n_seeks=S, d=5)),
             ("adaptive_online_d", {}, base),
             ("adaptive_safe", {}, base),  # not batched: run alone
         ]:
@@ -124,6 +138,9 @@ def test_the_key_names_what_drives_must_share():
         paper_variant("adaptive_fixed_covariance", covariance_reset_seek=5), SeekSettings()
     )
     assert batch_problem(paper_variant("adaptive_safe"), SeekSettings()) is None
+    assert (
+        batch_problem(paper_variant("adaptive_lpf", rls_form="covariance"), SeekSettings()) is None
+    )
     safe_online = paper_variant("adaptive_safe", online_d=(2, 3))
     assert "on-line d" in batch_problem(safe_online, SeekSettings())
     guarded = paper_variant("adaptive_lpf", guard="structural")

@@ -12,15 +12,15 @@ with log_to(snakemake.log[0]):
     run = load_run(snakemake.input.run)
     settings = settings_from_params(p.settings)
     B, A = load_model(snakemake.input.model)
-    ideal = ideal_response(B, A, settings)
     dt = float(load_json(snakemake.input.model)["dt"])
     # no title in the image: the paper's and the report's captions name the figure
     if p.kind == "settling":
         ideal_ts = ideal_settling_time(B, A, settings)
         fig = figures.fig_settling_vs_seek(run.settling, run.censored, ideal=ideal_ts)
     elif p.kind == "trajectories":
+        ideal = ideal_response(B, A, settings)
         highlight = {s: run.y[s - 1] for s in p.example_seeks if s <= run.y.shape[0]}
         fig = figures.fig_trajectories(run.y, ideal, settings.window, highlight=highlight, dt=dt)
-    else:
+    else:  # theta: no model response, so no scipy.signal to import
         fig = figures.fig_theta(run.theta, run.meta["n"])
     save_figure(fig, [snakemake.output.pdf, snakemake.output.png])

@@ -162,7 +162,9 @@ class SeekPredictor:
             The largest settling time over the last :data:`PREDICTED_SEEKS` seeks (``N`` for a
             censored one); ``None`` if ``B/A`` cannot be inverted.
         """
-        from scipy import signal
+        from .libraries import scipy_signal
+
+        signal = scipy_signal()
 
         from .inversion import InversionError
         from .nmp_inverses import nmp_inverse

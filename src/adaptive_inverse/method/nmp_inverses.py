@@ -304,7 +304,9 @@ def ideal_response(B, A, settings) -> np.ndarray:
 
     N = settings.kf + 1
     inv = nmp_inverse(B, A, settings.inverse_method, settings.taylor_order)
-    from scipy import signal
+    from .libraries import scipy_signal
+
+    signal = scipy_signal()
 
     r = signal.lfilter(inv.num, inv.den, desired_trajectory(settings.d, N))
     Bp = np.concatenate((np.zeros(len(A) - len(B)), B))
@@ -358,7 +360,9 @@ def noise_free_metrics(B, A, settings) -> list[dict]:
         (samples), ``max_abs_r`` (tracks), ``max_magnitude_error`` and
         ``max_phase_error_rad`` (over :data:`OMEGA`).
     """
-    from scipy import signal
+    from .libraries import scipy_signal
+
+    signal = scipy_signal()
 
     from .settling import settling_time
     from .trajectory import desired_trajectory

@@ -38,7 +38,9 @@ def filter_maps(sos, n_samples: int):
     state : ndarray, shape (2 n_sections, 2 n_sections + n_samples)
         Maps ``u`` to the sections' final states (flattened as ``zi``).
     """
-    from scipy import signal
+    from .libraries import scipy_signal
+
+    signal = scipy_signal()
 
     sos = np.atleast_2d(np.asarray(sos, float))
     sections = sos.shape[0]
@@ -81,7 +83,9 @@ def seek_step(order: int, corner_hz: float, dt: float, n_samples: int) -> float:
         The filter's response to a unit step from zero state at sample ``n_samples - 1``:
         the fraction of a step passed within the seek (compared with :data:`MIN_SEEK_STEP`).
     """
-    from scipy import signal
+    from .libraries import scipy_signal
+
+    signal = scipy_signal()
 
     sos = signal.butter(order, corner_hz, fs=1.0 / dt, output="sos")
     return float(signal.sosfilt(sos, np.ones(n_samples))[-1])
@@ -144,7 +148,9 @@ class ButterworthPrefilter:
         rest: float,
         n_drives: int | None = None,
     ):
-        from scipy import signal
+        from .libraries import scipy_signal
+
+        signal = scipy_signal()
 
         self.sos = signal.butter(order, corner_hz, fs=1.0 / dt, output="sos")
         out, state = filter_maps(self.sos, n_samples)

@@ -43,6 +43,7 @@ __all__ = [
     "fixed_gain_step",
     "regressors",
     "rls_reference",
+    "rls_reference_rows",
     "rls_seek_update",
     "rls_step",
     "rls_ud",
@@ -218,6 +219,55 @@ def rls_reference(theta, P, Phi, Y, forgetting: float = 1.0):
     Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
     for phi, y in zip(Phi, Y, strict=True):
         theta, P = rls_step(theta, P, phi, y, forgetting)
+    return theta, P
+
+
+def rls_reference_rows(theta, P, Phi, Y, forgetting):
+    """:func:`rls_reference` for a stack of drives at once: each sample's :func:`rls_step`
+    on every drive's row, with the single drive's products -- ``P phi`` one BLAS gemv and each
+    inner product one BLAS dot per drive (``numpy.matmul`` on (D, q, q) @ (D, q, 1) and
+    (D, 1, q) @ (D, q, 1)), the outer product, divisions and symmetrisation elementwise -- so a
+    drive's row is what :func:`rls_reference` gives for it alone, bit for bit (tested).
+
+    Parameters
+    ----------
+    theta : ndarray, shape (D, q)
+        The estimates before the block.
+    P : ndarray, shape (D, q, q)
+        The covariance matrices before the block; their floating dtype sets the arithmetic
+        (as :func:`rls_reference`'s).
+    Phi : ndarray, shape (D, N, q)
+        Each drive's regressors, one row per sample.
+    Y : ndarray, shape (D, N)
+        The targets.
+    forgetting : array_like, shape (D,) or scalar
+        Each drive's ``lambda`` in (0, 1] (eq. 15-16).
+
+    Returns
+    -------
+    theta : ndarray, shape (D, q)
+    P : ndarray, shape (D, q, q)
+        After the block (new arrays; the inputs are not changed).
+    """
+    dtype = _float_dtype(P)
+    theta = np.array(theta, dtype)
+    P = np.array(P, dtype)
+    # contiguous rows: numpy hands a product to BLAS only if its operands' strides allow it
+    # (a strided regressor would be summed by numpy's own loop, in another order)
+    Phi, Y = np.ascontiguousarray(Phi, dtype), np.asarray(Y, dtype)
+    D = P.shape[0]
+    # the single drive's lambda is a Python float: weak, so it computes in P's dtype
+    lam = np.broadcast_to(np.asarray(forgetting, float).astype(dtype), (D,))
+    lam_mat = lam[:, None, None]
+    for j in range(Phi.shape[1]):
+        phi = Phi[:, j]
+        Pphi = np.matmul(P, phi[:, :, None])[:, :, 0]
+        denom = lam + np.matmul(phi[:, None, :], Pphi[:, :, None])[:, 0, 0]
+        L = Pphi / denom[:, None]  # eq. (15)
+        e = Y[:, j] - np.matmul(phi[:, None, :], theta[:, :, None])[:, 0, 0]
+        theta = theta + L * e[:, None]  # eq. (14)
+        P = (P - Pphi[:, :, None] * Pphi[:, None, :] / denom[:, None, None]) / lam_mat  # (16)
+        P = 0.5 * (P + P.transpose(0, 2, 1))
     return theta, P
 
 

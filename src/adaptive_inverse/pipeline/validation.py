@@ -768,12 +768,6 @@ def population_problems(config: dict, loop=None) -> list[str]:
             "only 'none'; remove the adaptive variants from population.variants or set "
             "rls.guard: none"
         )
-    if adaptive and config["rls"]["form"] != "square_root":
-        lines.append(
-            f"rls.form = {config['rls']['form']!r}: the population's batched drives implement "
-            "only 'square_root': set rls.form: square_root and measure the covariance form in "
-            "a sensitivity scenario (the default config does)"
-        )
     if loop is not None:
         from ..studies.population import PopulationSpread, spread_problems
 

@@ -390,7 +390,7 @@ properties:
           minimise the same cost; they differ in round-off, which absolute
           encoder counts (regressors of ~2e6) make large for the covariance
           form.  The sensitivity scenarios measure both forms with both
-          regressors.  The population (batched drives) runs square_root only.
+          regressors.  The population (batched drives) runs either.
         enum: [square_root, covariance]
         default: square_root
       regressor:

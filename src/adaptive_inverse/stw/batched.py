@@ -18,7 +18,9 @@ Each piece mirrors one object of the single-drive loop and keeps its arithmetic:
   one per distinct order, corner and rest position, one state per drive (``n_drives``);
 * :class:`BatchedRLS` -- :class:`~adaptive_inverse.method.estimators.FastRLS`: one square-root
   least-squares update per seek (a stacked QR), covariance resetting (Section V-C),
-  forgetting, leakage, each drive with its own;
+  forgetting, leakage, each drive with its own; :class:`BatchedCovarianceRLS` --
+  :class:`~adaptive_inverse.method.estimators.ReferenceRLS` (the covariance form, sample by
+  sample) and :class:`BatchedFixedCovarianceRLS` likewise;
 * :func:`batched_inverse` -- :func:`~adaptive_inverse.method.nmp_inverses.nmp_inverse`: the
   zeros of every estimate (stacked companion eigenvalues), the split into minimum- and
   nonminimum-phase factors (eq. 2), and each method's inverse with the fixed coefficient count
@@ -55,7 +57,7 @@ from ..method.prefilter import ButterworthPrefilter, NoPrefilter
 from ..method.rls import (
     covariance_trace,
     fixed_gain_block,
-    rls_reference,
+    rls_reference_rows,
     stacked_regressors,
     unity_gain_theta,
 )
@@ -466,10 +468,56 @@ class BatchedRLS(_PerDriveRLS):
         return np.stack([covariance_trace(f) for f in factors])
 
 
+class BatchedCovarianceRLS(_PerDriveRLS):
+    """:class:`~adaptive_inverse.method.estimators.ReferenceRLS` (the covariance form,
+    eq. (14)-(16) sample by sample) for ``D`` drives: every sample's step on all drives at once
+    (:func:`~adaptive_inverse.method.rls.rls_reference_rows`, each drive's row the single
+    drive's products), the same covariance resetting and leakage (``state``: the (D, q, q)
+    matrices ``P``).
+
+    Parameters
+    ----------
+    n, m : int
+        Orders of the estimate, poles and zeros (``q = n + m + 1`` parameters, eq. 13).
+    n_drives : int
+        Number of drives ``D``.
+    p0 : float or (D,) array_like
+        ``P0 = p0 I`` (regressor units).
+    theta0 : (q,) array_like, optional
+        Initial estimate, the same for every drive; default unity gain.
+    forgetting : float or (D,) array_like
+        ``lambda`` (eq. 15-16).
+    reset_seek : int, None or (D,) sequence of them
+        Covariance resetting (Section V-C); None disables it.
+    record : bool
+        Keep every seek's ``trace P``, for :meth:`traces`.
+    **leak
+        ``leak``, ``leak_seeks``, ``leak_start``: leakage (:class:`.seeks.Variant`).
+    """
+
+    def __init__(
+        self, n, m, n_drives, p0, theta0=None, forgetting=1.0, reset_seek=None, record=False, **leak
+    ):
+        super().__init__(n, m, n_drives, p0, theta0, forgetting, reset_seek, **leak)
+        q = n + m + 1
+        self.state = self.p0[:, None, None] * np.eye(q)
+        self._traces = [] if record else None
+
+    def _update(self, Phi, Y) -> None:
+        self.theta, self.state = rls_reference_rows(self.theta, self.state, Phi, Y, self.forgetting)
+        if self._traces is not None:  # np.trace of each drive's P, as its ReferenceRLS
+            self._traces.append([float(np.trace(P)) for P in self.state])
+
+    def traces(self) -> np.ndarray:
+        if not self._traces:
+            return np.zeros((self.theta.shape[0], 0))
+        return np.array(self._traces, float).T
+
+
 class BatchedFixedCovarianceRLS(_PerDriveRLS):
     """:class:`~adaptive_inverse.method.estimators.FixedCovarianceRLS` for ``D`` drives: up to
     its covariance-reset seek each drive's eq. (14)-(16) as that class runs it
-    (:func:`~adaptive_inverse.method.rls.rls_reference`, drive by drive), then ``P(reset_seek,
+    (:func:`~adaptive_inverse.method.rls.rls_reference_rows`), then ``P(reset_seek,
     k_f)`` held and eq. (14)-(15) for the drives past it at once
     (:func:`~adaptive_inverse.method.rls.fixed_gain_block` on the stack, one call per distinct
     forgetting factor: the same sums as for one drive).
@@ -510,11 +558,14 @@ class BatchedFixedCovarianceRLS(_PerDriveRLS):
         self._traces = [] if record else None
 
     def _update(self, Phi, Y) -> None:
-        before = self._seek <= self.reset_seeks  # eq. (14)-(16), drive by drive
-        for k in np.flatnonzero(before):  # fresh copies, as the single drive's (BLAS's
-            # dot products may depend on where a row lies in memory)
-            self.theta[k], self.state[k] = rls_reference(
-                self.theta[k], self.state[k], Phi[k].copy(), Y[k].copy(), self.forgetting[k]
+        before = self._seek <= self.reset_seeks  # eq. (14)-(16), each drive's own products
+        if before.any():
+            self.theta[before], self.state[before] = rls_reference_rows(
+                self.theta[before],
+                self.state[before],
+                Phi[before],
+                Y[before],
+                self.forgetting[before],
             )
         for lam in np.unique(self.forgetting[~before]):
             rows = ~before & (self.forgetting == lam)
@@ -531,7 +582,11 @@ class BatchedFixedCovarianceRLS(_PerDriveRLS):
 
 
 #: ``rls.form`` -> the batched estimator.
-BATCHED_FORMS = {"square_root": BatchedRLS, "fixed_covariance": BatchedFixedCovarianceRLS}
+BATCHED_FORMS = {
+    "square_root": BatchedRLS,
+    "covariance": BatchedCovarianceRLS,
+    "fixed_covariance": BatchedFixedCovarianceRLS,
+}
 
 
 def _zeros(B: np.ndarray) -> np.ndarray:
@@ -1144,6 +1199,7 @@ def run_batched(
         What every drive does, or each drive's own (one per drive, differing only in
         :data:`PER_DRIVE_VARIANT_FIELDS`).  Its ``rls_form`` picks the estimator of
         :data:`BATCHED_FORMS` (``square_root``: :class:`BatchedRLS`, ``rls="fast"``;
+        ``covariance``: :class:`BatchedCovarianceRLS`, ``rls="reference"``;
         ``fixed_covariance``: :class:`BatchedFixedCovarianceRLS`, ``rls="fixed"``); its
         ``guard`` must be in :data:`BATCHED_GUARDS` (:func:`batch_problem`).  A drive with an
         acceptance rule (``adaptive_safe``) runs its own supervisor and needs its ``model``.

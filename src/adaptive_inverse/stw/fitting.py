@@ -96,7 +96,9 @@ class FitResult:
 
     def tf(self) -> control.TransferFunction:
         """The model as a discrete-time ``control.TransferFunction``."""
-        import control
+        from ..method.libraries import python_control
+
+        control = python_control()
 
         return control.tf(self.B, self.A, self.dt)
 

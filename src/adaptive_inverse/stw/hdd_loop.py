@@ -46,7 +46,9 @@ def actuator(gain: float = 6.4e7, modes=DEFAULT_MODES, amplifier_hz: float | Non
     control.TransferFunction
         Continuous-time, after ``control.minreal``.
     """
-    import control  # here, not at the top: ``--help`` need not wait for python-control
+    from ..method.libraries import python_control
+
+    control = python_control()  # here, not at the top: ``--help`` need not wait for python-control
 
     s = control.tf("s")
     P = gain / s**2
@@ -84,7 +86,9 @@ def compensator(
     control.TransferFunction
         Continuous-time.
     """
-    import control
+    from ..method.libraries import python_control
+
+    control = python_control()
 
     s = control.tf("s")
     wc = 2 * np.pi * crossover_hz
@@ -101,7 +105,9 @@ def compensator(
 def _discrete_loop(
     dt, kc, crossover_hz, integrator_ratio=10.0, lead_ratio=4.0, delay_samples=0, **actuator_kw
 ):
-    import control
+    from ..method.libraries import python_control
+
+    control = python_control()
 
     Pd = control.sample_system(actuator(**actuator_kw), dt, method="zoh")
     Cd = control.sample_system(

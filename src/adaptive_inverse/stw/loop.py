@@ -121,7 +121,9 @@ class ClosedLoop:
 
     def tf(self):
         """The loop as a ``control.TransferFunction``."""
-        import control
+        from ..method.libraries import python_control
+
+        control = python_control()
 
         return control.tf(self.num, self.den, self.dt)
 

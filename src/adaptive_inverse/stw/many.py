@@ -6,8 +6,8 @@ the runs whose variant and settings share everything but the per-drive fields
 (:func:`.batched.batch_key`: the prefilter, the forgetting factor, ``P0``, the
 covariance-reset seek, leakage, the regressor's units, ``d`` and the settling band may differ)
 into one :func:`.batched.run_batched` each; a run the batched loop does not implement
-(:func:`.batched.batch_problem`: the acceptance supervisor, the structural guard, the
-per-sample RLS forms) runs alone.  Either way each run's :class:`.seeks.SeekRun` is the one
+(:func:`.batched.batch_problem`: the acceptance supervisor with on-line ``d``, the structural
+guard, the UD form) runs alone.  Either way each run's :class:`.seeks.SeekRun` is the one
 :func:`.seeks.run_seeks` returns for it, field for field and bit for bit (tested): the batched
 loop does the single-drive loop's operations on each drive's row, and the drives that share a
 loop step the single drive's own seek maps (:class:`.batched.MappedPlantLoop`).

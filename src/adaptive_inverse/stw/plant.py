@@ -398,7 +398,9 @@ def tustin_prewarped(num_c, den_c, w: float, dt: float) -> tuple[np.ndarray, np.
     """``(num, den)`` (``den`` monic) of ``num_c(s)/den_c(s)`` by Tustin prewarped at ``w``
     (rad/s): ``scipy.signal.cont2discrete`` at the warped sample time ``2 tan(w T/2)/w``."""
     t_warp = 2 * np.tan(w * dt / 2) / w
-    from scipy import signal
+    from ..method.libraries import scipy_signal
+
+    signal = scipy_signal()
 
     numd, dend, _ = signal.cont2discrete((num_c, den_c), t_warp, method="bilinear")
     num, den = trim_leading_zeros(numd[0, :]), trim_leading_zeros(dend)
@@ -566,14 +568,18 @@ class Plant:
 
     def closed_loop(self, track) -> control.TransferFunction:
         """``H_k`` at a track, as a python-control transfer function."""
-        import control
+        from ..method.libraries import python_control
+
+        control = python_control()
 
         (num, den), _ = self.closed_loop_polys(float(self.gain(track)))
         return control.tf(num, den, self.sample_time)
 
     def sensitivity(self, track) -> control.TransferFunction:
         """``S_k`` at a track: the path from sensor noise to measured position."""
-        import control
+        from ..method.libraries import python_control
+
+        control = python_control()
 
         _, (num, den) = self.closed_loop_polys(float(self.gain(track)))
         return control.tf(num, den, self.sample_time)
@@ -582,7 +588,9 @@ class Plant:
     def loop_ss(self):
         """``(F, g, h)`` of a realisation of ``L'`` (strictly proper)."""
         Ln, Ld = self.loop_polys
-        from scipy import signal
+        from ..method.libraries import scipy_signal
+
+        signal = scipy_signal()
 
         F, g, h, D = signal.tf2ss(Ln, Ld)
         if np.any(np.abs(D) > 0):
@@ -657,7 +665,9 @@ class Plant:
         """
         (hn, hd), (sn, sd) = self.closed_loop_polys(float(self.gain(track)))
         r = np.asarray(r, float)
-        from scipy import signal
+        from ..method.libraries import scipy_signal
+
+        signal = scipy_signal()
 
         y = signal.lfilter(hn, hd, r)
         if rng is not None:
@@ -756,7 +766,9 @@ def narrowband_disturbance(rng, n_samples, rms, freq_hz, damping, dt) -> np.ndar
     a = np.real(np.poly([poles, np.conj(poles)]))
     b = [np.sum(a)]
     # stationary variance of the AR(2) driven by unit white noise, via its impulse response
-    from scipy import signal
+    from ..method.libraries import scipy_signal
+
+    signal = scipy_signal()
 
     imp = signal.lfilter(b, a, np.r_[1.0, np.zeros(int(20 / (damping * w * dt)) + 100)])
     scale = rms / np.sqrt(np.sum(imp**2))

@@ -1,0 +1,120 @@
+"""``scipy.signal`` and python-control through :mod:`adaptive_inverse.method.libraries`: the
+same functions, their own docstrings, no appended array-API table, and no module of the
+package importing either library another way."""
+
+import inspect
+import json
+import re
+import subprocess
+import sys
+import types
+from pathlib import Path
+
+import adaptive_inverse
+from adaptive_inverse.method import libraries
+
+PACKAGE = Path(adaptive_inverse.__file__).parent
+
+_PROBE = """
+import inspect, json, sys
+{setup}
+import numpy as np
+from scipy._lib import _array_api
+b, a = signal.butter(4, 0.2)
+y = signal.lfilter(b, a, np.arange(16.0))
+print(json.dumps({{
+    "y": y.tolist(), "b": b.tolist(), "a": a.tolist(),
+    "doc": inspect.getdoc(signal.lfilter),
+    "own": type(_array_api.FunctionDoc).__name__ == "type"
+           and _array_api.FunctionDoc.__name__ == "_OwnDocstring",
+    "control": "control" in sys.modules,
+}}))
+"""
+
+
+def _probe(setup: str) -> dict:
+    code = _PROBE.format(setup=setup)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)
+
+
+def test_scipy_signal_is_scipys_own_with_its_docstrings_minus_the_table():
+    plain = _probe("from scipy import signal")
+    ours = _probe(
+        "from adaptive_inverse.method.libraries import scipy_signal\nsignal = scipy_signal()"
+    )
+    assert ours["own"] and not plain["own"]
+    for key in ("y", "b", "a"):  # the same functions: the same numbers, bit for bit
+        assert ours[key] == plain[key]
+    table = "**Array API Standard Support**"
+    assert table in plain["doc"] and table not in ours["doc"]
+    # the same docstring otherwise (numpydoc re-renders the plain one: compare its parts)
+    assert ours["doc"].splitlines()[0] == plain["doc"].splitlines()[0]
+    for section in ("Parameters\n----------", "Returns\n-------", "Notes\n-----", "Examples"):
+        assert section in plain["doc"] and section in ours["doc"], section
+
+
+def test_python_control_comes_through_the_same_step():
+    ours = _probe(
+        "from adaptive_inverse.method.libraries import python_control, scipy_signal\n"
+        "control = python_control()\nsignal = scipy_signal()"
+    )
+    assert ours["own"] and ours["control"]
+    assert "**Array API Standard Support**" not in ours["doc"]
+
+
+def test_another_scipy_layout_is_left_alone(monkeypatch):
+    """A SciPy without the private names (another release) is imported as it is."""
+    fake = types.ModuleType("scipy._lib._array_api")
+    monkeypatch.setitem(sys.modules, "scipy._lib._array_api", fake)
+    assert libraries.skip_scipy_docstring_notes() is False
+    assert not hasattr(fake, "FunctionDoc")
+    fake.FunctionDoc, fake.xp_capabilities = object, object
+    assert libraries.skip_scipy_docstring_notes() is True
+    assert fake.FunctionDoc is libraries._OwnDocstring
+    assert libraries.skip_scipy_docstring_notes() is True  # idempotent
+
+
+def test_the_stand_in_keeps_a_docstring_through_the_decorators_steps():
+    def f():
+        """Summary.
+
+        Notes
+        -----
+        Text.
+        """
+
+    doc = libraries._OwnDocstring(f)
+    doc["Notes"].append("a table")
+    # xp_capabilities: ``str(doc).split("\\n", 1)[1].lstrip(" \\n")`` removes the signature
+    assert str(doc).split("\n", 1)[1].lstrip(" \n") == f.__doc__.lstrip(" \n")
+    assert str(libraries._OwnDocstring(len)).split("\n", 1)[1] == len.__doc__
+    assert str(libraries._OwnDocstring(object())) == "\n" + object.__doc__
+    assert str(libraries._OwnDocstring(types.SimpleNamespace(__doc__=None))) == "\n"
+
+
+#: a line that imports scipy.signal or python-control
+_DIRECT = re.compile(
+    r"^\s*(?:from\s+scipy\s+import\s+signal\b|import\s+scipy\.signal\b|from\s+scipy\.signal\b"
+    r"|import\s+control\b|from\s+control\b)",
+    re.M,
+)
+
+
+def test_no_module_imports_scipy_signal_or_control_around_the_helper():
+    """Outside ``if TYPE_CHECKING:`` blocks (annotations only, never run)."""
+    found = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        lines = path.read_text().splitlines()
+        for i, line in enumerate(lines):
+            if not _DIRECT.match(line):
+                continue
+            before = [ln for ln in lines[:i] if ln.strip()]
+            if before and before[-1].strip().startswith("if TYPE_CHECKING"):
+                continue
+            found.append(f"{path.relative_to(PACKAGE)}:{i + 1}: {line.strip()}")
+    assert found == []
+    # the scan sees the helper's callers (it would miss them if the pattern were wrong)
+    callers = [p for p in PACKAGE.rglob("*.py") if "scipy_signal()" in p.read_text()]
+    assert len(callers) >= 4
+    assert inspect.getsource(libraries).count("importlib.import_module") == 3
