@@ -326,3 +326,29 @@ def test_ud_with_forgetting_is_eq_14_to_16_with_forgetting():
     U, D = UD[:, :p], UD[:, p]
     np.testing.assert_allclose(theta, ref_theta, rtol=1e-10)
     np.testing.assert_allclose(U @ np.diag(D) @ U.T, ref_P, rtol=1e-10, atol=1e-12)
+
+
+def test_the_precision_tables_batched_float64_runs_are_run_seeks_with_the_forms_engine():
+    """``precision_table`` takes its float64 runs (but the range recordings) from one
+    ``run_many`` call: each is ``run_seeks(rls=DSP_FORMS[form])`` on the table's variant, bit
+    for bit, in every field its row reads."""
+    from adaptive_inverse.stw.plant import Plant
+    from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
+
+    plant, settings = Plant(), SeekSettings(n_seeks=40)
+    variant, seeds = paper_variant("adaptive_lpf_reset", covariance_reset_seek=5), [2, 7]
+    model = plant.nominal_polys
+    runs = dsp._float64_runs(plant, variant, settings, model, seeds)
+    assert sorted(runs) == [
+        ("covariance", 1),
+        ("fixed_covariance", 1),
+        ("square_root", 0),
+        ("square_root", 1),
+    ]
+    for (form, j), run in runs.items():
+        alone = run_seeks(
+            plant, variant, settings, seed=seeds[j], model=model, rls=dsp.DSP_FORMS[form]
+        )
+        for field in ("settling", "censored", "theta", "inverse_failed", "y"):
+            np.testing.assert_array_equal(getattr(run, field), getattr(alone, field), field)
+        assert dsp.run_summary(run, 10) == dsp.run_summary(alone, 10)

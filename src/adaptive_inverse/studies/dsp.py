@@ -747,6 +747,7 @@ def precision_table(
     for regressor in regressors:
         cfg = {**run_cfg, "rls": regressor_rls(run_cfg["rls"], regressor)}
         plant, settings, variant = run_setup_from_config(cfg, loop_file)
+        batched = _float64_runs(plant, variant, settings, model, seeds)
         for form, rls in DSP_FORMS.items():
             recording = _Recording(hold=form == "fixed_covariance")
             ranges = condition = None
@@ -770,6 +771,9 @@ def precision_table(
                 for j, seed in enumerate(run_seeds):
                     record = precision == "float64" and form in FIXED_POINT_FORMS and j == 0
                     engine = recording if record else rls if precision in FLOATS else factory
+                    if precision == "float64" and (form, j) in batched:
+                        runs.append(run_summary(batched[form, j], startup_seeks))
+                        continue
                     try:
                         with np.errstate(all="ignore"):  # float32 may overflow: it is measured
                             run = run_seeks(
@@ -810,6 +814,39 @@ def precision_table(
     for r in rows:
         r["steady_vs_float64_square_root"] = r["steady_mean"] - ref[r["regressor"]]
     return rows
+
+
+def _float64_runs(plant, variant, settings, model, seeds) -> dict:
+    """The float64 runs of :func:`precision_table` that the batched loop implements, batched
+    (:func:`~adaptive_inverse.stw.many.run_many`): every seed of the square-root form, and
+    the seeds after the first of the covariance and fixed-covariance forms (the first records
+    its ranges, alone).  Each is the run ``run_seeks(rls=DSP_FORMS[form])`` gives, bit for bit
+    (the variant with ``rls_form`` set picks the same estimator).
+
+    Returns
+    -------
+    dict
+        ``{(form, seed index): SeekRun}``; empty if a run failed (the table then runs each
+        alone and counts the failure where it occurs).
+    """
+    from ..errors import RunError
+    from ..stw.many import RunSpec, run_many
+
+    keys = [
+        (form, j)
+        for form in ("square_root", "covariance", "fixed_covariance")
+        for j in range(len(seeds))
+        if j > 0 or form not in FIXED_POINT_FORMS
+    ]
+    specs = [
+        RunSpec(plant, replace(variant, rls_form=form), settings, int(seeds[j]), model)
+        for form, j in keys
+    ]
+    try:
+        with np.errstate(all="ignore"):
+            return dict(zip(keys, run_many(specs), strict=True))
+    except RunError:
+        return {}
 
 
 # --- the paper's two extensions as variants: fixed covariance and the on-line choice of d
