@@ -213,10 +213,22 @@ def test_impulse_responses_equal_lfilter():
         np.testing.assert_allclose(h[d], signal.lfilter(num[d], den[d], impulse), atol=1e-13)
 
 
-def test_drives_of_other_structure_are_refused(base):
+def test_drives_of_other_structure_share_a_batch_only_on_the_mapped_loop(base, monkeypatch):
+    """Loops of different state dimensions: padded in the batch's arrays, stepped by their own
+    maps (MappedPlantLoop); the stacked plant loop, which needs one dimension, refuses them."""
+    from adaptive_inverse.stw import batched
+    from adaptive_inverse.stw.batched import MappedPlantLoop, plant_loop
+
     other = Plant(params=base.params.__class__(mode_freq_hz=0.0), nominal=base.nominal)
-    with pytest.raises(BatchError, match="state dimension"):
-        DriveBatch.from_plants([base, other], SeekSettings(n_seeks=5), [1, 2])
+    nx, nx_other = (p.seeking().loop_ss[0].shape[0] for p in (base, other))
+    assert nx_other < nx
+    batch = DriveBatch.from_plants([base, other], SeekSettings(n_seeks=5), [1, 2])
+    assert batch.F.shape == (2, nx, nx)
+    assert not batch.F[1, nx_other:].any() and not batch.F[1, :, nx_other:].any()
+    assert isinstance(plant_loop(batch, 70), MappedPlantLoop)
+    monkeypatch.setattr(batched, "MAPPED_LOOPS", 1)
+    with pytest.raises(BatchError, match="different state dimensions"):
+        plant_loop(batch, 70)
     with pytest.raises(BatchError, match="one noise seed per drive"):
         DriveBatch.from_plants([base], SeekSettings(n_seeks=5), [1, 2])
 

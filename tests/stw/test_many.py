@@ -170,7 +170,9 @@ def test_the_mapped_loop_steps_each_drive_as_its_own_plant_loop_bit_for_bit(plan
 
     other = Plant(params=replace(plant.params, mode_freq_hz=0.9 * plant.params.mode_freq_hz))
     other = other.seeking()
-    plants = [plant.seeking(), other, plant.seeking(), other, plant.seeking()]
+    rigid = Plant(params=replace(plant.params, mode_freq_hz=0.0)).seeking()  # fewer states
+    assert rigid.loop_ss[0].shape[0] < other.loop_ss[0].shape[0]
+    plants = [plant.seeking(), other, plant.seeking(), rigid, other, plant.seeking()]
     N, rng = 70, np.random.default_rng(5)
     mapped = MappedPlantLoop(plants, N)
     alone = [PlantLoop(p, N) for p in plants]
@@ -180,5 +182,31 @@ def test_the_mapped_loop_steps_each_drive_as_its_own_plant_loop_bit_for_bit(plan
         r, v = rng.normal(size=(len(plants), N)), 1e-3 * rng.normal(size=(len(plants), N))
         want = np.stack([loop.seek(k[d], r[d], v[d]) for d, loop in enumerate(alone)])
         np.testing.assert_array_equal(mapped.seek(k, r, v), want)
-        # and the loop states carried to the next seek (which the quantised y could hide)
-        np.testing.assert_array_equal(mapped._x, np.stack([loop._x for loop in alone]))
+        # and the loop states carried to the next seek (which the quantised y could hide);
+        # a smaller loop's state is the first entries of its row, the rest stay zero
+        for d, loop in enumerate(alone):
+            np.testing.assert_array_equal(mapped._x[d, : loop._x.size], loop._x)
+            assert not mapped._x[d, loop._x.size :].any()
+
+
+def test_loops_of_other_state_dimensions_run_in_one_batch(plant, monkeypatch):
+    """Two loops that differ in state dimension (the loop suite's STW settings, a sensitivity
+    scenario's added states): one batch, each run run_seeks's bit for bit."""
+    from dataclasses import replace
+
+    from adaptive_inverse.stw import many
+
+    rigid = Plant(params=replace(plant.params, mode_freq_hz=0.0))
+    assert rigid.seeking().loop_ss[0].shape != plant.seeking().loop_ss[0].shape
+    specs = [
+        RunSpec(p, paper_variant(name), SeekSettings(n_seeks=S), seed, p.nominal_polys)
+        for p in (plant, rigid)
+        for name, seed in (("adaptive_lpf_reset", 1), ("adaptive_safe", 2))
+    ]
+    sizes = []
+    real = many._run_batch
+    monkeypatch.setattr(many, "_run_batch", lambda sp: sizes.append(len(sp)) or real(sp))
+    runs = run_many(specs)
+    assert sizes == [4]
+    for sp, run in zip(specs, runs, strict=True):
+        _assert_same_run(run_seeks(sp.plant, sp.variant, sp.settings, sp.seed, sp.model), run)

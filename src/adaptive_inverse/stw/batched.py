@@ -113,7 +113,10 @@ class DriveBatch:
     Attributes
     ----------
     F, g, h : (D, nx, nx), (D, nx), (D, nx) float
-        ``L' = h (zI - F)^-1 g`` per drive (:attr:`.plant.Plant.loop_ss`).
+        ``L' = h (zI - F)^-1 g`` per drive (:attr:`.plant.Plant.loop_ss`); drives of a
+        smaller state dimension padded with zeros to the largest ``nx`` (decoupled states
+        at rest; only :class:`BatchedPlantLoop` reads these, and it refuses mixed
+        dimensions: :func:`plant_loop`).
     gains : (D, S) float
         The encoder gain of every seek (:meth:`.plant.Plant.seek_gain`).
     noise : (D, S, N) float
@@ -166,7 +169,7 @@ class DriveBatch:
         ------
         BatchError
             If there is not one seed per drive (or no drive), or the drives differ in
-            sample time, encoder resolution or the loop's state dimension.
+            sample time or encoder resolution.
         """
         plants = [p.seeking() for p in plants]  # as run_seeks: the loop during seeks
         seeds = np.asarray(seeds, int)
@@ -174,19 +177,18 @@ class DriveBatch:
             raise BatchError(f"need one noise seed per drive, got {seeds.size} for {len(plants)}")
         dts = {p.sample_time for p in plants}
         quants = {p.params.quantisation for p in plants}
-        shapes = {p.loop_ss[0].shape for p in plants}
-        if len(dts) > 1 or len(quants) > 1 or len(shapes) > 1:
+        if len(dts) > 1 or len(quants) > 1:
             raise BatchError(
-                "the drives of a batch must share the sample time, the encoder resolution "
-                f"and the loop's state dimension; got {sorted(dts)}, {sorted(quants)}, "
-                f"{sorted(shapes)}"
+                "the drives of a batch must share the sample time and the encoder "
+                f"resolution; got {sorted(dts)}, {sorted(quants)}"
             )
         N, S = settings.kf + 1, settings.n_seeks
         tracks = settings.first_track + np.arange(S)
+        nx = max(_state_dim(p) for p in plants)
         return cls(
-            F=np.stack([p.loop_ss[0] for p in plants]),
-            g=np.stack([p.loop_ss[1] for p in plants]),
-            h=np.stack([p.loop_ss[2] for p in plants]),
+            F=np.stack([_padded_to(p.loop_ss[0], (nx, nx)) for p in plants]),
+            g=np.stack([_padded_to(p.loop_ss[1], (nx,)) for p in plants]),
+            h=np.stack([_padded_to(p.loop_ss[2], (nx,)) for p in plants]),
             gains=np.stack([p.seek_gain(tracks) for p in plants]),
             noise=np.stack(
                 [
@@ -199,6 +201,21 @@ class DriveBatch:
             seeds=seeds,
             plants=tuple(plants),
         )
+
+
+def _state_dim(plant) -> int:
+    """The state dimension of a plant's loop realisation (:attr:`.plant.Plant.loop_ss`)."""
+    return int(np.shape(plant.loop_ss[1])[0])
+
+
+def _padded_to(a, shape) -> np.ndarray:
+    """``a`` in the top-left corner of zeros of ``shape``."""
+    a = np.asarray(a, float)
+    if a.shape == shape:
+        return a
+    out = np.zeros(shape)
+    out[tuple(slice(0, n) for n in a.shape)] = a
+    return out
 
 
 class BatchedPlantLoop:
@@ -1052,8 +1069,9 @@ class MappedPlantLoop:
     Parameters
     ----------
     plants : sequence of Plant
-        Each drive's plant, as the seeks see it (:meth:`.plant.Plant.seeking`), all with the
-        same state dimension.
+        Each drive's plant, as the seeks see it (:meth:`.plant.Plant.seeking`); their loops
+        may differ in state dimension (each drive's state is the first entries of a row
+        of the largest).
     n_samples : int
         Samples per seek, ``N = kf + 1``.
     """
@@ -1068,11 +1086,9 @@ class MappedPlantLoop:
             loop.maps = shared.setdefault(key, {})
             self._loop[d] = index.setdefault(key, d)
             self.loops.append(loop)
-        nx = {loop._nx for loop in self.loops}
-        if len(nx) != 1:
-            raise BatchError(f"the drives' loops have different state dimensions {sorted(nx)}")
-        self._nx, self.N = nx.pop(), n_samples
-        self._x = np.zeros((len(plants), self._nx))  # each drive's loop state (at rest)
+        self._nx = np.array([loop._nx for loop in self.loops], int)  # each drive's
+        self.N = n_samples
+        self._x = np.zeros((len(plants), self._nx.max()))  # each drive's loop state (at rest)
 
     def _map(self, d: int, gain):
         """Drive ``d``'s loop's seek maps at ``gain`` (computed once per loop and gain)."""
@@ -1084,18 +1100,20 @@ class MappedPlantLoop:
 
     def seek(self, k: np.ndarray, r: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Measured positions (D, N) of one seek at gains ``k`` (D,), inputs ``r``, noise ``v``."""
-        nx, N = self._nx, self.N
-        u = np.empty((k.size, nx + 2 * N))
-        u[:, :nx], u[:, nx : nx + N], u[:, nx + N :] = self._x, r, v
+        N = self.N
         y = np.empty((k.size, N))
         groups = {}
         for d, key in enumerate(zip(self._loop.tolist(), k.tolist(), strict=True)):
             groups.setdefault(key, []).append(d)
         for rows in groups.values():
             mp = self._map(rows[0], k[rows[0]])
-            ur = u[rows][:, :, None]
+            nx = int(self._nx[rows[0]])
+            # [x0, r, v] of each drive as one contiguous row, as the single drive's u
+            ur = np.empty((len(rows), nx + 2 * N))
+            ur[:, :nx], ur[:, nx : nx + N], ur[:, nx + N :] = self._x[rows, :nx], r[rows], v[rows]
+            ur = ur[:, :, None]
             y[rows] = self.loops[rows[0]].plant.quantise(np.matmul(mp.out, ur)[:, :, 0])
-            self._x[rows] = np.matmul(mp.end, ur)[:, :, 0] - mp.equilibrium
+            self._x[rows, :nx] = np.matmul(mp.end, ur)[:, :, 0] - mp.equilibrium
         return y
 
 
@@ -1121,6 +1139,11 @@ def plant_loop(batch: DriveBatch, n_samples: int):
     """
     if batch.plants is not None and len({_loop_key(p) for p in batch.plants}) <= MAPPED_LOOPS:
         return MappedPlantLoop(batch.plants, n_samples)
+    if batch.plants is not None and len({_state_dim(p) for p in batch.plants}) > 1:
+        raise BatchError(
+            f"more than {MAPPED_LOOPS} distinct loops of different state dimensions "
+            f"{sorted({_state_dim(p) for p in batch.plants})}: the stacked plant loop needs one"
+        )
     return BatchedPlantLoop(batch, n_samples)
 
 

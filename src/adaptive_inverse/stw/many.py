@@ -27,7 +27,15 @@ from ..method.estimators import FixedModel
 from ..method.polynomials import theta_to_polys
 from ..method.rls import unity_gain_theta
 from ..method.structure import monitor_run
-from .batched import DriveBatch, batch_key, batch_problem, is_supervised, run_batched
+from .batched import (
+    MAPPED_LOOPS,
+    DriveBatch,
+    _loop_key,
+    batch_key,
+    batch_problem,
+    is_supervised,
+    run_batched,
+)
 from .plant import Plant
 from .seeks import (
     MAX_INVERSE_FAILURES,
@@ -94,19 +102,38 @@ def run_many(specs, max_drives: int = MAX_BATCH_DRIVES) -> list[SeekRun]:
     specs = list(specs)
     runs: list[SeekRun | None] = [None] * len(specs)
     groups: dict[tuple, list[int]] = {}
+    seeking = {}
     for k, sp in enumerate(specs):
         if batch_problem(sp.variant, sp.settings) is not None:
             runs[k] = run_seeks(sp.plant, sp.variant, sp.settings, seed=sp.seed, model=sp.model)
             continue
-        p = sp.plant.seeking()  # as the batch holds it (DriveBatch.from_plants)
-        shape = (p.sample_time, p.params.quantisation, p.loop_ss[0].shape)
-        groups.setdefault((batch_key(sp.variant, sp.settings), shape), []).append(k)
-    for ks in groups.values():
+        p = seeking[k] = sp.plant.seeking()  # as the batch holds it (DriveBatch.from_plants)
+        shared = (p.sample_time, p.params.quantisation)
+        groups.setdefault((batch_key(sp.variant, sp.settings), shared), []).append(k)
+    for ks in _by_state_dimension(groups.values(), seeking):
         for first in range(0, len(ks), max_drives):
             chunk = ks[first : first + max_drives]
             for k, run in zip(chunk, _run_batch([specs[k] for k in chunk]), strict=True):
                 runs[k] = run
     return runs
+
+
+def _by_state_dimension(groups, seeking: dict) -> list[list[int]]:
+    """The groups of spec indices, each split by its loops' state dimension where it has more
+    distinct loops than :data:`.batched.MAPPED_LOOPS` (the stacked plant loop needs one
+    dimension; drives on a few loops step each loop's own maps, whatever its dimension: the
+    loop suite's two STW settings, the sensitivity scenarios that add states)."""
+    out = []
+    for ks in groups:
+        plants = [seeking[k] for k in ks]
+        if len({_loop_key(p) for p in plants}) <= MAPPED_LOOPS:
+            out.append(list(ks))
+            continue
+        dims = {}
+        for k, p in zip(ks, plants, strict=True):
+            dims.setdefault(p.loop_ss[0].shape, []).append(k)
+        out.extend(dims.values())
+    return out
 
 
 def _run_batch(specs: list[RunSpec]) -> list[SeekRun]:
