@@ -81,6 +81,7 @@ __all__ = [
     "PER_DRIVE_VARIANT_FIELDS",
     "BatchError",
     "BatchedCommand",
+    "BatchedCovarianceRLS",
     "BatchedFixedCovarianceRLS",
     "BatchedInverse",
     "BatchedPlantLoop",
@@ -95,6 +96,7 @@ __all__ = [
     "is_supervised",
     "plant_loop",
     "run_batched",
+    "steps_mapped",
 ]
 
 #: Inverse methods :func:`batched_inverse` implements (all of
@@ -1086,7 +1088,7 @@ class MappedPlantLoop:
             loop.maps = shared.setdefault(key, {})
             self._loop[d] = index.setdefault(key, d)
             self.loops.append(loop)
-        self._nx = np.array([loop._nx for loop in self.loops], int)  # each drive's
+        self._nx = np.array([loop._nx for loop in self.loops], int)  # each drive's dimension
         self.N = n_samples
         self._x = np.zeros((len(plants), self._nx.max()))  # each drive's loop state (at rest)
 
@@ -1121,6 +1123,24 @@ def _loop_key(plant) -> tuple:
     return tuple(np.asarray(a).tobytes() for a in plant.loop_ss) + (plant.params.quantisation,)
 
 
+def steps_mapped(plants) -> bool:
+    """Whether drives on ``plants`` (as the seeks see them) step :class:`MappedPlantLoop`: at
+    most :data:`MAPPED_LOOPS` distinct loops, of any state dimensions.
+
+    Parameters
+    ----------
+    plants : iterable of Plant
+        The drives' plants (:meth:`.plant.Plant.seeking`).
+
+    Returns
+    -------
+    bool
+        True for the mapped loop (bit for bit the single drive's), False for the stacked
+        :class:`BatchedPlantLoop` (one state dimension).
+    """
+    return len({_loop_key(p) for p in plants}) <= MAPPED_LOOPS
+
+
 def plant_loop(batch: DriveBatch, n_samples: int):
     """The plant loop of a batch, picked once: :class:`MappedPlantLoop` when the batch knows its
     plants and they are at most :data:`MAPPED_LOOPS` distinct loops, else
@@ -1137,12 +1157,13 @@ def plant_loop(batch: DriveBatch, n_samples: int):
     -------
     MappedPlantLoop or BatchedPlantLoop
     """
-    if batch.plants is not None and len({_loop_key(p) for p in batch.plants}) <= MAPPED_LOOPS:
+    if batch.plants is not None and steps_mapped(batch.plants):
         return MappedPlantLoop(batch.plants, n_samples)
-    if batch.plants is not None and len({_state_dim(p) for p in batch.plants}) > 1:
+    dims = sorted({_state_dim(p) for p in batch.plants or ()})
+    if len(dims) > 1:
         raise BatchError(
-            f"more than {MAPPED_LOOPS} distinct loops of different state dimensions "
-            f"{sorted({_state_dim(p) for p in batch.plants})}: the stacked plant loop needs one"
+            f"more than {MAPPED_LOOPS} distinct loops of different state dimensions {dims}: "
+            "the stacked plant loop needs one"
         )
     return BatchedPlantLoop(batch, n_samples)
 

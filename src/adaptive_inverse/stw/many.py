@@ -28,13 +28,12 @@ from ..method.polynomials import theta_to_polys
 from ..method.rls import unity_gain_theta
 from ..method.structure import monitor_run
 from .batched import (
-    MAPPED_LOOPS,
     DriveBatch,
-    _loop_key,
     batch_key,
     batch_problem,
     is_supervised,
     run_batched,
+    steps_mapped,
 )
 from .plant import Plant
 from .seeks import (
@@ -126,7 +125,7 @@ def _by_state_dimension(groups, seeking: dict) -> list[list[int]]:
     out = []
     for ks in groups:
         plants = [seeking[k] for k in ks]
-        if len({_loop_key(p) for p in plants}) <= MAPPED_LOOPS:
+        if steps_mapped(plants):
             out.append(list(ks))
             continue
         dims = {}
