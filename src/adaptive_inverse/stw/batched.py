@@ -524,6 +524,9 @@ class BatchedCovarianceRLS(_PerDriveRLS):
 
     def _update(self, Phi, Y) -> None:
         self.theta, self.state = rls_reference_rows(self.theta, self.state, Phi, Y, self.forgetting)
+        self._record()
+
+    def _record(self) -> None:
         if self._traces is not None:  # np.trace of each drive's P, as its ReferenceRLS
             self._traces.append([float(np.trace(P)) for P in self.state])
 
@@ -533,32 +536,20 @@ class BatchedCovarianceRLS(_PerDriveRLS):
         return np.array(self._traces, float).T
 
 
-class BatchedFixedCovarianceRLS(_PerDriveRLS):
+class BatchedFixedCovarianceRLS(BatchedCovarianceRLS):
     """:class:`~adaptive_inverse.method.estimators.FixedCovarianceRLS` for ``D`` drives: up to
     its covariance-reset seek each drive's eq. (14)-(16) as that class runs it
-    (:func:`~adaptive_inverse.method.rls.rls_reference_rows`), then ``P(reset_seek,
-    k_f)`` held and eq. (14)-(15) for the drives past it at once
+    (:class:`BatchedCovarianceRLS`'s step on those drives' rows), then ``P(reset_seek, k_f)``
+    held and eq. (14)-(15) for the drives past it at once
     (:func:`~adaptive_inverse.method.rls.fixed_gain_block` on the stack, one call per distinct
     forgetting factor: the same sums as for one drive).
 
     Parameters
     ----------
-    n, m : int
-        Orders of the estimate, poles and zeros (``q = n + m + 1`` parameters, eq. 13).
-    n_drives : int
-        Number of drives ``D``.
-    p0 : float or (D,) array_like
-        ``P0 = p0 I`` (regressor units).
-    theta0 : (q,) array_like, optional
-        Initial estimate, the same for every drive; default unity gain.
-    forgetting : float or (D,) array_like
-        ``lambda`` (eq. 15-16).
+    n, m, n_drives, p0, theta0, forgetting, record, **leak
+        As :class:`BatchedCovarianceRLS`'s.
     reset_seek : int or (D,) sequence of int
         The seek whose final ``P`` is held from then on (required for every drive).
-    record : bool
-        Keep every seek's ``trace P``, for :meth:`traces`.
-    **leak
-        ``leak``, ``leak_seeks``, ``leak_start``: leakage (:class:`.seeks.Variant`).
 
     Raises
     ------
@@ -571,10 +562,7 @@ class BatchedFixedCovarianceRLS(_PerDriveRLS):
     ):
         if reset_seek is None or (np.ndim(reset_seek) and any(r is None for r in reset_seek)):
             raise ValueError("a fixed covariance needs the seek whose P it holds (reset_seek)")
-        super().__init__(n, m, n_drives, p0, theta0, forgetting, reset_seek, **leak)
-        q = n + m + 1
-        self.state = self.p0[:, None, None] * np.eye(q)
-        self._traces = [] if record else None
+        super().__init__(n, m, n_drives, p0, theta0, forgetting, reset_seek, record, **leak)
 
     def _update(self, Phi, Y) -> None:
         before = self._seek <= self.reset_seeks  # eq. (14)-(16), each drive's own products
@@ -591,13 +579,7 @@ class BatchedFixedCovarianceRLS(_PerDriveRLS):
             self.theta[rows] = fixed_gain_block(
                 self.theta[rows], self.state[rows], Phi[rows], Y[rows], float(lam)
             )
-        if self._traces is not None:
-            self._traces.append([float(np.trace(P)) for P in self.state])
-
-    def traces(self) -> np.ndarray:
-        if not self._traces:
-            return np.zeros((self.theta.shape[0], 0))
-        return np.array(self._traces, float).T
+        self._record()
 
 
 #: ``rls.form`` -> the batched estimator.
