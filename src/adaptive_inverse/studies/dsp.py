@@ -830,11 +830,13 @@ def _float64_runs(plant, variant, settings, model, seeds) -> dict:
         alone and counts the failure where it occurs).
     """
     from ..errors import RunError
+    from ..stw.batched import BATCHED_FORMS
     from ..stw.many import RunSpec, run_many
 
     keys = [
         (form, j)
-        for form in ("square_root", "covariance", "fixed_covariance")
+        for form in DSP_FORMS
+        if form in BATCHED_FORMS
         for j in range(len(seeds))
         if j > 0 or form not in FIXED_POINT_FORMS
     ]
