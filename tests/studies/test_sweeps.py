@@ -10,6 +10,7 @@ from adaptive_inverse.pipeline.validation import sweep_problems
 from adaptive_inverse.studies.sweeps import (
     override,
     point_rows,
+    sweep_comparison,
     sweep_summary,
     swept_variants,
     value_label,
@@ -162,3 +163,39 @@ def test_a_huge_sweep_value_keeps_a_short_label_and_long_labels_are_refused():
     study = {"name": "long", "key": "inverse.method", "values": ["x" * 65]}
     cfg["sweeps"]["studies"] = [study]
     assert any("65 characters" in p for p in sweep_problems(cfg))
+
+
+def _sweep_table(path, values, own_steady=10.0):
+    rows = []
+    for v in values:
+        for variant, t in (("nonadaptive", own_steady), ("adaptive_lpf_reset", own_steady - 1)):
+            rows.append(
+                {
+                    "value": v,
+                    "variant": variant,
+                    "steady_mean": t + float(v) / 100,
+                    "steady_structure_changed_percent": 5.0,
+                }
+            )
+    pd.DataFrame(rows).to_csv(path, index=False)
+
+
+def test_a_sweep_comparison_pairs_the_study_s_own_value_with_the_changed_one(tmp_path):
+    cfg = defaults()
+    cfg["sweeps"]["studies"] = [{"name": "corner", "key": "prefilter.corner_hz", "values": [50]}]
+    path = tmp_path / "corner.csv"
+    _sweep_table(path, ["100", "50"])
+    label, fixed, reset, changed = sweep_comparison(path, cfg, "corner", "50")
+    assert label == "prefilter.corner_hz = 50 (sweep corner)"
+    assert fixed == (11.0, 10.5) and reset == (10.0, 9.5) and changed == (5.0, 5.0)
+    assert sweep_comparison(path, cfg, "corner", "70") is None  # a value it did not run
+
+
+def test_a_sweep_table_left_by_another_config_is_not_measured(tmp_path):
+    # an earlier build with the default study left its table; this config runs no such sweep
+    cfg = defaults()
+    cfg["sweeps"]["studies"] = [{"name": "other", "key": "prefilter.corner_hz", "values": [50]}]
+    path = tmp_path / "corner.csv"
+    _sweep_table(path, ["100", "50"])
+    assert sweep_comparison(path, cfg, "corner", "50") is None
+    assert sweep_comparison(tmp_path / "missing.csv", cfg, "other", "50") is None

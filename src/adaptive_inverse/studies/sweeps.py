@@ -29,6 +29,7 @@ __all__ = [
     "point_rows",
     "read_point",
     "sweep_summary",
+    "sweep_comparison",
     "swept_variants",
     "value_label",
 ]
@@ -315,3 +316,57 @@ def sweep_summary(points: dict, startup_seeks: int, order=VARIANTS):
                 }
             )
     return pd.DataFrame(rows)
+
+
+def sweep_comparison(table_path, config: dict, name: str, value: str):
+    """One sweep value against the study's own value, from the sweep's table, or None.
+
+    The assumptions table (paper, Table A) asks how the steady state moves when one
+    assumption is changed to ``value``.  A sweep that ``config`` does not run is not
+    measured even if a table of that name exists: ``results/`` may hold one that an earlier
+    build with another config left behind, and its values and variants answer another
+    study's question.
+
+    Parameters
+    ----------
+    table_path : path-like
+        The sweep's table (``results/tables/sweeps/{name}.csv``, :func:`sweep_summary`).
+    config : dict
+        The build's whole config; its ``sweeps.studies`` says which sweeps it runs and the
+        swept key's section gives the study's own value.
+    name : str
+        The sweep (``sweeps.studies[].name``).
+    value : str
+        The changed value as its label (:func:`value_label`).
+
+    Returns
+    -------
+    tuple or None
+        ``(label, nonadaptive, lpf_reset, changed)``: a label naming the key, the value and
+        the sweep, then three ``(own, changed)`` pairs: the nonadaptive steady-state mean,
+        the LPF + reset variant's steady-state mean (samples) and its percentage of
+        steady-state seeks with a changed structure.  None where the config does not run
+        the sweep, the table is missing, or it lacks the own or the changed value's
+        nonadaptive row.
+    """
+    from pathlib import Path
+
+    import pandas as pd
+
+    keys = [st["key"] for st in config["sweeps"]["studies"] if st["name"] == name]
+    if not keys or not Path(table_path).exists():
+        return None
+    key = keys[0]
+    section, kname = key.split(".")
+    own = value_label(config[section][kname])
+    cell = pd.read_csv(table_path, dtype={"value": str}).set_index(["value", "variant"])
+    if (own, "nonadaptive") not in cell.index or (value, "nonadaptive") not in cell.index:
+        return None
+    t, ch = cell["steady_mean"], cell["steady_structure_changed_percent"]
+    lr = "adaptive_lpf_reset"
+    return (
+        f"{key} = {value} (sweep {name})",
+        (t[(own, "nonadaptive")], t[(value, "nonadaptive")]),
+        (t[(own, lr)], t[(value, lr)]),
+        (ch[(own, lr)], ch[(value, lr)]),
+    )
