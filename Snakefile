@@ -23,9 +23,14 @@ if not (ROOT / "src" / "adaptive_inverse").is_dir():
 # before any installed copy) for every job's script
 SRC = str(ROOT / "src")
 sys.path.insert(0, SRC)
-from adaptive_inverse.config.workflow_env import use_workflow_src  # noqa: E402
+from adaptive_inverse.config.workflow_env import (  # noqa: E402
+    compile_workflow_src,
+    use_workflow_src,
+)
 
 use_workflow_src(SRC)
+if workflow.is_main_process:  # the jobs import src/ compiled, not from source each time
+    compile_workflow_src(ROOT / "src" / "adaptive_inverse")
 from adaptive_inverse.pipeline.validation import (  # noqa: E402
     check_configfiles,
     check_consistency,

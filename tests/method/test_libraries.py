@@ -95,13 +95,11 @@ def test_the_stand_in_keeps_a_docstring_through_the_decorators_steps():
 
 #: a line that imports scipy.signal or python-control
 _DIRECT = re.compile(
-    r"^\s*(?:from\s+scipy\s+import\s+signal\b|import\s+scipy\.signal\b|from\s+scipy\.signal\b"
-    r"|import\s+control\b|from\s+control\b)",
-    re.M,
+    r"^\s*(?:from\s+scipy\b|import\s+scipy\b|import\s+control\b|from\s+control\b)", re.M
 )
 
 
-def test_no_module_imports_scipy_signal_or_control_around_the_helper():
+def test_no_module_imports_scipy_or_control_around_the_helper():
     """Outside ``if TYPE_CHECKING:`` blocks (annotations only, never run)."""
     found = []
     for path in sorted(PACKAGE.rglob("*.py")):
@@ -117,4 +115,44 @@ def test_no_module_imports_scipy_signal_or_control_around_the_helper():
     # the scan sees the helper's callers (it would miss them if the pattern were wrong)
     callers = [p for p in PACKAGE.rglob("*.py") if "scipy_signal()" in p.read_text()]
     assert len(callers) >= 4
+    linalg = [p for p in PACKAGE.rglob("*.py") if 'scipy_module("linalg' in p.read_text()]
+    assert len(linalg) >= 4
     assert inspect.getsource(libraries).count("importlib.import_module") == 3
+
+
+_TOOLS_PROBE = """
+import json, sys
+from adaptive_inverse.method import rls  # SciPy's first import: scipy.linalg, at module level
+from adaptive_inverse.method.libraries import scipy_signal
+signal = scipy_signal()
+import numpy
+loaded = [f"numpy.{t}" in sys.modules for t in ("f2py", "testing")]
+listed = [t in numpy.__all__ and t in dir(numpy) for t in ("f2py", "testing")]
+import numpy.testing
+numpy.testing.assert_array_equal(signal.lfilter([1.0], [1.0], [1.0, 2.0]), [1.0, 2.0])
+print(json.dumps({"loaded": loaded, "listed": listed, "f2py": hasattr(numpy.f2py, "run_main")}))
+"""
+
+
+def test_the_import_leaves_numpy_s_tools_unloaded_and_still_listed():
+    out = subprocess.run(
+        [sys.executable, "-c", _TOOLS_PROBE], capture_output=True, text=True, check=True
+    )
+    got = json.loads(out.stdout)
+    assert got["loaded"] == [False, False]  # SciPy's array-API layer did not import them
+    assert got["listed"] == [True, True]  # numpy lists them again after it
+    assert got["f2py"]  # and they import for whoever asks
+
+
+def test_numpy_lists_its_tools_again_when_the_import_fails(monkeypatch):
+    import numpy
+
+    listed = list(numpy.__all__)
+
+    def fail(name):
+        assert "testing" not in numpy.__all__ and "testing" not in dir(numpy)
+        raise ImportError(name)
+
+    monkeypatch.setattr(libraries.importlib, "import_module", fail)
+    assert libraries.skip_scipy_docstring_notes() is False
+    assert numpy.__all__ == listed and "testing" in dir(numpy)

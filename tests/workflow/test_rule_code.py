@@ -11,16 +11,19 @@ import pytest
 from adaptive_inverse.config.workflow_env import module_file, text_imports
 
 ROOT = Path(__file__).resolve().parents[2]
-SCRIPT = re.compile(r"^rule (\w+):.*?^    script:\n        \"\.\./scripts/(\w+\.py)\"", re.M | re.S)
+# a rule at the top level or inside an ``if`` (a rule the config may leave out)
+SCRIPT = re.compile(
+    r"^( *)rule (\w+):.*?^\1    script:\n\1        \"\.\./scripts/(\w+\.py)\"", re.M | re.S
+)
 
 
 def _rule_scripts() -> dict[str, str]:
     found = {}
     for smk in (ROOT / "workflow" / "rules").glob("*.smk"):
-        for block in re.split(r"\n(?=rule )", smk.read_text()):
+        for block in re.split(r"\n(?= *rule )", smk.read_text()):
             m = SCRIPT.search(block)
             if m:
-                found[m.group(1)] = m.group(2)
+                found[m.group(2)] = m.group(3)
     return found
 
 

@@ -17,6 +17,9 @@ ADAPTIVE_VARIANTS = [v for v in VARIANTS if v != "nonadaptive"]
 MAIN_SEED = int(config["seeks"]["seed"])
 ID_SEED = int(config["identification"]["seed"])
 FIDELITY_SEEDS = [int(s) for s in config["fidelity"]["seeds"]]
+# the fidelity seeds identified and fitted by rule fidelity_models (the main seed's are rule
+# identify's and fit_model's)
+FIDELITY_ID_SEEDS = [s for s in FIDELITY_SEEDS if s != ID_SEED]
 # the closed loop the synthetic STW is built on: an input of every rule that simulates it
 # (a relative path: the working directory's file, else the one shipped with the workflow)
 LOOP_FILE = find_loop_file(config["plant"]["model_file"], ROOT)

@@ -23,23 +23,24 @@ ALL_FIGURES = [f for stem in [*OTHER_FIGURES, *SEEK_FIGURES] for f in figure_fil
 
 wildcard_constraints:
     stem="|".join(SEEK_FIGURES) or "none",
-    diagram="|".join(DIAGRAMS),
 
 
 rule block_diagram:
-    """Fig. 1, Fig. 6 and Fig. 7, drawn from code (Fig. 7 with the model order and k_f)."""
+    """Fig. 1, Fig. 6 and Fig. 7, drawn from code (Fig. 7 with the model order and k_f), in one
+    job: each takes less than the job's start-up."""
     input:
         src("plots.figures", "io"),
     output:
-        pdf="results/figures/{diagram}.pdf",
-        png=figure_report("results/figures/{diagram}.png"),
+        pdfs=[f"results/figures/{d}.pdf" for d in DIAGRAMS],
+        pngs=[figure_report(f"results/figures/{d}.png") for d in DIAGRAMS],
     log:
-        "results/logs/figures/{diagram}.log",
+        "results/logs/figures/block_diagrams.log",
     benchmark:
-        "results/benchmarks/figures/{diagram}.tsv"
+        "results/benchmarks/figures/block_diagrams.tsv"
     params:
-        caption=caption,
-        sizes=diagram_sizes,
+        diagrams=DIAGRAMS,
+        captions={d: FIGURE[d].caption_for(config) for d in DIAGRAMS},
+        sizes={"n": config["fit"]["n_poles"], "kf": config["seeks"]["kf"]},
     script:
         "../scripts/block_diagram.py"
 

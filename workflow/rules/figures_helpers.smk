@@ -27,11 +27,4 @@ def seek_figure_kind(wildcards):
 def caption(wildcards):
     """A figure's caption from the catalogue, with the config's values filled in."""
     names = dict(wildcards.items())
-    return FIGURE[names.get("stem") or names["diagram"]].caption_for(config)
-
-
-def diagram_sizes(wildcards):
-    """The timing diagram (Fig. 7) is drawn with the model order and k_f; the others need nothing."""
-    if wildcards.diagram == "fig07_timing_diagram":
-        return {"n": config["fit"]["n_poles"], "kf": config["seeks"]["kf"]}
-    return {}
+    return FIGURE[names["stem"]].caption_for(config)

@@ -5,9 +5,10 @@ include: "identification_helpers.smk"
 
 
 rule identify:
-    """Identify the closed-loop frequency response of the synthetic STW at every track."""
+    """Identify the closed-loop frequency response of the synthetic STW at every track (the
+    main seed; the fidelity seeds' are rule fidelity_models')."""
     input:
-        src("stw.identification", "stw.plant", "io"),
+        src("pipeline.models", "stw.plant", "io"),
         loop=LOOP_FILE,
     output:
         "results/identification/seed{iseed}/frf.npz",
@@ -15,6 +16,8 @@ rule identify:
         "results/logs/identify/seed{iseed}.log",
     benchmark:
         "results/benchmarks/identify/seed{iseed}.tsv"
+    wildcard_constraints:
+        iseed=str(ID_SEED),
     params:
         plant=config["plant"],
         identification=identification_config(),

@@ -12,29 +12,29 @@ include: "report_helpers.smk"
 REPORT_TABLES = [f"results/report/tables/{stem}.html" for stem in TABLES]
 
 
-wildcard_constraints:
-    table="|".join(TABLES),
-
-
 rule report_table:
-    """One table of results/tables as an HTML page for the report."""
+    """Every table of results/tables as an HTML page for the report, in one job: each page
+    takes a fraction of a job's start-up."""
     input:
         src("pipeline.report"),
-        table="results/tables/{table}.csv",
+        tables=[f"results/tables/{stem}.csv" for stem in TABLES],
     output:
-        report(
-            "results/report/tables/{table}.html",
-            caption="../report/table.rst",
-            category="2. Tables",
-            labels=table_labels,
-        ),
+        [
+            report(
+                page,
+                caption="../report/table.rst",
+                category="2. Tables",
+                labels=table_labels(stem),
+            )
+            for stem, page in zip(TABLES, REPORT_TABLES)
+        ],
     log:
-        "results/logs/report_table/{table}.log",
+        "results/logs/report_table.log",
     benchmark:
-        "results/benchmarks/report_table/{table}.tsv"
+        "results/benchmarks/report_table.tsv"
     localrule: True
     params:
-        title=table_title,
-        caption=table_caption,
+        titles=[TABLES[stem].label for stem in TABLES],
+        captions=[TABLES[stem].caption for stem in TABLES],
     script:
         "../scripts/report_table.py"

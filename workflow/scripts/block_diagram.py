@@ -1,4 +1,4 @@
-"""Rule block_diagram: Fig. 1, Fig. 6 and Fig. 7 drawn from code."""
+"""Rule block_diagram: Fig. 1, Fig. 6 and Fig. 7 drawn from code, one job."""
 
 from adaptive_inverse.io import log_to
 from adaptive_inverse.plots import figures
@@ -11,4 +11,7 @@ with log_to(snakemake.log[0]):
         "fig06_block_diagram": figures.fig6_block_diagram,
         "fig07_timing_diagram": lambda: figures.fig7_timing_diagram(p.sizes["n"], p.sizes["kf"]),
     }
-    save_figure(draw[snakemake.wildcards.diagram](), [snakemake.output.pdf, snakemake.output.png])
+    for stem, pdf, png in zip(
+        p.diagrams, snakemake.output.pdfs, snakemake.output.pngs, strict=True
+    ):
+        save_figure(draw[stem](), [pdf, png])

@@ -15,6 +15,7 @@ from pathlib import Path
 
 __all__ = [
     "SourceFiles",
+    "compile_workflow_src",
     "module_file",
     "module_imports",
     "package_modules",
@@ -44,6 +45,37 @@ def use_workflow_src(src: str) -> None:
     """
     rest = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p and p != src]
     os.environ["PYTHONPATH"] = os.pathsep.join([src, *rest])
+
+
+def compile_workflow_src(package) -> bool:
+    """Write the bytecode of the package's modules whose ``.pyc`` is missing or stale.
+
+    Every job is a new Python process that imports the package from the workflow's ``src/``.
+    Where ``PYTHONDONTWRITEBYTECODE`` is set (as on the project's machines), or in a fresh
+    clone, no process writes the bytecode, so each job would compile every module it imports
+    from source again (about 0.2 s of a simulating job's start-up).  The main process writes
+    it once, before any job: what is current is only checked (a ``stat`` per module), and a
+    directory that cannot be written (an installed, read-only copy) is left as it is.
+
+    Parameters
+    ----------
+    package : str or Path
+        The package's directory (``src/adaptive_inverse``).
+
+    Returns
+    -------
+    bool
+        Whether every module's bytecode is current now (False for a directory that does not
+        exist).
+    """
+    import compileall
+
+    if not os.path.isdir(package):
+        return False
+    try:
+        return bool(compileall.compile_dir(str(package), quiet=2, workers=1))
+    except OSError:
+        return False
 
 
 def module_file(package: Path, mod: str) -> Path:

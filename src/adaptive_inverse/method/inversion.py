@@ -31,11 +31,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import lapack
 
 from ..errors import InversionError
 from .filtering import convolve_rows
+from .libraries import scipy_module
 from .polynomials import UNIT_CIRCLE_TOL, is_nmp, trim_leading_zeros
+
+lapack = scipy_module("linalg.lapack")
 
 __all__ = [
     "Inverse",

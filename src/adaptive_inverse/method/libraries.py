@@ -15,14 +15,33 @@ test suite) and the function keeps its own docstring, without the appended table
 functions themselves are untouched.  If SciPy's private layout differs from the one this was
 measured on (``scipy._lib._array_api.FunctionDoc``), nothing is changed and the import is
 SciPy's own.  Modules of this package import ``scipy.signal`` and ``control`` through these
-two functions, inside the functions that need them (a test checks that none does otherwise).
+two functions, inside the functions that need them, and every other SciPy subpackage through
+:func:`scipy_module` (a test checks that none does otherwise).
+
+The same import also loads two of NumPy's tool packages no job uses, ``numpy.f2py`` (the Fortran
+wrapper generator) and ``numpy.testing``: SciPy's array-API layer copies every public name of
+``numpy`` into its NumPy namespace (``array_api_compat``'s ``clone_module``), and asking for
+those names makes NumPy import them (about 0.19 s of a job's start-up).  They are left out of
+the names NumPy lists (:data:`NUMPY_TOOLS`) while that layer is imported, and listed again
+right after: ``numpy.testing`` and ``numpy.f2py`` import as before for whoever asks, and SciPy
+reaches ``testing`` through its namespace only for CuPy and PyTorch arrays.
 """
 
 from __future__ import annotations
 
 import importlib
+from contextlib import contextmanager
 
-__all__ = ["python_control", "scipy_signal", "skip_scipy_docstring_notes"]
+__all__ = [
+    "NUMPY_TOOLS",
+    "python_control",
+    "scipy_module",
+    "scipy_signal",
+    "skip_scipy_docstring_notes",
+]
+
+#: NumPy's subpackages that SciPy's array-API layer would import only to copy their names.
+NUMPY_TOOLS = ("f2py", "testing")
 
 
 class _OwnDocstring:
@@ -50,7 +69,8 @@ def skip_scipy_docstring_notes() -> bool:
         Whether SciPy's layout was the one expected (so that the step is skipped from now on).
     """
     try:
-        array_api = importlib.import_module("scipy._lib._array_api")
+        with _numpy_tools_unlisted():
+            array_api = importlib.import_module("scipy._lib._array_api")
     except ImportError:
         return False
     if getattr(array_api, "FunctionDoc", None) is _OwnDocstring:
@@ -61,10 +81,41 @@ def skip_scipy_docstring_notes() -> bool:
     return True
 
 
+@contextmanager
+def _numpy_tools_unlisted():
+    """:data:`NUMPY_TOOLS` left out of ``numpy.__all__`` and ``dir(numpy)`` inside the block."""
+    import numpy
+
+    listed, listing = numpy.__all__, numpy.__dir__
+    numpy.__all__ = [n for n in listed if n not in NUMPY_TOOLS]
+    numpy.__dir__ = lambda: [n for n in listing() if n not in NUMPY_TOOLS]
+    try:
+        yield
+    finally:
+        numpy.__all__, numpy.__dir__ = listed, listing
+
+
+def scipy_module(name: str):
+    """``scipy.<name>`` (``"linalg"``, ``"optimize"``), imported after
+    :func:`skip_scipy_docstring_notes`: whichever SciPy subpackage a job imports first, SciPy's
+    array-API layer is imported as the module's docstring says.
+
+    Parameters
+    ----------
+    name : str
+        The subpackage, dotted below ``scipy``.
+
+    Returns
+    -------
+    module
+    """
+    skip_scipy_docstring_notes()
+    return importlib.import_module(f"scipy.{name}")
+
+
 def scipy_signal():
     """``scipy.signal``, imported after :func:`skip_scipy_docstring_notes`."""
-    skip_scipy_docstring_notes()
-    return importlib.import_module("scipy.signal")
+    return scipy_module("signal")
 
 
 def python_control():

@@ -33,8 +33,12 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
-from scipy import linalg
-from scipy.linalg import lapack
+
+from .libraries import scipy_module
+
+linalg = scipy_module("linalg")
+lapack = scipy_module("linalg.lapack")
+
 
 __all__ = [
     "covariance",

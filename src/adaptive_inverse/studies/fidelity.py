@@ -171,7 +171,9 @@ def nmp_zero_distance(B_fit, B_true) -> float:
     float
         The distance in the ``z`` plane.
     """
-    from scipy.optimize import linear_sum_assignment
+    from ..method.libraries import scipy_module
+
+    linear_sum_assignment = scipy_module("optimize").linear_sum_assignment
 
     zf, zt = nmp_zeros(B_fit), nmp_zeros(B_true)
     if zf.size != zt.size:

@@ -42,11 +42,13 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.linalg import null_space
 
 from ..config.defaults import DEFAULTS
 from ..errors import FitError
+from ..method.libraries import scipy_module
 from ..method.polynomials import bandwidth_hz, dc_gain, freqresp, is_nmp, tf_polys
+
+null_space = scipy_module("linalg").null_space
 
 _F = DEFAULTS["fit"]
 
@@ -507,7 +509,7 @@ def model_comparison(result: FitResult, printed, normalised) -> dict:
         ``zero_<k>_real``/``_imag``/``_modulus`` and the same for ``pole_<k>``),
         ``fitted``, ``loop_as_written``, ``loop_used`` (floats).
     """
-    from scipy.optimize import linear_sum_assignment
+    linear_sum_assignment = scipy_module("optimize").linear_sum_assignment
 
     rows = {"quantity": [], "fitted": [], "loop_as_written": [], "loop_used": []}
 

@@ -40,12 +40,14 @@ from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy import linalg
 
 from ..config.defaults import DEFAULTS
+from ..method.libraries import scipy_module
 from ..method.polynomials import polymul, tf_polys, trim_leading_zeros
 from .loop import ClosedLoop, load_closed_loop
 from .model import DEFAULT_MODEL_FILE
+
+linalg = scipy_module("linalg")
 
 if TYPE_CHECKING:  # python-control only where a TransferFunction is returned
     import control
