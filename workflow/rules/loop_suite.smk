@@ -22,7 +22,6 @@ LOOP_SUITE_CHECK = "results/tables/loop_suite_check.csv"
 
 wildcard_constraints:
     suite_loop="|".join(SUITE_NAMES) or "none",
-    corner="|".join(SUITE_CORNERS) or "none",
 
 
 rule loop_suite_loop:
@@ -42,20 +41,21 @@ rule loop_suite_loop:
 
 
 rule loop_suite_run:
-    """Every seed and variant of the suite on one loop at one prefilter corner, without and
-    with the STW effects: one batch of drives, one table per STW setting (both settings read
-    the same config, so one job reruns exactly when either would)."""
+    """Every seed and variant of the suite on one loop at every prefilter corner, without and
+    with the STW effects: one batch of drives, one table per corner and STW setting (all of
+    them read the same config, so one job reruns exactly when any would)."""
     input:
         unpack(suite_run_inputs),
     output:
         expand(
-            "results/loop_suite/runs/{{suite_loop}}/{stw}/{{corner}}.csv",
+            "results/loop_suite/runs/{{suite_loop}}/{stw}/{corner}.csv",
+            corner=SUITE_CORNERS,
             stw=SUITE_STW,
         ),
     log:
-        "results/logs/loop_suite/runs/{suite_loop}/{corner}.log",
+        "results/logs/loop_suite/runs/{suite_loop}.log",
     benchmark:
-        "results/benchmarks/loop_suite/runs/{suite_loop}/{corner}.tsv"
+        "results/benchmarks/loop_suite/runs/{suite_loop}.tsv"
     params:
         cfg=suite_run_params,
     script:

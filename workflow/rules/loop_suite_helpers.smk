@@ -25,13 +25,13 @@ def suite_run_inputs(wildcards):
 
 def suite_run_params(wildcards):
     """What one loop's runs depend on: the run sections, the entry's fit keys, the seeds,
-    the variants, the STW settings, the prefilter corner and the start-up length."""
+    the variants, the STW settings, the prefilter corners and the start-up length."""
     return {
         "base": sections(*SUITE_RUN_SECTIONS),
         "fit": SUITE_LOOPS[wildcards.suite_loop].fit,
         "seeds": SUITE["seeds"],
         "variants": SUITE["variants"],
         "stw_effects": [bool(on) for on in SUITE["stw_effects"]],
-        "corner": SUITE_CORNERS[wildcards.corner],
+        "corners": list(SUITE_CORNERS.values()),
         "startup_seeks": config["sweeps"]["startup_seeks"],
     }

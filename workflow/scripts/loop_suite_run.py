@@ -1,10 +1,10 @@
-"""Rule loop_suite_run: every seed and variant of the suite on one loop and one prefilter
-corner, without and with the STW effects (one batch), one table per STW setting."""
+"""Rule loop_suite_run: every seed and variant of the suite on one loop at every prefilter
+corner, without and with the STW effects (one batch), one table per corner and STW setting."""
 
 import pandas as pd
 
 from adaptive_inverse.io import log_to, save_csv
-from adaptive_inverse.pipeline.loop_suite import STW_NAMES, SuiteLoop, run_loop
+from adaptive_inverse.pipeline.loop_suite import STW_NAMES, SuiteLoop, corner_label, run_loop
 
 p = snakemake.params.cfg
 name = snakemake.wildcards.suite_loop
@@ -19,9 +19,13 @@ with log_to(snakemake.log[0]) as log:
         p["variants"],
         int(p["startup_seeks"]),
         log=log.info,
-        corner=p["corner"],
+        corner=p["corners"],
     )
-    # the outputs in the order of the settings (the rule's expand over the same list), each
-    # table of its own rows only (its columns' types its own)
-    for on, path in zip(p["stw_effects"], snakemake.output, strict=True):
-        save_csv(path, pd.DataFrame([r for r in rows if r["stw_effects"] == STW_NAMES[on]]))
+    # the outputs in the rule's order (its expand: corner, then STW setting), each table of
+    # its own rows only (its columns' types its own)
+    cases = [(corner_label(c), STW_NAMES[on]) for c in p["corners"] for on in p["stw_effects"]]
+    for (corner, stw), path in zip(cases, snakemake.output, strict=True):
+        save_csv(
+            path,
+            pd.DataFrame([r for r in rows if r["corner"] == corner and r["stw_effects"] == stw]),
+        )

@@ -505,13 +505,14 @@ def run_loop(
     log : callable, optional
         Called with one line per seed and variant (steady mean, censored seeks, changed
         structure); None logs nothing.
-    corner : str or float
-        A ``loop_suite.corners`` entry (:func:`suite_config`).
+    corner : str, float or list
+        A ``loop_suite.corners`` entry (:func:`suite_config`), or several (the rows of each in
+        turn, every corner's runs in the same batch).
 
     Returns
     -------
     list of dict
-        One row per seed and variant, labelled ``loop``, ``stw_effects``
+        One row per corner, STW setting, seed and variant, labelled ``loop``, ``stw_effects``
         (:data:`STW_NAMES`), ``corner`` (:func:`corner_label`), ``corner_hz`` (the corner
         run, Hz), ``seed`` and ``structural_mode`` (``on``/``off``).
 
@@ -530,25 +531,29 @@ def run_loop(
 
     closed = load_closed_loop(loop_file, normalise_dc=base["plant"]["normalise_dc"])
     settings_stw = [bool(stw_effects)] if isinstance(stw_effects, bool) else list(stw_effects)
+    corners = list(corner) if isinstance(corner, list | tuple) else [corner]
     seeds = [int(s) for s in seeds]
     cfgs, wheres, cases = [], [], []
-    for stw in settings_stw:  # every setting's and seed's config checked before any work
-        for seed in seeds:
-            cfg = suite_config(base, loop_file, closed, stw, seed, loop.fit, corner)
-            where = (
-                f"loop suite: {loop.name}, {STW_NAMES[stw]}, corner "
-                f"{corner_label(corner)}, seed {seed}"
-            )
-            problems = cross_problems(cfg, closed)
-            if problems:
-                raise ConfigError(f"{where}: invalid configuration:\n  " + "\n  ".join(problems))
-            cfgs.append(cfg)
-            wheres.append(where)
-            cases.append((stw, seed))
+    for at in corners:  # every corner's, setting's and seed's config checked before any work
+        for stw in settings_stw:
+            for seed in seeds:
+                cfg = suite_config(base, loop_file, closed, stw, seed, loop.fit, at)
+                where = (
+                    f"loop suite: {loop.name}, {STW_NAMES[stw]}, corner "
+                    f"{corner_label(at)}, seed {seed}"
+                )
+                problems = cross_problems(cfg, closed)
+                if problems:
+                    raise ConfigError(
+                        f"{where}: invalid configuration:\n  " + "\n  ".join(problems)
+                    )
+                cfgs.append(cfg)
+                wheres.append(where)
+                cases.append((at, stw, seed))
     # all the runs as one batch of drives (each config's study as run_resolved runs it)
     studies = run_resolved_many(cfgs, loop_file, list(variants), wheres=wheres)
     rows = []
-    for (stw, seed), study in zip(cases, studies, strict=True):
+    for (at, stw, seed), study in zip(cases, studies, strict=True):
         settings = settings_from_params(step_params.settings_params(study.config))
         ideal = ideal_settling_time(study.fit.B, study.fit.A, settings)
         mode_off = stw and study.config["plant"]["mode_freq_hz"] == 0.0
@@ -560,7 +565,7 @@ def run_loop(
                     ideal,
                     loop=loop.name,
                     stw_effects=STW_NAMES[stw],
-                    corner=corner_label(corner),
+                    corner=corner_label(at),
                     corner_hz=float(study.config["prefilter"]["corner_hz"]),
                     seed=int(seed),
                     structural_mode="off" if (mode_off or not stw) else "on",
