@@ -119,3 +119,34 @@ def test_the_online_d_count_is_a_direct_form_cascade_per_candidate(eq10):
     piece = dsp.online_d_cost(n, m, N - 1, 2, m_n, 0)
     cascade = (m + 1) * (n + 1) + (n + 1) * inv.den.size
     assert piece.macs == ops.mac + cascade
+
+
+def test_every_d_on_one_impulse_response_is_each_d_alone(eq10):
+    """predicted_settling computes the filter's impulse response once and every d's response
+    on it, stacked: the same numbers, bit for bit, as each d's response computed alone."""
+    from adaptive_inverse.method.filtering import (
+        command_steps,
+        convolve_rows,
+        impulse_responses,
+        step_contributions,
+        step_responses,
+    )
+
+    B, A = eq10
+    rng = np.random.default_rng(3)
+    Bs = B[None] * (1 + 0.05 * rng.standard_normal((4, B.size)))
+    As = np.tile(A, (4, 1))
+    invs = [taylor_inverse(b, A, 1) for b in Bs]
+    num, den = np.array([i.num for i in invs]), np.array([i.den for i in invs])
+    N, w, ds = 50, 0.05, [2, 3, 4, 6]
+    bn, an = model_in_delay_form(Bs, As)
+    cn, cd = convolve_rows(bn, num), convolve_rows(an, den)
+    h = impulse_responses(cn, cd, N)
+    for d in ds:
+        steps = command_steps(d, N)
+        assert np.array_equal(step_responses(h, steps), step_contributions(cn, cd, steps, N))
+    alone = np.empty((4, len(ds)), int)
+    for j, d in enumerate(ds):
+        st = settling_time(step_contributions(cn, cd, command_steps(d, N), N), 1.0, w)
+        alone[:, j] = np.where(st.censored, N, st.samples)
+    assert np.array_equal(predicted_settling(Bs, As, num, den, ds, N, w), alone)

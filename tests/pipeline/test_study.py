@@ -161,3 +161,36 @@ def test_cli_tables_naming_a_file_is_refused_before_the_study(tmp_path, capsys):
     target.write_text("a file")
     assert cli_main(["run", "--variant", "nonadaptive", "--tables", str(target), "--quiet"]) == 2
     assert "exists and is not a directory" in capsys.readouterr().err
+
+
+def _fields(run):
+    return {k: v for k, v in vars(run).items() if isinstance(v, np.ndarray)}
+
+
+def test_configs_that_differ_where_a_step_does_not_read_share_its_work():
+    """run_resolved_many: two configs that differ in the prefilter corner only (the loop
+    suite's corners) are identified and fitted once, and their nonadaptive runs (which do not
+    read the corner) run once; every study's numbers are those of its config run alone."""
+    from adaptive_inverse.pipeline.study import run_resolved, run_resolved_many
+    from adaptive_inverse.stw.loop import PACKAGE_DATA
+
+    loop = PACKAGE_DATA / "paper_model.json"
+    a = load_config(SMALL)
+    b = load_config({**SMALL, "prefilter": {"corner_hz": 80.0}})
+    variants = ["nonadaptive", "adaptive_lpf"]
+    said = []
+    both = run_resolved_many([a, b], loop, variants, progress=said.append)
+    assert sum(line.startswith("identified") for line in said) == 1
+    assert both[0].fit is both[1].fit
+    assert both[0].runs["nonadaptive"] is both[1].runs["nonadaptive"]
+    assert both[0].runs["adaptive_lpf"] is not both[1].runs["adaptive_lpf"]
+    for cfg, study in zip([a, b], both, strict=True):
+        alone = run_resolved(cfg, loop, variants)
+        assert np.array_equal(alone.fit.B, study.fit.B)
+        for name in variants:
+            got, want = _fields(study.runs[name]), _fields(alone.runs[name])
+            assert got.keys() == want.keys()
+            for k in want:
+                assert np.array_equal(got[k], want[k], equal_nan=True), (name, k)
+    # a corner the adaptive run reads: its numbers differ between the two
+    assert not np.array_equal(both[0].runs["adaptive_lpf"].y, both[1].runs["adaptive_lpf"].y)

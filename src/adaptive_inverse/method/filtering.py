@@ -27,6 +27,7 @@ __all__ = [
     "convolve_rows",
     "impulse_responses",
     "step_contributions",
+    "step_responses",
     "trajectory_steps",
 ]
 
@@ -185,7 +186,27 @@ def step_contributions(num: np.ndarray, den: np.ndarray, steps, K: int) -> np.nd
     ndarray, shape (D, K)
         Each filter's response to the command, ``lfilter(num, den, y_d)`` to round-off.
     """
-    h = impulse_responses(num, den, K)
+    return step_responses(impulse_responses(num, den, K), steps)
+
+
+def step_responses(h: np.ndarray, steps) -> np.ndarray:
+    """The responses (D, K) of filters with impulse responses ``h`` (D, K) to the command
+    whose increments are ``steps``: :func:`step_contributions` after its
+    :func:`impulse_responses`, for a caller that tries several commands on the same filters.
+
+    Parameters
+    ----------
+    h : ndarray, shape (D, K)
+        The filters' impulse responses (:func:`impulse_responses`).
+    steps : iterable of (int, float)
+        The command's increments ``(k, y_d(k) - y_d(k-1))``, each with ``0 <= k < K``.
+
+    Returns
+    -------
+    ndarray, shape (D, K)
+        Each filter's response to the command.
+    """
+    K = h.shape[1]
     g = np.zeros_like(h)
     for lag, step in steps:
         g[:, lag:] += step * h[:, : K - lag]

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .filtering import command_steps, convolve_rows, step_contributions
+from .filtering import command_steps, convolve_rows, impulse_responses, step_responses
 from .settling import settling_time
 
 __all__ = ["choose_d", "model_in_delay_form", "predicted_settling"]
@@ -96,10 +96,11 @@ def predicted_settling(B, A, num, den, d_values, N: int, window: float) -> np.nd
         L = max(cn.shape[1], cd.shape[1])  # the filter's coefficients, both of length L
         cn = np.pad(cn, ((0, 0), (0, L - cn.shape[1])))
         cd = np.pad(cd, ((0, 0), (0, L - cd.shape[1])))
-        for j, d in enumerate(d_values):
-            y = step_contributions(cn, cd, command_steps(int(d), N), N)
-            st = settling_time(y, 1.0, window)
-            out[rows, j] = np.where(st.censored, N, st.samples)
+        h = impulse_responses(cn, cd, N)  # the same filter for every d: computed once
+        # every d's predictions stacked (row by row, the same numbers as one d at a time)
+        y = np.concatenate([step_responses(h, command_steps(int(d), N)) for d in d_values])
+        st = settling_time(y, 1.0, window)
+        out[rows] = np.where(st.censored, N, st.samples).reshape(len(d_values), -1).T
     return out
 
 

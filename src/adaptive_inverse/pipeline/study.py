@@ -19,6 +19,7 @@ and the figures and paper stay the workflow's.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -271,10 +272,19 @@ def run_resolved(cfg: dict, loop_file, variants, progress=None, where: str | Non
     return run_resolved_many([cfg], loop_file, variants, progress, [where])[0]
 
 
+def _same_work(*parts) -> str:
+    """A key equal for the same inputs of a step (plain config values, in any key order)."""
+    return json.dumps(parts, sort_keys=True, default=repr)
+
+
 def run_resolved_many(cfgs, loop_file, variants, progress=None, wheres=None) -> list[Study]:
-    """:func:`run_resolved` on several configs of one loop (the loop suite's seeds): each
-    identified and fitted, then every config's runs at once
+    """:func:`run_resolved` on several configs of one loop (the loop suite's seeds and
+    corners): each identified and fitted, then every config's runs at once
     (:func:`~adaptive_inverse.stw.many.run_many`, the same runs as one config at a time).
+    Configs with the same plant, identification, seed and fit share one identification and
+    fit, and a variant whose run params (:func:`~adaptive_inverse.config.params.seek_params`)
+    and noise seed are another config's, on the same fit, shares that run: the same work gives
+    the same numbers, so it is done once.
 
     Parameters
     ----------
@@ -310,34 +320,44 @@ def run_resolved_many(cfgs, loop_file, variants, progress=None, wheres=None) -> 
             raise ConfigError("invalid variants:\n  " + "\n  ".join(problems))
     say = progress or (lambda text: None)
 
-    studies, specs = [], []
+    # configs that differ only where the identification and the fit do not read (the loop
+    # suite's prefilter corners) share them, and runs whose params are the same (a variant
+    # that does not read the corner) are run once: the same computation gives the same bits
+    fitted, studies, keys, specs = {}, [], [], {}
     for cfg, where in zip(cfgs, wheres, strict=True):
-        plant = plant_from_config(cfg["plant"], loop_file)
-        frf = identify_from_config(
-            plant, step_params.identification_params(cfg), int(cfg["identification"]["seed"])
-        )
-        say(f"identified {frf.tracks.size} tracks on {frf.freqs_hz.size} lines")
-        fit = fit_from_config(
-            frf.freqs_hz,
-            frf.H,
-            frf.variance,
-            cfg["fit"],
-            plant.sample_time,
-            loop=plant.nominal,
-            where=where or f"identification seed {cfg['identification']['seed']}",
-        )
-        say(f"fit converged in {fit.iterations} iterations")
-        studies.append(Study(config=cfg, loop_file=str(loop_file), frf=frf, fit=fit))
-        seed = int(cfg["seeks"]["seed"])
-        for name in variants:
-            run_plant, settings, variant = run_setup_from_config(
-                step_params.seek_params(cfg, name), loop_file
+        identification = step_params.identification_params(cfg)
+        seed = int(cfg["identification"]["seed"])
+        fit_key = _same_work(cfg["plant"], identification, seed, cfg["fit"])
+        if fit_key not in fitted:
+            plant = plant_from_config(cfg["plant"], loop_file)
+            frf = identify_from_config(plant, identification, seed)
+            say(f"identified {frf.tracks.size} tracks on {frf.freqs_hz.size} lines")
+            fit = fit_from_config(
+                frf.freqs_hz,
+                frf.H,
+                frf.variance,
+                cfg["fit"],
+                plant.sample_time,
+                loop=plant.nominal,
+                where=where or f"identification seed {seed}",
             )
-            specs.append(RunSpec(run_plant, variant, settings, seed, (fit.B, fit.A)))
-    runs = iter(run_many(specs))
+            say(f"fit converged in {fit.iterations} iterations")
+            fitted[fit_key] = (frf, fit)
+        frf, fit = fitted[fit_key]
+        studies.append(Study(config=cfg, loop_file=str(loop_file), frf=frf, fit=fit))
+        noise = int(cfg["seeks"]["seed"])
+        for name in variants:
+            params = step_params.seek_params(cfg, name)
+            key = _same_work(params, noise, fit_key)
+            keys.append(key)
+            if key not in specs:
+                run_plant, settings, variant = run_setup_from_config(params, loop_file)
+                specs[key] = RunSpec(run_plant, variant, settings, noise, (fit.B, fit.A))
+    done = dict(zip(specs, run_many(list(specs.values())), strict=True))
+    runs = iter(keys)
     for study in studies:
         for name in variants:
-            study.runs[name] = next(runs)
+            study.runs[name] = done[next(runs)]
             ts = study.runs[name].settling
             say(f"{name}: t_s mean {ts.mean():.3f} over {ts.size} seeks")
     return studies
