@@ -30,6 +30,7 @@ reaches ``testing`` through its namespace only for CuPy and PyTorch arrays.
 from __future__ import annotations
 
 import importlib
+import sys
 from contextlib import contextmanager
 
 __all__ = [
@@ -68,6 +69,9 @@ def skip_scipy_docstring_notes() -> bool:
     bool
         Whether SciPy's layout was the one expected (so that the step is skipped from now on).
     """
+    array_api = sys.modules.get("scipy._lib._array_api")
+    if array_api is not None and getattr(array_api, "FunctionDoc", None) is _OwnDocstring:
+        return True  # done before (the functions below call it on every import they make)
     try:
         with _numpy_tools_unlisted():
             array_api = importlib.import_module("scipy._lib._array_api")
