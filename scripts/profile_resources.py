@@ -28,7 +28,7 @@ def benchmark_patterns(rules_dir: Path) -> dict[str, re.Pattern]:
     out = {}
     for smk in sorted(rules_dir.glob("*.smk")):
         text = smk.read_text()
-        for m in re.finditer(r"^rule (\w+):\n(.*?)(?=^rule |\Z)", text, re.M | re.S):
+        for m in re.finditer(r"^ *rule (\w+):\n(.*?)(?=^ *rule |\Z)", text, re.M | re.S):
             b = re.search(r"^\s+benchmark:\n\s+\"([^\"]+)\"", m.group(2), re.M)
             if b:
                 parts = re.split(r"(\{[^}]+\})", b.group(1))

@@ -21,7 +21,8 @@ default-resources:
   # slurm_account: your_account
   # slurm_partition: your_partition
 # Sub-second work is not worth a cluster job: config_used and report_table are local
-# rules of the workflow; identification and its fit run as one job per seed, the small
+# rules of the workflow; the main seed's identification and its fit run as one job (the
+# fidelity seeds' are one rule, fidelity_models), the small
 # table steps two to a job, and so do the few-second runs (sweep points, sensitivity runs,
 # population chunks): each cluster job also pays a Snakemake start inside it.
 groups:
@@ -50,6 +51,9 @@ set-resources:
     runtime: 5
     mem_mb: 1000
   fidelity:
+    runtime: 5
+    mem_mb: 1000
+  fidelity_models:
     runtime: 5
     mem_mb: 1000
   fidelity_runs_nonadaptive:
