@@ -153,6 +153,8 @@ def test_numpy_lists_its_tools_again_when_the_import_fails(monkeypatch):
         assert "testing" not in numpy.__all__ and "testing" not in dir(numpy)
         raise ImportError(name)
 
+    # as in a process where SciPy is not imported yet (the suite has imported it before)
+    monkeypatch.delitem(sys.modules, "scipy._lib._array_api", raising=False)
     monkeypatch.setattr(libraries.importlib, "import_module", fail)
     assert libraries.skip_scipy_docstring_notes() is False
     assert numpy.__all__ == listed and "testing" in dir(numpy)
