@@ -26,5 +26,4 @@ def seek_figure_kind(wildcards):
 
 def caption(wildcards):
     """A figure's caption from the catalogue, with the config's values filled in."""
-    names = dict(wildcards.items())
-    return FIGURE[names["stem"]].caption_for(config)
+    return FIGURE[wildcards.stem].caption_for(config)

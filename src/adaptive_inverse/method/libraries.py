@@ -70,13 +70,12 @@ def skip_scipy_docstring_notes() -> bool:
         Whether SciPy's layout was the one expected (so that the step is skipped from now on).
     """
     array_api = sys.modules.get("scipy._lib._array_api")
-    if array_api is not None and getattr(array_api, "FunctionDoc", None) is _OwnDocstring:
-        return True  # done before (the functions below call it on every import they make)
-    try:
-        with _numpy_tools_unlisted():
-            array_api = importlib.import_module("scipy._lib._array_api")
-    except ImportError:
-        return False
+    if array_api is None:  # the first SciPy import of this process (called on every import)
+        try:
+            with _numpy_tools_unlisted():
+                array_api = importlib.import_module("scipy._lib._array_api")
+        except ImportError:
+            return False
     if getattr(array_api, "FunctionDoc", None) is _OwnDocstring:
         return True
     if not (hasattr(array_api, "FunctionDoc") and hasattr(array_api, "xp_capabilities")):

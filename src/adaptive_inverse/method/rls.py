@@ -37,7 +37,7 @@ import numpy as np
 from .libraries import scipy_module
 
 linalg = scipy_module("linalg")
-lapack = scipy_module("linalg.lapack")
+lapack = linalg.lapack
 
 
 __all__ = [

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import logging
 
-from ..io import FRF_MEMBERS, load_npz, save_csv, save_json
+from ..io import FRF_MEMBERS, load_npz, save_csv, save_json, save_npz
 from ..stw.fitting import fit_from_config, fit_report, model_comparison
 from ..stw.identification import identify_from_config
 from ..stw.loop import load_closed_loop
@@ -40,8 +40,6 @@ def identify(plant, identification: dict, seed: int, out) -> None:
     out : path-like
         The ``frf.npz`` written: ``tracks``, ``freqs_hz``, ``H``, ``variance``, ``dt``.
     """
-    from ..io import save_npz
-
     loop = plant.nominal
     _LOG.info(
         "seed %d: loop %s: %d poles, %d zeros, T = %g s; DC gain %.6g as written%s",
