@@ -289,3 +289,59 @@ def test_a_factory_runs_as_the_seek_loops_estimator_with_its_words():
     # seek 1: the same data and float64 RLS; from seek 2 the inverse's stored words change r
     np.testing.assert_array_equal(run.theta[:1], ref.theta[:1])
     assert 0 < np.abs(run.theta[1:] - ref.theta[1:]).max() < 1e-2
+
+
+def _random_kernel_case(rng, word, p):
+    """Binary points drawn so that every shift of the kernel takes each of its paths (right
+    by more than 62 bits, by 17..62, by exactly 16, by 1..15, none, left), with rows that
+    saturate and covariances that stop being positive definite (lost updates)."""
+    hi = word.word_bits - 1
+    f = {k: int(rng.integers(-4, hi + 8)) for k in fp.QUANTITIES}
+    f["theta"] = int(rng.integers(0, hi + 1))
+    f["rec"] = int(rng.integers(-20, 30))
+    f["den"] = int(rng.integers(-8, 30))
+    scale = 2 ** int(rng.integers(2, hi))
+    theta = rng.integers(-scale, scale, p)
+    A = rng.integers(-scale, scale, (p, p))
+    P = np.clip((A + A.T) // 2, word.lo, word.hi) if rng.random() < 0.3 else np.eye(p, dtype=int)
+    P = P * (1 if P.max() > 1 else int(rng.integers(1, scale)))
+    N = int(rng.integers(1, 30))
+    Phi = words(rng, (N, p), word, extremes=rng.random() < 0.5) // 2 ** int(rng.integers(0, hi))
+    Y = words(rng, N, word, extremes=False) // 2 ** int(rng.integers(0, hi))
+    return f, theta.astype(np.int64), P.astype(np.int64), Phi.astype(np.int64), Y.astype(np.int64)
+
+
+@pytest.mark.parametrize("word", ["q15", "q23", "q31"])
+@pytest.mark.parametrize("forgetting", [1.0, 0.98])
+def test_the_compiled_block_is_the_numpy_kernel_word_for_word_and_count_for_count(word, forgetting):
+    """Defining property of :mod:`~adaptive_inverse.method.fixed_point_compiled`: the same
+    words, saturations and lost updates as :meth:`FixedPointKernel.sample` row by row (P
+    updated) and as the numpy held block (P held), on binary points that drive every shift
+    path, saturating rows and non-positive denominators."""
+    from adaptive_inverse.method.fixed_point_compiled import available
+
+    assert available()
+    word = fp.WORDS[word]
+    rng = np.random.default_rng(17 + word.word_bits)
+    seen = {"saturations": 0, "lost": 0, "compiled": 0}
+    for case in range(60):
+        p = int(rng.integers(1, 14))
+        f, theta, P, Phi, Y = _random_kernel_case(rng, word, p)
+        for hold in (False, True):
+            fast = fp.FixedPointKernel(word, f, forgetting)
+            slow = fp.FixedPointKernel(word, f, forgetting, compiled=False)
+            if hold:
+                got = fast.held_block(theta, P, Phi, Y)
+                want = slow.held_block(theta, P, Phi, Y)
+                assert got.tolist() == want.tolist(), case
+            else:
+                got = fast.block(theta, P, Phi, Y)
+                want = slow.block(theta, P, Phi, Y)
+                assert got[0].tolist() == want[0].tolist(), case
+                assert got[1].tolist() == want[1].tolist(), case
+            assert (fast.sat.count, fast.lost) == (slow.sat.count, slow.lost), case
+            seen["saturations"] += slow.sat.count > 0
+            seen["lost"] += slow.lost > 0
+            seen["compiled"] += fast._compiled(theta, P, Phi[:0], Y[:0], not hold) is not None
+    # the cases did exercise what they are for
+    assert seen["saturations"] > 20 and seen["lost"] > 5 and seen["compiled"] > 60, seen

@@ -536,6 +536,10 @@ class FixedPointKernel:
     forgetting : float
         ``lambda`` of eq. (15)-(16), stored in the denominator's format (and ``1 / lambda``,
         for ``lambda != 1``, in its own).
+    compiled : bool
+        Run :meth:`block` and :meth:`held_block` through the compiled kernel
+        (:mod:`.fixed_point_compiled`: the same words and counts, some hundred times faster);
+        false: the numpy rows (:meth:`sample`), the reference it is tested against.
 
     Attributes
     ----------
@@ -551,7 +555,10 @@ class FixedPointKernel:
         ``0 .. word_bits - 1``.
     """
 
-    def __init__(self, word: WordFormat, frac: dict, forgetting: float = 1.0):
+    def __init__(
+        self, word: WordFormat, frac: dict, forgetting: float = 1.0, compiled: bool = True
+    ):
+        self.compiled = bool(compiled)
         missing = set(QUANTITIES) - set(frac)
         if missing:
             raise FixedPointError(f"no binary point for {sorted(missing)}")
@@ -634,9 +641,30 @@ class FixedPointKernel:
         theta, P : ndarray of int64
             After the seek.
         """
+        done = self._compiled(theta, P, Phi, Y, update_p=True)
+        if done is not None:
+            return done
         for phi, y in zip(Phi, Y, strict=True):
             theta, P = self.sample(theta, P, phi, y, hold=False)
         return theta, P
+
+    def _compiled(self, theta, P, Phi, Y, update_p: bool):
+        """The rows through :func:`.fixed_point_compiled.compiled_block` (the same words and
+        counts as :meth:`sample` row by row), its counts added to ``sat`` and ``lost``; None
+        where it does not apply (or ``compiled`` is false): the numpy rows then run."""
+        if not self.compiled:
+            return None
+        from .fixed_point_compiled import compiled_block
+
+        done = compiled_block(
+            theta, P, Phi, Y, self.f, self.lam, self.inv_lam, self.f_lam, self.word, update_p
+        )
+        if done is None:
+            return None
+        theta, P, saturations, lost = done
+        self.sat.count += saturations
+        self.lost += lost
+        return theta if not update_p else (theta, P)
 
     def held_block(self, theta, P, Phi, Y):
         """Eq. (14)-(15) with ``P`` held over one seek's rows: the gains depend on ``phi`` and
@@ -659,6 +687,9 @@ class FixedPointKernel:
         ndarray of int64, shape (q,)
             The estimate's words after the seek.
         """
+        done = self._compiled(theta, P, Phi, Y, update_p=False)
+        if done is not None:
+            return done
         f, sat = self.f, self.sat
         Phi = np.asarray(Phi, np.int64)
         Pphi = store(matvec(Phi, P), f["P"] + f["phi"] - f["Pphi"], sat)  # P symmetric

@@ -708,7 +708,8 @@ def precision_table(
     :data:`FIXED_POINT_FORMS`, each quantity's
     binary point from the float64 run of the same form on ``seeds[0]`` (its ranges recorded);
     the fixed covariance on every seed, the covariance form (its ``P`` update simulated sample by
-    sample in integers, ~8 s a run) on ``seeds[0]`` only.  A run whose estimate becomes
+    sample in integers, compiled: :mod:`~adaptive_inverse.method.fixed_point_compiled`) on
+    ``seeds[0]`` only.  A run whose estimate becomes
     non-finite stops (``RunError``): it is counted in ``runs_stopped`` with the first message,
     and the row's means are NaN.
 
