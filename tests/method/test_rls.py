@@ -147,21 +147,28 @@ def test_the_prefilter_is_the_butterworth_design_at_every_order(order, corner_hz
     assert got == pytest.approx(want, abs=1e-6)
 
 
+@pytest.mark.parametrize("compiled", [True, False])
+@pytest.mark.parametrize("q", [1, 4, 13, 20])
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("forgetting,scale", [(1.0, 1.0), (0.97, 1.0), (1.0, 1e3), (0.99, 1e3)])
-def test_the_ud_block_equals_ud_step_sample_by_sample_bit_for_bit(forgetting, scale, dtype):
-    """rls_ud's scalar path (the column recursion on Python floats, or numpy float32 scalars)
-    is ud_step's arithmetic on arrays of the same dtype."""
+def test_the_ud_block_equals_ud_step_sample_by_sample_bit_for_bit(
+    forgetting, scale, dtype, q, compiled
+):
+    """rls_ud's scalar paths -- the column recursion compiled
+    (:func:`~adaptive_inverse.method.rls_compiled.ud_rows_compiled`) and in Python (Python
+    floats, or numpy float32 scalars) -- are ud_step's arithmetic on arrays of the same dtype
+    (a fused multiply-add in the compiled loop would fail this)."""
     from adaptive_inverse.method.rls import rls_ud, ud_step
 
-    rng = np.random.default_rng(int(scale) + int(forgetting * 100))
-    q, n = 13, 43
+    rng = np.random.default_rng(int(scale) + int(forgetting * 100) + q)
+    n = 43
     U = (np.triu(rng.standard_normal((q, q)) * 0.1, 1) + np.eye(q)).astype(dtype)
     D = rng.uniform(0.1, 2.0, q).astype(dtype)
     Phi = (rng.standard_normal((n, q)) * scale).astype(dtype)
     Y = rng.standard_normal(n).astype(dtype)
     theta = rng.standard_normal(q).astype(dtype)
-    got_theta, got_UD = rls_ud(theta, np.column_stack((U, D)), Phi, Y, forgetting)
+    UD = np.column_stack((U, D))
+    got_theta, got_UD = rls_ud(theta, UD, Phi, Y, forgetting, compiled=compiled)
     for phi, y in zip(Phi, Y, strict=True):
         U, D, theta = ud_step(U, D, theta, phi, y, forgetting)
     assert got_theta.dtype == got_UD.dtype == dtype
@@ -189,6 +196,39 @@ def test_the_fixed_gain_block_is_fixed_gain_step_row_by_row_bit_for_bit(stack, d
     got = fixed_gain_block(theta, P, Phi, Y, 0.99)
     assert got.dtype == dtype
     np.testing.assert_array_equal(got, want)
+
+
+@pytest.mark.parametrize("q", [1, 3, 7, 8, 9, 13, 16, 17, 24, 40, 127, 128])
+def test_the_compiled_fixed_gain_block_is_numpys_bit_for_bit(q):
+    """Defining property of :mod:`~adaptive_inverse.method.rls_compiled`: the same float64
+    bits as numpy's fixed_gain_block, one drive and stacks, at every row length numpy's
+    pairwise sum treats differently (below 8, the unrolled blocks of 8, the rest after them),
+    on values over 40 orders of magnitude with signed zeros; more than 128 parameters are
+    declined (numpy runs)."""
+    from adaptive_inverse.method.rls import fixed_gain_block
+    from adaptive_inverse.method.rls_compiled import fixed_gain_block_compiled
+
+    rng = np.random.default_rng(q)
+    for stack in [(), (1,), (6,)]:
+        n = int(rng.integers(1, 50))
+        A = rng.standard_normal(stack + (q, q)) * np.exp(rng.uniform(-20, 20, stack + (q, q)))
+        P = A + np.swapaxes(A, -1, -2)
+        theta = rng.standard_normal(stack + (q,))
+        Phi = rng.standard_normal(stack + (n, q)) * np.exp(rng.uniform(-20, 20, stack + (n, q)))
+        Phi[..., 0, :1] = -0.0
+        Y = rng.standard_normal(stack + (n,))
+        for lam in (1.0, 0.98):
+            with np.errstate(all="ignore"):
+                want = fixed_gain_block(theta, P, Phi, Y, lam, compiled=False)
+                got = fixed_gain_block_compiled(theta, P, Phi, Y, lam)
+            assert got is not None and got.shape == want.shape
+            assert got.tobytes() == want.tobytes(), (stack, lam)
+    big = np.zeros((129, 129))
+    assert fixed_gain_block_compiled(np.zeros(129), big, np.zeros((2, 129)), np.zeros(2)) is None
+    assert (
+        fixed_gain_block_compiled(*(np.zeros(s, np.float32) for s in [3, (3, 3), (2, 3), 2]))
+        is None
+    )
 
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])

@@ -304,7 +304,7 @@ def fixed_gain_step(theta, P, phi, y, forgetting: float = 1.0):
     return theta + Pphi * (e / (forgetting + np.sum(phi * Pphi, axis=-1)))[..., None]
 
 
-def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
+def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0, compiled: bool = True):
     """Eq. (14)-(15) over a block with ``P`` held (the paper's "fixed covariance matrices",
     Section VI): :func:`fixed_gain_step` per row, no eq. (16) -- the per-sample cost drops from
     ``~1.5 p^2`` to ``p^2`` MAC (``adaptive_inverse.studies.dsp``).
@@ -322,6 +322,9 @@ def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
         The targets.
     forgetting : float
         ``lambda`` in the gain's denominator.
+    compiled : bool
+        In float64, run the rows through :func:`.rls_compiled.fixed_gain_block_compiled` (the
+        same bits: numpy's products and its summation order); false: numpy, the reference.
 
     Returns
     -------
@@ -332,6 +335,12 @@ def fixed_gain_block(theta, P, Phi, Y, forgetting: float = 1.0):
     dtype = _float_dtype(P)
     theta = np.array(theta, dtype)
     Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
+    if compiled and dtype == np.float64:
+        from .rls_compiled import fixed_gain_block_compiled
+
+        done = fixed_gain_block_compiled(theta, P, Phi, Y, forgetting)
+        if done is not None:
+            return done
     # the gains do not depend on theta: every row's P phi and denominator at once, each the
     # same elementwise products and last-axis sums as fixed_gain_step's (so the same bits)
     Pphi = np.sum(P[..., None, :, :] * Phi[..., :, None, :], axis=-1)  # (..., N, q)
@@ -392,7 +401,7 @@ def ud_step(U, D, theta, phi, y, forgetting: float = 1.0):
     return U, D, theta
 
 
-def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0):
+def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0, compiled: bool = True):
     """RLS over a block on the stacked factors ``UD = [U | D]`` (``q x (q + 1)``), one
     :func:`ud_step` per row, in ``UD``'s floating dtype.
 
@@ -409,6 +418,10 @@ def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0):
         The targets.
     forgetting : float
         Forgetting factor ``lambda`` in (0, 1].
+    compiled : bool
+        In float64 or float32, each row's scalar recursion compiled
+        (:func:`.rls_compiled.ud_rows_compiled`: the same operations, the same bits); false:
+        :func:`_ud_steps_scalar` in Python, the reference.
 
     Returns
     -------
@@ -425,7 +438,14 @@ def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0):
     Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
     if Phi.shape[0] != Y.shape[0]:
         raise ValueError(f"Phi has {Phi.shape[0]} rows, Y {Y.shape[0]} targets")
-    if dtype in (np.float64, np.float32):
+    done = None
+    if compiled and dtype in (np.float64, np.float32):
+        from .rls_compiled import ud_rows_compiled
+
+        done = ud_rows_compiled(U, D, theta, Phi, Y, forgetting)
+    if done is not None:
+        U, D, theta = done
+    elif dtype in (np.float64, np.float32):
         U, D, theta = _ud_steps_scalar(U, D, theta, Phi, Y, forgetting)
     else:
         for phi, y in zip(Phi, Y, strict=True):
