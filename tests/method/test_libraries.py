@@ -117,7 +117,9 @@ def test_no_module_imports_scipy_or_control_around_the_helper():
     assert len(callers) >= 4
     linalg = [p for p in PACKAGE.rglob("*.py") if 'scipy_module("linalg' in p.read_text()]
     assert len(linalg) >= 4
-    assert inspect.getsource(libraries).count("importlib.import_module") == 3
+    # every import the helpers make (SciPy's array-API layer, a subpackage, scipy.signal with
+    # scipy.stats deferred and its retry, the deferred name's, control)
+    assert inspect.getsource(libraries).count("importlib.import_module") == 7
 
 
 _TOOLS_PROBE = """
@@ -158,3 +160,50 @@ def test_numpy_lists_its_tools_again_when_the_import_fails(monkeypatch):
     monkeypatch.setattr(libraries.importlib, "import_module", fail)
     assert libraries.skip_scipy_docstring_notes() is False
     assert numpy.__all__ == listed and "testing" in dir(numpy)
+
+
+_STATS_PROBE = """
+import json, sys
+from adaptive_inverse.method.libraries import scipy_signal
+signal = scipy_signal()
+deferred = "scipy.stats" not in sys.modules
+from scipy.signal import _peak_finding
+q = _peak_finding.scoreatpercentile([1.0, 2.0, 3.0, 4.0], 50)  # the real one, at first call
+loaded = "scipy.stats" in sys.modules
+import scipy.stats
+print(json.dumps({"deferred": deferred, "q": q, "loaded": loaded,
+                  "real": hasattr(scipy.stats, "norm"),
+                  "same": bool(_peak_finding.scoreatpercentile([5.0, 1.0], 0) == 1.0)}))
+"""
+
+
+def test_scipy_signal_defers_scipy_stats_until_its_one_name_is_called():
+    out = subprocess.run(
+        [sys.executable, "-c", _STATS_PROBE], capture_output=True, text=True, check=True
+    )
+    got = json.loads(out.stdout)
+    assert got["deferred"]  # scipy.signal imported without scipy.stats
+    assert got["q"] == 2.5 and got["loaded"] and got["real"] and got["same"]
+
+
+def test_a_module_that_keeps_the_stand_in_makes_the_import_scipys_own(monkeypatch):
+    """A SciPy whose scipy.signal binds ``scipy.stats`` itself at import (``from scipy import
+    stats``) would keep the stand-in: the modules that import loaded are dropped and the
+    import is redone as SciPy's own."""
+    monkeypatch.delitem(sys.modules, "scipy.signal", raising=False)
+    monkeypatch.delitem(sys.modules, "scipy.stats", raising=False)
+    calls = []
+
+    def fake_import(name):
+        calls.append(name)
+        if len(calls) == 1:  # the first try: a module keeps what scipy.stats is now
+            user = types.ModuleType("scipy._keeps_stats")
+            user.stats = sys.modules["scipy.stats"]
+            sys.modules["scipy._keeps_stats"] = user
+            return user
+        return "SciPy's own"
+
+    monkeypatch.setattr(libraries.importlib, "import_module", fake_import)
+    assert libraries._import_signal("signal") == "SciPy's own"
+    assert calls == ["scipy.signal", "scipy.signal"]
+    assert "scipy._keeps_stats" not in sys.modules and "scipy.stats" not in sys.modules

@@ -25,6 +25,14 @@ those names makes NumPy import them (about 0.19 s of a job's start-up).  They ar
 the names NumPy lists (:data:`NUMPY_TOOLS`) while that layer is imported, and listed again
 right after: ``numpy.testing`` and ``numpy.f2py`` import as before for whoever asks, and SciPy
 reaches ``testing`` through its namespace only for CuPy and PyTorch arrays.
+
+``scipy.signal`` also imports ``scipy.stats`` (0.25-0.4 s more), for one name:
+``_peak_finding`` takes ``scoreatpercentile`` for ``find_peaks_cwt``, which no job calls.  While
+``scipy.signal`` is imported, ``scipy.stats`` is a stand-in (:data:`DEFERRED`) whose
+``scoreatpercentile`` imports the real ``scipy.stats`` at its first call and hands it on; the
+stand-in is removed right after, so ``import scipy.stats`` is SciPy's own for whoever asks.
+If the import fails with the stand-in (a SciPy that takes more from ``scipy.stats`` at import),
+it is retried as SciPy's own.
 """
 
 from __future__ import annotations
@@ -34,6 +42,7 @@ import sys
 from contextlib import contextmanager
 
 __all__ = [
+    "DEFERRED",
     "NUMPY_TOOLS",
     "python_control",
     "scipy_module",
@@ -43,6 +52,51 @@ __all__ = [
 
 #: NumPy's subpackages that SciPy's array-API layer would import only to copy their names.
 NUMPY_TOOLS = ("f2py", "testing")
+
+#: ``scipy.signal``'s module that imports from ``scipy.stats``, and what it takes.
+DEFERRED = {"module": "scipy.signal._peak_finding", "stats": ("scoreatpercentile",)}
+
+
+def _forwarder(name: str):
+    """``scipy.stats.<name>``, imported at the first call."""
+
+    def call(*args, **kwargs):
+        return getattr(importlib.import_module("scipy.stats"), name)(*args, **kwargs)
+
+    call.__name__ = call.__qualname__ = name
+    call.__doc__ = f"``scipy.stats.{name}``, imported at the first call."
+    return call
+
+
+def _import_signal(name: str):
+    """``scipy.<name>`` (``signal`` or below it) with ``scipy.stats`` deferred (the module's
+    docstring says why), or as SciPy's own if that fails or ``scipy.stats`` is loaded."""
+    if "scipy.stats" in sys.modules or "scipy.signal" in sys.modules:
+        return importlib.import_module(f"scipy.{name}")
+    import types
+
+    stand_in = types.ModuleType("scipy.stats", "scipy.stats, deferred: only forwarders")
+    for n in DEFERRED["stats"]:
+        setattr(stand_in, n, _forwarder(n))
+    before = set(sys.modules)
+    sys.modules["scipy.stats"] = stand_in
+    try:
+        module = importlib.import_module(f"scipy.{name}")
+        # a module that kept the stand-in itself (``from scipy import stats``) would meet it
+        # later: then the import is redone as SciPy's own
+        kept = any(
+            v is stand_in for m in set(sys.modules) - before for v in vars(sys.modules[m]).values()
+        )
+    except ImportError:
+        kept = True
+    finally:
+        if sys.modules.get("scipy.stats") is stand_in:
+            del sys.modules["scipy.stats"]
+    if not kept:
+        return module
+    for m in set(sys.modules) - before:
+        del sys.modules[m]
+    return importlib.import_module(f"scipy.{name}")
 
 
 class _OwnDocstring:
@@ -113,15 +167,19 @@ def scipy_module(name: str):
     module
     """
     skip_scipy_docstring_notes()
+    if name == "signal" or name.startswith("signal."):
+        return _import_signal(name)
     return importlib.import_module(f"scipy.{name}")
 
 
 def scipy_signal():
-    """``scipy.signal``, imported after :func:`skip_scipy_docstring_notes`."""
+    """``scipy.signal``, imported after :func:`skip_scipy_docstring_notes`, ``scipy.stats``
+    deferred."""
     return scipy_module("signal")
 
 
 def python_control():
-    """The ``control`` package, imported after :func:`skip_scipy_docstring_notes`."""
-    skip_scipy_docstring_notes()
+    """The ``control`` package, imported after :func:`skip_scipy_docstring_notes` and
+    :func:`scipy_signal` (which it imports)."""
+    scipy_signal()
     return importlib.import_module("control")
