@@ -25,12 +25,16 @@ SRC = str(ROOT / "src")
 sys.path.insert(0, SRC)
 from adaptive_inverse.config.workflow_env import (  # noqa: E402
     compile_workflow_src,
+    hash_params_without_pandas,
     use_workflow_src,
 )
+import snakemake.persistence  # noqa: E402
 
 use_workflow_src(SRC)
 if workflow.is_main_process:  # the jobs import src/ compiled, not from source each time
     compile_workflow_src(ROOT / "src" / "adaptive_inverse")
+# the params are hashed without importing pandas (0.3 s of every start) unless one is pandas's
+hash_params_without_pandas(snakemake.persistence)
 from adaptive_inverse.pipeline.validation import (  # noqa: E402
     check_configfiles,
     check_consistency,

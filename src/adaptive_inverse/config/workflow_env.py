@@ -16,6 +16,7 @@ from pathlib import Path
 __all__ = [
     "SourceFiles",
     "compile_workflow_src",
+    "hash_params_without_pandas",
     "module_file",
     "module_imports",
     "package_modules",
@@ -76,6 +77,62 @@ def compile_workflow_src(package) -> bool:
         return bool(compileall.compile_dir(str(package), quiet=2, workers=1))
     except OSError:
         return False
+
+
+def hash_params_without_pandas(persistence) -> bool:
+    """Make Snakemake serialise the rules' params without importing pandas for them.
+
+    Snakemake compares each job's params with the ones it ran with, serialising every value;
+    where pandas is installed, its serialiser imports pandas (0.3 s of every Snakemake start:
+    a no-op rerun's DAG build) to hash a ``DataFrame``, ``Series`` or ``Index`` by content, and
+    serialises anything else with its built-in serialiser.  This workflow's params are
+    plain values from the config.  The replacement gives the built-in serialiser's string
+    for every value that is not a pandas object (the same strings, so nothing recorded before
+    reruns) and hands a pandas object to Snakemake's own pandas serialiser, which then
+    imports pandas: the same result for every value, pandas imported only for a pandas param.
+
+    Parameters
+    ----------
+    persistence : module
+        ``snakemake.persistence``: each of its classes that defines the ``_serialize_param``
+        property next to the two serialisers (``_serialize_param_builtin``,
+        ``_serialize_param_pandas``) gets the replacement; another layout is left as it is.
+
+    Returns
+    -------
+    bool
+        Whether a class's serialiser was replaced (or already had been).
+    """
+    done = False
+    for cls in vars(persistence).values():
+        if not isinstance(cls, type) or cls.__module__ != persistence.__name__:
+            continue
+        current = cls.__dict__.get("_serialize_param")
+        if getattr(current, "fget", None) is _serializer:
+            done = True
+            continue
+        own = ("_serialize_param_builtin", "_serialize_param_pandas")
+        if isinstance(current, property) and all(n in cls.__dict__ for n in own):
+            cls._serialize_param = property(_serializer)
+            done = True
+    return done
+
+
+def _is_pandas(value) -> bool:
+    return type(value).__module__.partition(".")[0] == "pandas"
+
+
+def _serializer(self):
+    """``Persistence._serialize_param`` (a property returning the serialiser): the built-in
+    one, or Snakemake's pandas one for a pandas object (see
+    :func:`hash_params_without_pandas`)."""
+
+    def serialize(value):
+        if _is_pandas(value):
+            return self._serialize_param_pandas(value)
+        return self._serialize_param_builtin(value)
+
+    return serialize
 
 
 def module_file(package: Path, mod: str) -> Path:
