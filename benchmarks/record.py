@@ -19,15 +19,29 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def commit() -> str:
-    """The working tree's commit (``+dirty`` with uncommitted changes), or ``unknown``."""
+#: Where the records are: a change there (a run's record appended) does not make the tree dirty.
+RECORDS = "benchmarks/measured"
+
+
+def commit(root: Path = ROOT) -> str:
+    """The working tree's commit (``+dirty`` with uncommitted changes to tracked files other
+    than the records under :data:`RECORDS`, which a run before this one may have appended to),
+    or ``unknown``."""
     try:
         rev = subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True
+            ["git", "rev-parse", "--short", "HEAD"], cwd=root, capture_output=True, text=True
         ).stdout.strip()
         dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
-            cwd=ROOT,
+            [
+                "git",
+                "status",
+                "--porcelain",
+                "--untracked-files=no",
+                "--",
+                ".",
+                f":(exclude){RECORDS}",
+            ],
+            cwd=root,
             capture_output=True,
             text=True,
         ).stdout.strip()
