@@ -103,6 +103,7 @@ def hash_params_without_pandas(persistence) -> bool:
     bool
         Whether a class's serialiser was replaced (or already had been).
     """
+    own = ("_serialize_param_builtin", "_serialize_param_pandas")
     done = False
     for cls in vars(persistence).values():
         if not isinstance(cls, type) or cls.__module__ != persistence.__name__:
@@ -111,7 +112,6 @@ def hash_params_without_pandas(persistence) -> bool:
         if getattr(current, "fget", None) is _serializer:
             done = True
             continue
-        own = ("_serialize_param_builtin", "_serialize_param_pandas")
         if isinstance(current, property) and all(n in cls.__dict__ for n in own):
             cls._serialize_param = property(_serializer)
             done = True

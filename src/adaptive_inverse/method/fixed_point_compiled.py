@@ -37,6 +37,15 @@ def available() -> bool:
     return njit is not None
 
 
+def _clip(v, wlo, whi):
+    """``v`` saturated to ``wlo .. whi``; returns ``(word, clipped)``."""
+    if v > whi:
+        return whi, 1
+    if v < wlo:
+        return wlo, 1
+    return v, 0
+
+
 def _round_word(t, s, wlo, whi):
     """``sat(round(t / 2^s))`` for ``|t| < 2^62``, ties towards ``+inf`` (``s > 0``), exact
     left shift (``s <= 0``), saturated to ``wlo .. whi``; returns ``(word, clipped)``."""
@@ -58,11 +67,7 @@ def _round_word(t, s, wlo, whi):
             return wlo, 1
         else:
             v = t << k
-    if v > whi:
-        return whi, 1
-    if v < wlo:
-        return wlo, 1
-    return v, 0
+    return _clip(v, wlo, whi)
 
 
 def _acc_word(hi, lo, s, wlo, whi):
@@ -73,25 +78,12 @@ def _acc_word(hi, lo, s, wlo, whi):
     if s > _SPLIT:  # t_lo cannot carry past a multiple of 2^s: round t_hi by s - 16
         return _round_word(t_hi, s - _SPLIT, wlo, whi)
     if s == _SPLIT:
-        v = t_hi + ((t_lo + (1 << (_SPLIT - 1))) >> _SPLIT)
-        if v > whi:
-            return whi, 1
-        if v < wlo:
-            return wlo, 1
-        return v, 0
+        return _clip(t_hi + ((t_lo + (1 << (_SPLIT - 1))) >> _SPLIT), wlo, whi)
     if t_hi >= _TWO_45:  # |total| >= 2^61 - 2^16: saturates at any s < 16
         return whi, 1
     if t_hi <= -_TWO_45:
         return wlo, 1
     return _round_word(t_hi * (1 << _SPLIT) + t_lo, s, wlo, whi)
-
-
-def _clip(v, wlo, whi):
-    if v > whi:
-        return whi, 1
-    if v < wlo:
-        return wlo, 1
-    return v, 0
 
 
 def _block(theta, P, Phi, Y, f, lam, inv_lam, has_inv, f_lam, wlo, whi, update_p):
@@ -187,9 +179,9 @@ def _block(theta, P, Phi, Y, f, lam, inv_lam, has_inv, f_lam, wlo, whi, update_p
 
 
 if njit is not None:  # compiled at the first call, then cached beside this file
+    _clip = njit(cache=True)(_clip)
     _round_word = njit(cache=True)(_round_word)
     _acc_word = njit(cache=True)(_acc_word)
-    _clip = njit(cache=True)(_clip)
     _block = njit(cache=True)(_block)
 
 
@@ -228,8 +220,9 @@ def compiled_block(theta, P, Phi, Y, frac, lam, inv_lam, f_lam, word, update_p=T
     """
     if njit is None:
         return None
-    order = ("phi", "theta", "P", "Pphi", "den", "rec", "k", "e")
-    f = tuple(int(frac[k]) for k in order)
+    from .fixed_point import QUANTITIES  # the order _block unpacks them in
+
+    f = tuple(int(frac[k]) for k in QUANTITIES)
     theta = np.array(theta, np.int64)
     P = np.array(P, np.int64)
     if not -31 <= f[5] + f[4] <= 60 or theta.shape[0] > 256 or word.word_bits > 32:

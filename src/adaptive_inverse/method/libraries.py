@@ -53,8 +53,9 @@ __all__ = [
 #: NumPy's subpackages that SciPy's array-API layer would import only to copy their names.
 NUMPY_TOOLS = ("f2py", "testing")
 
-#: ``scipy.signal``'s module that imports from ``scipy.stats``, and what it takes.
-DEFERRED = {"module": "scipy.signal._peak_finding", "stats": ("scoreatpercentile",)}
+#: What ``scipy.signal`` takes from ``scipy.stats`` at import (``scipy.signal._peak_finding``):
+#: the stand-in's forwarders.
+DEFERRED = ("scoreatpercentile",)
 
 
 def _forwarder(name: str):
@@ -76,7 +77,7 @@ def _import_signal(name: str):
     import types
 
     stand_in = types.ModuleType("scipy.stats", "scipy.stats, deferred: only forwarders")
-    for n in DEFERRED["stats"]:
+    for n in DEFERRED:
         setattr(stand_in, n, _forwarder(n))
     before = set(sys.modules)
     sys.modules["scipy.stats"] = stand_in

@@ -438,15 +438,13 @@ def rls_ud(theta, UD, Phi, Y, forgetting: float = 1.0, compiled: bool = True):
     Phi, Y = np.asarray(Phi, dtype), np.asarray(Y, dtype)
     if Phi.shape[0] != Y.shape[0]:
         raise ValueError(f"Phi has {Phi.shape[0]} rows, Y {Y.shape[0]} targets")
-    done = None
-    if compiled and dtype in (np.float64, np.float32):
+    if dtype in (np.float64, np.float32):
         from .rls_compiled import ud_rows_compiled
 
-        done = ud_rows_compiled(U, D, theta, Phi, Y, forgetting)
-    if done is not None:
+        done = ud_rows_compiled(U, D, theta, Phi, Y, forgetting) if compiled else None
+        if done is None:  # numba missing, or the Python reference asked for
+            done = _ud_steps_scalar(U, D, theta, Phi, Y, forgetting)
         U, D, theta = done
-    elif dtype in (np.float64, np.float32):
-        U, D, theta = _ud_steps_scalar(U, D, theta, Phi, Y, forgetting)
     else:
         for phi, y in zip(Phi, Y, strict=True):
             U, D, theta = ud_step(U, D, theta, phi, y, forgetting)
