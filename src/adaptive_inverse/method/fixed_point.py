@@ -656,8 +656,9 @@ class FixedPointKernel:
             return None
         from .fixed_point_compiled import compiled_block
 
+        points = [self.f[k] for k in QUANTITIES]
         done = compiled_block(
-            theta, P, Phi, Y, self.f, self.lam, self.inv_lam, self.f_lam, self.word, update_p
+            theta, P, Phi, Y, points, self.lam, self.inv_lam, self.f_lam, self.word, update_p
         )
         if done is None:
             return None

@@ -185,7 +185,7 @@ if njit is not None:  # compiled at the first call, then cached beside this file
     _block = njit(cache=True)(_block)
 
 
-def compiled_block(theta, P, Phi, Y, frac, lam, inv_lam, f_lam, word, update_p=True):
+def compiled_block(theta, P, Phi, Y, binary_points, lam, inv_lam, f_lam, word, update_p=True):
     """:meth:`.fixed_point.FixedPointKernel.block` (``update_p``) or its rows with ``P`` held,
     compiled; None where it cannot be done exactly in int64 (the numpy kernel then runs).
 
@@ -199,8 +199,9 @@ def compiled_block(theta, P, Phi, Y, frac, lam, inv_lam, f_lam, word, update_p=T
         The rows' regressor words.
     Y : array_like of int64, shape (N,)
         The rows' target words.
-    frac : dict
-        The binary points of :data:`.fixed_point.QUANTITIES`.
+    binary_points : sequence of int
+        The binary points of the quantities, in the order of
+        :data:`.fixed_point.QUANTITIES` (phi, theta, P, Pphi, den, rec, k, e).
     lam : int
         ``lambda`` in the denominator's format.
     inv_lam : int or None
@@ -220,9 +221,7 @@ def compiled_block(theta, P, Phi, Y, frac, lam, inv_lam, f_lam, word, update_p=T
     """
     if njit is None:
         return None
-    from .fixed_point import QUANTITIES  # the order _block unpacks them in
-
-    f = tuple(int(frac[k]) for k in QUANTITIES)
+    f = tuple(int(b) for b in binary_points)
     theta = np.array(theta, np.int64)
     P = np.array(P, np.int64)
     if not -31 <= f[5] + f[4] <= 60 or theta.shape[0] > 256 or word.word_bits > 32:
