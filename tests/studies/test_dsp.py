@@ -328,27 +328,53 @@ def test_ud_with_forgetting_is_eq_14_to_16_with_forgetting():
     np.testing.assert_allclose(U @ np.diag(D) @ U.T, ref_P, rtol=1e-10, atol=1e-12)
 
 
-def test_the_precision_tables_batched_float64_runs_are_run_seeks_with_the_forms_engine():
-    """``precision_table`` takes its float64 runs (but the range recordings) from one
-    ``run_many`` call: each is ``run_seeks(rls=DSP_FORMS[form])`` on the table's variant, bit
-    for bit, in every field its row reads."""
+def test_the_precision_tables_runs_in_one_batch_are_each_run_seeks_as_the_table_calls_it():
+    """``precision_table`` makes its runs in two ``run_many`` calls (the floats, then the
+    words scaled by the floats' recorded ranges): each run its own estimator and stored
+    coefficients in the batch, each the ``run_seeks`` call the table describes, bit for bit in
+    every field its row reads (the fixed-point counts included)."""
+    from functools import partial
+
+    from adaptive_inverse.method.estimators import FixedPointRLS
+    from adaptive_inverse.method.fixed_point import WORDS, scaling
+    from adaptive_inverse.stw.many import RunSpec
     from adaptive_inverse.stw.plant import Plant
     from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
 
     plant, settings = Plant(), SeekSettings(n_seeks=40)
     variant, seeds = paper_variant("adaptive_lpf_reset", covariance_reset_seek=5), [2, 7]
     model = plant.nominal_polys
-    runs = dsp._float64_runs(plant, variant, settings, model, seeds)
-    assert sorted(runs) == [
-        ("covariance", 1),
-        ("fixed_covariance", 1),
-        ("square_root", 0),
-        ("square_root", 1),
-    ]
-    for (form, j), run in runs.items():
-        alone = run_seeks(
-            plant, variant, settings, seed=seeds[j], model=model, rls=dsp.DSP_FORMS[form]
-        )
-        for field in ("settling", "censored", "theta", "inverse_failed", "y"):
-            np.testing.assert_array_equal(getattr(run, field), getattr(alone, field), field)
-        assert dsp.run_summary(run, 10) == dsp.run_summary(alone, 10)
+    spec = partial(dsp._spec, RunSpec, plant, variant, settings, model)
+    recording = dsp._Recording(hold=True)
+    floats = {
+        (form, precision): [spec(seed, rls, precision, precision) for seed in seeds]
+        for form, rls in dsp.DSP_FORMS.items()
+        for precision in dsp.FLOATS
+    }
+    floats["fixed_covariance", "float64"][0] = spec(seeds[0], recording, "float64", "float64")
+    done = dsp._runs_or_stops(floats)
+    factory = partial(
+        FixedPointRLS,
+        word=WORDS["q15"],
+        frac=scaling(recording.last.ranges, WORDS["q15"]),
+        hold=True,
+    )
+    words = {("fixed_covariance", "q15"): [spec(seed, factory, "q15") for seed in seeds]}
+    done.update(dsp._runs_or_stops(words))
+    assert sorted(done) == sorted([*floats, *words])
+    for key, specs in {**floats, **words}.items():
+        for sp, run in zip(specs, done[key], strict=True):
+            alone = run_seeks(
+                plant,
+                variant,
+                settings,
+                seed=sp.seed,
+                model=model,
+                rls=sp.rls,
+                rls_dtype=sp.rls_dtype,
+                coefficients=sp.coefficients,
+            )
+            for field in ("settling", "censored", "theta", "inverse_failed", "y"):
+                np.testing.assert_array_equal(getattr(run, field), getattr(alone, field), field)
+            assert dsp.run_summary(run, 10) == dsp.run_summary(alone, 10)
+    assert not np.isnan(dsp.run_summary(done["fixed_covariance", "q15"][0], 10)["saturations"])

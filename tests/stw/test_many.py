@@ -205,8 +205,207 @@ def test_loops_of_other_state_dimensions_run_in_one_batch(plant, monkeypatch):
     ]
     sizes = []
     real = many._run_batch
-    monkeypatch.setattr(many, "_run_batch", lambda sp: sizes.append(len(sp)) or real(sp))
+    monkeypatch.setattr(many, "_run_batch", lambda sp, *a: sizes.append(len(sp)) or real(sp, *a))
     runs = run_many(specs)
     assert sizes == [4]
     for sp, run in zip(specs, runs, strict=True):
         _assert_same_run(run_seeks(sp.plant, sp.variant, sp.settings, sp.seed, sp.model), run)
+
+
+def test_runs_with_their_own_estimators_and_stored_coefficients_are_run_seeks_bit_for_bit(plant):
+    """The DSP precision table's runs: each brings run_seeks' estimator (any form, float32, a
+    fixed-point word) and stores its inverses as run_seeks' ``coefficients`` hook stores them;
+    batched, each run is the one run_seeks gives, its arithmetic's counts included."""
+    from functools import partial
+
+    from adaptive_inverse.method.estimators import FixedPointRLS
+    from adaptive_inverse.method.fixed_point import WORDS, scaling
+    from adaptive_inverse.studies.dsp import _Recording, stored_coefficients
+
+    settings = SeekSettings(n_seeks=60)
+    model = plant.nominal_polys
+    variant = paper_variant("adaptive_lpf_reset")
+    ranges = {}
+    for hold in (False, True):  # the float64 runs whose ranges scale the words
+        recording = _Recording(hold)
+        run_seeks(plant, variant, settings, seed=3, model=model, rls=recording)
+        ranges[hold] = recording.last.ranges
+    specs = []
+    for seed in (3, 4):
+        for rls, dtype, precision in [
+            ("fast", "f4", "float32"),
+            ("reference", "f4", "float32"),
+            ("ud", "f8", "float64"),
+            ("ud", "f4", "float32"),
+            ("fixed", "f4", "float32"),
+            ("fast", "f8", "float64"),
+        ]:
+            specs.append(
+                RunSpec(
+                    plant,
+                    variant,
+                    settings,
+                    seed,
+                    model,
+                    rls,
+                    np.dtype(dtype),
+                    stored_coefficients(precision),
+                )
+            )
+        for hold in (False, True):
+            for name in ("q15", "q31"):
+                word = WORDS[name]
+                factory = partial(
+                    FixedPointRLS, word=word, frac=scaling(ranges[hold], word), hold=hold
+                )
+                factory.name = f"{hold} in {name}"
+                specs.append(
+                    RunSpec(
+                        plant,
+                        variant,
+                        settings,
+                        seed,
+                        model,
+                        factory,
+                        None,
+                        stored_coefficients(name),
+                    )
+                )
+    specs.append(  # a fixed inverse stored in float32
+        RunSpec(
+            plant,
+            paper_variant("nonadaptive"),
+            settings,
+            3,
+            model,
+            coefficients=stored_coefficients("float32"),
+        )
+    )
+    runs = run_many(specs)
+    for sp, run in zip(specs, runs, strict=True):
+        _assert_same_run(sp.single(), run)
+    words = [r for r in runs if "arithmetic" in r.meta]
+    assert len(words) == 8 and any(r.meta["arithmetic"]["saturations"] for r in words)
+
+
+def test_an_estimate_with_b0_rounded_to_zero_is_inverted_as_the_single_drive_inverts_it():
+    """A fixed-point word can round b_0 to exactly zero: the single drive's nmp_inverse then
+    inverts the lower-degree B (one more delay); the batch's row gets that inverse too."""
+    from adaptive_inverse.method.nmp_inverses import nmp_inverse
+    from adaptive_inverse.method.polynomials import theta_to_polys
+    from adaptive_inverse.stw.batched import (
+        _invert_without_b0,
+        batched_inverse,
+        inverse_length,
+    )
+
+    s = SeekSettings()
+    n, m = s.n, s.m
+    rng = np.random.default_rng(5)
+    plant = Plant()
+    B, A = plant.nominal_polys
+    theta = np.tile(np.concatenate((A[1:], B)), (4, 1))
+    theta[:, n + 1 :] += 1e-3 * rng.standard_normal((4, m))
+    theta[1:3, n] = 0.0  # b_0 exactly zero on two rows
+    L = inverse_length(s.inverse_method, n, m, s.taylor_order)
+    inv = batched_inverse(theta, n, m, s.inverse_method, s.taylor_order)
+    assert not inv.ok[1:3].any()
+    delays = _invert_without_b0(inv, theta, s, L)
+    assert sorted(delays) == [1, 2] and inv.ok.all()
+    for d in range(4):
+        one = nmp_inverse(*theta_to_polys(theta[d], n, m), s.inverse_method, s.taylor_order)
+        np.testing.assert_array_equal(inv.num[d, : one.num.size], one.num)
+        np.testing.assert_array_equal(inv.den[d, : one.den.size], one.den)
+        assert inv.dc_gain[d] == one.dc_gain and inv.n_nmp[d] == one.n_nmp
+        if d in delays:
+            assert delays[d] == one.delay
+
+
+def test_what_the_batch_cannot_store_or_supervise_with_its_own_estimator_runs_alone(plant):
+    from adaptive_inverse.studies.dsp import stored_coefficients
+
+    settings = SeekSettings(n_seeks=20)
+    safe = paper_variant("adaptive_safe")
+    store = stored_coefficients("float32")
+    assert "supervisor" in batch_problem(safe, settings, own_estimator=True)
+    assert "supervisor" in batch_problem(safe, settings, coefficients=store)
+    zpetc = SeekSettings(n_seeks=20, inverse_method="zpetc")
+    assert "Taylor" in batch_problem(paper_variant("adaptive_lpf"), zpetc, coefficients=store)
+    assert batch_problem(paper_variant("adaptive_lpf"), settings, True, store) is None
+    model = plant.nominal_polys
+    specs = [
+        RunSpec(plant, safe, settings, 3, model, "fast", np.dtype("f4")),
+        RunSpec(plant, paper_variant("adaptive_lpf"), zpetc, 3, model, coefficients=store),
+    ]
+    for sp, run in zip(specs, run_many(specs), strict=True):
+        _assert_same_run(sp.single(), run)
+
+
+class _LostAt:
+    """An estimator factory whose estimate becomes NaN after seek ``k`` (a float32 or fixed-point
+    run that overflows)."""
+
+    def __init__(self, k: int):
+        self.k, self.name = k, f"lost at {k}"
+
+    def __call__(self, n, m, **kw):
+        from adaptive_inverse.method.estimators import FastRLS
+
+        k = self.k
+
+        class Lost(FastRLS):
+            def _update(self, Phi, Y):
+                super()._update(Phi, Y)
+                if self._seek >= k:
+                    self.theta = self.theta * np.nan
+
+        return Lost(n, m, **kw)
+
+
+class _DivergesAt:
+    """A ``coefficients`` hook whose ``k``-th stored inverse is NaN (the loop diverges)."""
+
+    def __init__(self, k: int):
+        self.k, self.calls = k, 0
+
+    def __call__(self, inverse):
+        from dataclasses import replace
+
+        self.calls += 1
+        return replace(inverse, num=inverse.num * (np.nan if self.calls == self.k else 1.0))
+
+
+def test_a_run_that_stops_leaves_the_batch_with_its_message_and_the_others_run_on(plant):
+    from adaptive_inverse.errors import RunError
+
+    settings = SeekSettings(n_seeks=40)
+    model = plant.nominal_polys
+    variant = paper_variant("adaptive_lpf_reset")
+
+    def specs():  # fresh hooks: each counts its own calls
+        return [
+            RunSpec(plant, variant, settings, 3, model, "fast"),
+            RunSpec(plant, variant, settings, 4, model, _LostAt(12)),
+            RunSpec(plant, variant, settings, 5, model, "ud", coefficients=_DivergesAt(9)),
+            RunSpec(plant, variant, settings, 6, model, "reference"),
+            RunSpec(plant, paper_variant("adaptive_lpf"), settings, 7, model),  # not its own
+            RunSpec(plant, paper_variant("adaptive_lpf"), settings, 8, model, _LostAt(30)),
+        ]
+
+    expected = []
+    for sp in specs():
+        try:
+            expected.append(sp.single())
+        except RunError as exc:
+            expected.append(str(exc))
+    assert [isinstance(e, str) for e in expected] == [False, True, True, False, False, True]
+    assert "seek 12: the RLS estimate is not finite" in expected[1]
+    assert "seek 9: the measured position is not finite" in expected[2]
+    runs = run_many(specs(), stopped=True)
+    for e, run in zip(expected, runs, strict=True):
+        if isinstance(e, str):
+            assert run == e
+        else:
+            _assert_same_run(e, run)
+    with pytest.raises(RunError, match="not finite"):
+        run_many(specs())

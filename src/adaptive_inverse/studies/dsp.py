@@ -739,71 +739,76 @@ def precision_table(
         ``first_stop``, ``format``, ``binary_points``, ``p_condition_log2`` and
         ``steady_vs_float64_square_root`` (samples).
     """
-    from ..errors import RunError
     from ..method.estimators import FixedPointRLS
+    from ..stw.many import RunSpec
     from ..stw.run_config import run_setup_from_config
-    from ..stw.seeks import run_seeks
 
     rows = []
     for regressor in regressors:
         cfg = {**run_cfg, "rls": regressor_rls(run_cfg["rls"], regressor)}
         plant, settings, variant = run_setup_from_config(cfg, loop_file)
-        batched = _float64_runs(plant, variant, settings, model, seeds)
-        for form, rls in DSP_FORMS.items():
-            recording = _Recording(hold=form == "fixed_covariance")
+
+        spec = partial(_spec, RunSpec, plant, variant, settings, model)
+        recordings = {f: _Recording(hold=f == "fixed_covariance") for f in FIXED_POINT_FORMS}
+        # the floats first, in one batch: the fixed-point forms' float64 run on seeds[0]
+        # records the ranges that scale their words
+        floats = {
+            (form, precision): [
+                spec(
+                    seed,
+                    recordings[form]
+                    if precision == "float64" and form in FIXED_POINT_FORMS and j == 0
+                    else rls,
+                    precision,
+                    precision,
+                )
+                for j, seed in enumerate(seeds)
+            ]
+            for form, rls in DSP_FORMS.items()
+            for precision in FLOATS
+        }
+        done = _runs_or_stops(floats)
+        scaled = {}  # form -> (ranges, condition) of its recorded run (None if it stopped)
+        for form, recording in recordings.items():
             ranges = condition = None
+            if not isinstance(done[form, "float64"][0], str):
+                ranges = recording.last.ranges
+                eig = np.linalg.eigvalsh(recording.last.state)
+                condition = float(np.log2(eig.max() / eig.min())) if eig.min() > 0 else np.inf
+            scaled[form] = (ranges, condition)
+        words = {}
+        for form in FIXED_POINT_FORMS:
+            ranges, condition = scaled[form]
+            for precision, word in WORDS.items():
+                frac = scaling(ranges, word)
+                factory = partial(FixedPointRLS, word=word, frac=frac, hold=recordings[form].hold)
+                factory.name = f"{form} in {precision}"
+                run_seeds = seeds if recordings[form].hold else seeds[:1]
+                words[form, precision] = [spec(seed, factory, precision) for seed in run_seeds]
+                scaled[form, precision] = {
+                    "format": word.describe(),
+                    "binary_points": " ".join(f"{k}:{v}" for k, v in frac.items()),
+                    "p_condition_log2": condition,
+                }
+        done.update(_runs_or_stops(words))
+        for form in DSP_FORMS:
             for precision in PRECISIONS:
-                extra = {"format": precision, "binary_points": "", "p_condition_log2": np.nan}
-                run_seeds = seeds
-                if precision in WORDS:
-                    if form not in FIXED_POINT_FORMS:
-                        continue
-                    word = WORDS[precision]
-                    frac = scaling(ranges, word)
-                    factory = partial(FixedPointRLS, word=word, frac=frac, hold=recording.hold)
-                    factory.name = f"{form} in {precision}"
-                    run_seeds = seeds if recording.hold else seeds[:1]
-                    extra = {
-                        "format": word.describe(),
-                        "binary_points": " ".join(f"{k}:{v}" for k, v in frac.items()),
-                        "p_condition_log2": condition,
-                    }
-                runs, stopped = [], []
-                for j, seed in enumerate(run_seeds):
-                    record = precision == "float64" and form in FIXED_POINT_FORMS and j == 0
-                    engine = recording if record else rls if precision in FLOATS else factory
-                    if precision == "float64" and (form, j) in batched:
-                        runs.append(run_summary(batched[form, j], startup_seeks))
-                        continue
-                    try:
-                        with np.errstate(all="ignore"):  # float32 may overflow: it is measured
-                            run = run_seeks(
-                                plant,
-                                variant,
-                                settings,
-                                seed=int(seed),
-                                model=model,
-                                rls=engine,
-                                rls_dtype=np.dtype(precision if precision in FLOATS else "f8"),
-                                coefficients=stored_coefficients(precision),
-                            )
-                    except RunError as exc:  # a non-finite estimate stops the run: it is lost
-                        stopped.append(str(exc))
-                        continue
-                    runs.append(run_summary(run, startup_seeks))
-                    if record:
-                        ranges = recording.last.ranges
-                        eig = np.linalg.eigvalsh(recording.last.state)
-                        condition = (
-                            float(np.log2(eig.max() / eig.min())) if eig.min() > 0 else np.inf
-                        )
+                if (form, precision) not in done:  # a word, for a form not in fixed point
+                    continue
+                results = done[form, precision]
+                runs = [run_summary(r, startup_seeks) for r in results if not isinstance(r, str)]
+                stopped = [r for r in results if isinstance(r, str)]
+                extra = scaled.get(
+                    (form, precision),
+                    {"format": precision, "binary_points": "", "p_condition_log2": np.nan},
+                )
                 rows.append(
                     {
                         "form": form,
                         "precision": precision,
                         "regressor": regressor,
                         "p0": cfg["rls"]["p0"],
-                        **_mean_row(runs, stopped, run_seeds),
+                        **_mean_row(runs, stopped, results),
                         **extra,
                     }
                 )
@@ -817,39 +822,50 @@ def precision_table(
     return rows
 
 
-def _float64_runs(plant, variant, settings, model, seeds) -> dict:
-    """The float64 runs of :func:`precision_table` that the batched loop implements, batched
-    (:func:`~adaptive_inverse.stw.many.run_many`): every seed of the square-root form, and
-    the seeds after the first of the covariance and fixed-covariance forms (the first records
-    its ranges, alone).  Each is the run ``run_seeks(rls=DSP_FORMS[form])`` gives, bit for bit
-    (the variant with ``rls_form`` set picks the same estimator).
+def _spec(run_spec, plant, variant, settings, model, seed, rls, precision, dtype="f8"):
+    """One run of :func:`precision_table`: ``rls`` (a form or a factory) in ``dtype``, the
+    inverse's coefficients stored in ``precision`` (:func:`stored_coefficients`)."""
+    return run_spec(
+        plant,
+        variant,
+        settings,
+        int(seed),
+        model,
+        rls=rls,
+        rls_dtype=np.dtype(dtype),
+        coefficients=stored_coefficients(precision),
+    )
+
+
+def _runs_or_stops(groups: dict) -> dict:
+    """The runs of ``groups`` (``key -> [RunSpec, ...]``), each a ``SeekRun`` or, where the run
+    stopped (:class:`~adaptive_inverse.errors.RunError`: a non-finite estimate), its message.
+
+    All of them in one :func:`~adaptive_inverse.stw.many.run_many` call, each run with its own
+    estimator and stored coefficients in the batch (the run ``run_seeks`` gives, bit for bit);
+    a run that stops leaves the batch with the message ``run_seeks`` raises, and the others run
+    on (float32 and short words may overflow: that is measured, so floating-point warnings are
+    off).
+
+    Parameters
+    ----------
+    groups : dict
+        ``key -> [RunSpec, ...]``: the runs, grouped as the caller summarises them.
 
     Returns
     -------
     dict
-        ``{(form, seed index): SeekRun}``; empty if a run failed (the table then runs each
-        alone and counts the failure where it occurs).
+        ``key -> [SeekRun or str, ...]``, in the order of ``groups``.
     """
-    from ..errors import RunError
-    from ..stw.batched import BATCHED_FORMS
-    from ..stw.many import RunSpec, run_many
+    from ..stw.many import run_many
 
-    keys = [
-        (form, j)
-        for form in DSP_FORMS
-        if form in BATCHED_FORMS
-        for j in range(len(seeds))
-        if j > 0 or form not in FIXED_POINT_FORMS
-    ]
-    specs = [
-        RunSpec(plant, replace(variant, rls_form=form), settings, int(seeds[j]), model)
-        for form, j in keys
-    ]
-    try:
-        with np.errstate(all="ignore"):
-            return dict(zip(keys, run_many(specs), strict=True))
-    except RunError:
-        return {}
+    keys = [(key, j) for key, specs in groups.items() for j in range(len(specs))]
+    with np.errstate(all="ignore"):
+        results = run_many([spec for specs in groups.values() for spec in specs], stopped=True)
+    out = {key: [None] * len(specs) for key, specs in groups.items()}
+    for (key, j), result in zip(keys, results, strict=True):
+        out[key][j] = result
+    return out
 
 
 # --- the paper's two extensions as variants: fixed covariance and the on-line choice of d

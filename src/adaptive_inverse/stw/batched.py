@@ -88,6 +88,7 @@ __all__ = [
     "BatchedRLS",
     "BatchedRun",
     "DriveBatch",
+    "EachDriveRLS",
     "MappedPlantLoop",
     "batch_key",
     "batch_problem",
@@ -582,6 +583,61 @@ class BatchedFixedCovarianceRLS(BatchedCovarianceRLS):
         self._record()
 
 
+class EachDriveRLS:
+    """Each drive's own single-drive estimator (the one :func:`.seeks.run_seeks` builds for
+    its run: any form of :data:`~adaptive_inverse.method.estimators.RLS_FORMS` or a factory,
+    in any arithmetic, e.g. float32 or a fixed-point word), stepped drive by drive with the
+    regressors that drive's loop would build alone; the rest of the seek (plant, prefilter,
+    inverse, settling) runs batched around it.
+
+    Parameters
+    ----------
+    estimators : sequence
+        One single-drive estimator per drive (:mod:`~adaptive_inverse.method.estimators`).
+    n, m : int
+        Orders of the estimates (``q = n + m + 1``, eq. 13).
+    """
+
+    adaptive = True
+
+    def __init__(self, estimators, n: int, m: int):
+        self.estimators = list(estimators)
+        self.n, self.m = n, m
+        self.theta = self._estimates()
+
+    def _estimates(self) -> np.ndarray:
+        return np.stack([e.estimate() for e in self.estimators])
+
+    def update_rows(self, rows: np.ndarray, N: int, skip=None) -> None:
+        """One seek's update of every drive from its signal row (D, 2N) (the prefiltered,
+        unit-converted ``y`` and ``r``): each drive's regressors built from its own contiguous
+        row, as :func:`.seeks.run_seeks` builds them from its signal; the drives ``skip``
+        marks (stopped runs) are left as they are."""
+        for d, (e, row) in enumerate(zip(self.estimators, rows, strict=True)):
+            if skip is None or not skip[d]:
+                e.update(*stacked_regressors(np.ascontiguousarray(row), N, self.n, self.m))
+        self.theta = self._estimates()
+
+    def traces(self) -> np.ndarray:
+        """Each drive's ``trace P`` of every seek (D, S), as its estimator records it (a
+        stopped drive's, which it no longer updated, padded with NaN)."""
+        traces = [np.asarray(e.traces(), float) for e in self.estimators]
+        out = np.full((len(traces), max(t.size for t in traces)), np.nan)
+        for row, t in zip(out, traces, strict=True):
+            row[: t.size] = t
+        return out
+
+
+@dataclass(frozen=True)
+class _Held:
+    """A batch row's inverse as a ``coefficients`` hook of :func:`.seeks.run_seeks` sees one:
+    its ``num``, ``den`` (the single drive's coefficient count) and ``dc_gain``."""
+
+    num: np.ndarray
+    den: np.ndarray
+    dc_gain: float
+
+
 #: ``rls.form`` -> the batched estimator.
 BATCHED_FORMS = {
     "square_root": BatchedRLS,
@@ -882,7 +938,9 @@ def _fields_of(record) -> tuple:
     return tuple(f.name for f in dataclass_fields(record))
 
 
-def batch_problem(variant: Variant, settings: SeekSettings) -> str | None:
+def batch_problem(
+    variant: Variant, settings: SeekSettings, own_estimator: bool = False, coefficients=None
+) -> str | None:
     """Why :func:`run_batched` cannot run ``variant`` (None: it can).
 
     Parameters
@@ -891,6 +949,14 @@ def batch_problem(variant: Variant, settings: SeekSettings) -> str | None:
         The variant.
     settings : SeekSettings
         Its settings (the inverse method).
+    own_estimator : bool
+        The drive brings its own single-drive estimator (:class:`EachDriveRLS`): any RLS form
+        then, but no acceptance supervisor (its projection writes the batch's estimate).
+    coefficients : callable, optional
+        The drive stores its inverses' coefficients with this hook (``run_seeks``'
+        ``coefficients``): the Taylor inverse only (whose coefficient count is the batch's for
+        every estimate), and no acceptance supervisor (its prediction filters with the
+        inverse as computed).
 
     Returns
     -------
@@ -902,7 +968,17 @@ def batch_problem(variant: Variant, settings: SeekSettings) -> str | None:
             f"{variant.name}: rls.guard {variant.guard!r} is not implemented for batched "
             f"drives; allowed: {', '.join(BATCHED_GUARDS)}"
         )
-    if variant.adaptive and variant.rls_form not in BATCHED_FORMS:
+    if (own_estimator or coefficients is not None) and is_supervised(variant):
+        return (
+            f"{variant.name}: the acceptance supervisor with the run's own estimator or stored "
+            "coefficients is not implemented for batched drives; run it drive by drive"
+        )
+    if coefficients is not None and settings.inverse_method != "taylor":
+        return (
+            f"inverse.method {settings.inverse_method!r} with stored coefficients: batched "
+            "drives store the Taylor inverse's only"
+        )
+    if variant.adaptive and not own_estimator and variant.rls_form not in BATCHED_FORMS:
         return (
             f"{variant.name}: rls.form {variant.rls_form!r} is not implemented for batched "
             f"drives; allowed: {', '.join(BATCHED_FORMS)}"
@@ -1178,6 +1254,9 @@ class BatchedRun:
     rejected, fixed_held : (D, S) bool or None
         If recorded: ``adaptive_safe``'s supervisor rejected the estimate after the previous
         seek (the held inverse kept), and the seek held the fixed inverse.
+    stopped : list of (str or None), optional
+        With ``run_batched(stop_drives=True)``: each drive's :class:`RunError` message where
+        its run stopped (its rows after that are not results), None where it ran through.
     """
 
     variant: str
@@ -1195,6 +1274,7 @@ class BatchedRun:
     p_trace: np.ndarray | None = None
     rejected: np.ndarray | None = None
     fixed_held: np.ndarray | None = None
+    stopped: list | None = None
 
 
 def _delays(method: str, n: int, m: int, taylor_order: int, s: np.ndarray) -> np.ndarray:
@@ -1214,6 +1294,9 @@ def run_batched(
     model=None,
     theta0=None,
     record: bool = False,
+    estimators=None,
+    coefficients=None,
+    stop_drives: bool = False,
 ) -> BatchedRun:
     """:func:`.seeks.run_seeks` (``rls="fast"``) on every drive of ``batch`` at once.
 
@@ -1242,6 +1325,21 @@ def run_batched(
         Keep ``y``, ``r``, ``theta``, the held estimates, delays, ``d`` and ``trace P`` of
         every seek (memory ``D S N``), for each drive's :class:`.seeks.SeekRun`
         (:func:`.many.run_many`), tests and figures.
+    estimators : sequence, optional
+        Adaptive only: each drive's own single-drive estimator (what ``run_seeks(rls=...,
+        rls_dtype=...)`` builds for it: any form, any arithmetic), stepped drive by drive
+        (:class:`EachDriveRLS`) instead of the batched form of ``rls_form``; ``theta0`` is
+        then theirs.  Not with an acceptance supervisor.
+    coefficients : sequence, optional
+        Each drive's ``coefficients`` hook of ``run_seeks`` (None: float64 as computed): how
+        the inverses it holds are stored (e.g. in float32 or a fixed-point word,
+        :func:`~adaptive_inverse.studies.dsp.stored_coefficients`).  The Taylor inverse only,
+        not with an acceptance supervisor (:func:`batch_problem`).
+    stop_drives : bool
+        A drive whose measured position or estimate is not finite stops alone, as its run
+        alone stops (:class:`RunError`: its message in :attr:`BatchedRun.stopped`, its
+        estimator no longer updated), and the others run on; default the call raises.  With
+        ``estimators`` or a nonadaptive variant (the batched forms step every row).
 
     Returns
     -------
@@ -1263,9 +1361,20 @@ def run_batched(
     D = batch.n_drives
     drives = _Drives(variant, SeekSettings() if settings is None else settings, D)
     v, s = drives.v, drives.s
-    problem = batch_problem(v, s)
-    if problem:
-        raise BatchError(problem)
+    own = estimators is not None
+    hooks = [None] * D if coefficients is None else list(coefficients)
+    if len(hooks) != D or (own and len(estimators) != D):
+        raise BatchError(f"need one estimator and one coefficients hook per drive ({D})")
+    if own and not v.adaptive:
+        raise BatchError(f"{v.name} is nonadaptive: it has no estimator to bring")
+    for vd, sd, hook in zip(drives.variants, drives.settings, hooks, strict=True):
+        problem = batch_problem(vd, sd, own, hook)
+        if problem:
+            raise BatchError(problem)
+    hooked = [d for d in range(D) if hooks[d] is not None]
+    if stop_drives and v.adaptive and not own:
+        raise BatchError("stop_drives needs each drive's own estimator (estimators=...)")
+    stopped = [None] * D
     S, N = s.n_seeks, s.kf + 1
     if batch.noise.shape != (D, S, N) or batch.gains.shape != (D, S):
         raise BatchError(
@@ -1275,7 +1384,9 @@ def run_batched(
     L = inverse_length(s.inverse_method, s.n, s.m, s.taylor_order)
     command = BatchedCommand(s, D)
     command.d = np.array(drives.column("d", "settings"), int)
-    if v.adaptive:
+    if own:
+        estimator = EachDriveRLS(estimators, s.n, s.m)
+    elif v.adaptive:
         estimator = BATCHED_FORMS[v.rls_form](
             s.n,
             s.m,
@@ -1289,6 +1400,7 @@ def run_batched(
             leak_seeks=drives.column("leak_seeks"),
             leak_start=drives.column("leak_start"),
         )
+    if v.adaptive:
         prefilter = _GroupedPrefilter(drives, batch.sample_time, N, s.first_track - 1)
         units = _GroupedUnits(drives)
     # adaptive_safe's drives (an acceptance rule other than "always") start from their fixed
@@ -1297,8 +1409,15 @@ def run_batched(
     supervised = bool(sup_rows.any())
     fixed_rows = sup_rows if v.adaptive else np.ones(D, bool)
     starts = []
-    if v.adaptive and not sup_rows.all():
-        starts.append((theta_to_polys(estimator.theta[0], s.n, s.m), ~sup_rows))
+    if v.adaptive and not sup_rows.all():  # each distinct initial estimate's model (theta0's)
+        first_theta = [
+            None if sup else estimator.theta[d].tobytes() for d, sup in enumerate(sup_rows)
+        ]
+        starts += [
+            (theta_to_polys(estimator.theta[int(np.argmax(rows))], s.n, s.m), rows)
+            for key, rows in _groups(first_theta)
+            if key is not None
+        ]
     models = [None] * D
     if fixed_rows.any():  # each drive's fixed model: its inverse, or its start
         if model is None:
@@ -1333,6 +1452,11 @@ def run_batched(
         k_p0[rows] = inv0.delay
         for d in np.flatnonzero(rows):
             initial[d] = (num0, den0, inv0.dc_gain, inv0.n_nmp, inv0.delay)
+            if hooks[d] is not None:  # stored as the single drive stores its first inverse
+                held = hooks[d](inv0)
+                num1, den1 = _padded(held, max(L, held.num.size))
+                _hold_one(command, d, num1, den1, held.dc_gain, held.n_nmp)
+                initial[d] = (num1, den1, held.dc_gain, held.n_nmp, inv0.delay)
     if supervised:
         supervisors = [
             acceptance_supervisor(vd, sd, mdl) if use else None
@@ -1366,7 +1490,10 @@ def run_batched(
         r = command.next_seek()
         y = loop.seek(batch.gains[:, i], r, batch.noise[:, i])
         bad = ~np.all(np.isfinite(y), axis=1)
-        if bad.any():
+        if bad.any() and stop_drives:
+            what = "the measured position is not finite (the loop or the inverse diverged)"
+            _stop(stopped, bad, drives, f"seek {i + 1}: {what}")
+        elif bad.any():
             raise RunError(
                 f"{v.name}: seek {i + 1}: the measured position of drive(s) "
                 f"{np.flatnonzero(bad).tolist()} is not finite (the loop or the inverse diverged)"
@@ -1379,10 +1506,17 @@ def run_batched(
         if not v.adaptive:
             continue
         start = tracks[i] - 1.0
-        sig = units(prefilter(y, r, start), start)
-        estimator.update(*stacked_regressors(sig.reshape(D, 2 * N), N, s.n, s.m))
+        sig = units(prefilter(y, r, start), start).reshape(D, 2 * N)
+        if own:
+            estimator.update_rows(sig, N, [m is not None for m in stopped])
+        else:
+            estimator.update(*stacked_regressors(sig, N, s.n, s.m))
         theta = estimator.theta
-        if not np.all(np.isfinite(theta)):
+        lost = ~np.all(np.isfinite(theta), axis=1)
+        if lost.any() and stop_drives:
+            what = "the RLS estimate is not finite (check rls.p0 and the regressor units)"
+            _stop(stopped, lost, drives, f"seek {i + 1}: {what}")
+        elif lost.any():
             raise RunError(
                 f"{v.name}: seek {i + 1}: the RLS estimate of drive(s) "
                 f"{np.flatnonzero(~np.all(np.isfinite(theta), axis=1)).tolist()} is not "
@@ -1392,6 +1526,11 @@ def run_batched(
             th_rec[:, i] = theta
         if i + 1 < S:
             inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
+            delay_of = _invert_without_b0(inv, theta, s, L)
+            for d in hooked:  # each stored as the single drive's hook stores it
+                if inv.ok[d]:
+                    held = hooks[d](_Held(inv.num[d], inv.den[d], float(inv.dc_gain[d])))
+                    inv.num[d], inv.den[d], inv.dc_gain[d] = held.num, held.den, held.dc_gain
             adopt = inv.ok.copy()  # every invertible estimate, but what a supervisor decides
             failed[:, i + 1] = ~inv.ok
             # the structure gates of every supervised drive at once
@@ -1445,6 +1584,8 @@ def run_batched(
                 w = adopt
                 command.hold(inv.num[w], inv.den[w], inv.dc_gain[w], inv.n_nmp[w], which=w)
             delays = _delays(s.inverse_method, s.n, s.m, s.taylor_order, inv.n_nmp)
+            for d, delay in delay_of.items():
+                delays[d] = delay
             k_p = np.where(adopt, delays, k_p)
             held_now = np.where(adopt, i, held_now)
     recorded = {}
@@ -1467,8 +1608,37 @@ def run_batched(
         n_nmp=n_nmp,
         inverse_failed=failed,
         run_failed=failed.mean(axis=1) > MAX_INVERSE_FAILURES,
+        stopped=stopped if stop_drives else None,
         **recorded,
     )
+
+
+def _stop(stopped: list, rows, drives: _Drives, what: str) -> None:
+    """Drives ``rows`` stop where they have not already: each gets the message its run alone
+    raises (``"<variant>: <what>"``)."""
+    for d in np.flatnonzero(rows):
+        if stopped[d] is None:
+            stopped[d] = f"{drives.variants[d].name}: {what}"
+
+
+def _invert_without_b0(inv: BatchedInverse, theta, s, L: int) -> dict:
+    """The rows of ``inv`` whose estimate has ``b_0 = 0`` exactly (a fixed-point word can
+    round it to zero), inverted as the single drive inverts them: :func:`nmp_inverse` drops
+    the zero leading coefficient and inverts the lower-degree ``B`` (whose delay is one more).
+    Such a row is not ok in :func:`batched_inverse`; here it gets the single drive's inverse
+    (padded to ``L``), or stays not ok where that fails too.  Returns ``{row: delay}``."""
+    delays = {}
+    for d in np.flatnonzero(~inv.ok & (theta[:, s.n] == 0.0) & np.all(np.isfinite(theta), axis=1)):
+        try:
+            one = nmp_inverse(*theta_to_polys(theta[d], s.n, s.m), s.inverse_method, s.taylor_order)
+        except InversionError:
+            continue
+        if one.num.size > L:  # every method's coefficient count is at most L (inverse_length)
+            raise BatchError(f"{s.inverse_method}: {one.num.size} coefficients, more than {L}")
+        inv.num[d], inv.den[d] = _padded(one, L)
+        inv.dc_gain[d], inv.n_nmp[d], inv.ok[d] = one.dc_gain, one.n_nmp, True
+        delays[int(d)] = one.delay
+    return delays
 
 
 def _structures(theta, s, cancellation) -> list:

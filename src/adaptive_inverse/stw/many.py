@@ -7,13 +7,19 @@ the runs whose variant and settings share everything but the per-drive fields
 covariance-reset seek, leakage, the regressor's units, ``d`` and the settling band may differ)
 into one :func:`.batched.run_batched` each; a run the batched loop does not implement
 (:func:`.batched.batch_problem`: the acceptance supervisor with on-line ``d``, the structural
-guard, the UD form) runs alone.  Either way each run's :class:`.seeks.SeekRun` is the one
-:func:`.seeks.run_seeks` returns for it, field for field and bit for bit (tested): the batched
-loop does the single-drive loop's operations on each drive's row, and the drives that share a
-loop step the single drive's own seek maps (:class:`.batched.MappedPlantLoop`).
+guard, the UD form) runs alone.  A run may also bring ``run_seeks``' own estimator (its
+``rls``: any form or a factory, ``rls_dtype``: float32, a fixed-point word's) and its
+``coefficients`` hook (the inverses stored in float32 or a word): such runs share a batch too,
+each drive's estimator stepped drive by drive (:class:`.batched.EachDriveRLS`) and the rest of
+the seek batched (the DSP precision table's runs).  Either way each run's
+:class:`.seeks.SeekRun` is the one :func:`.seeks.run_seeks` returns for it, field for field
+and bit for bit (tested): the batched loop does the single-drive loop's operations on each
+drive's row, and the drives that share a loop step the single drive's own seek maps
+(:class:`.batched.MappedPlantLoop`).
 
 One difference: a run that fails (:class:`~adaptive_inverse.errors.RunError`) stops the
-whole call, which may meet another failing run of the same call first.
+whole call, which may meet another failing run of the same call first; with
+``run_many(..., stopped=True)`` it gives its message instead and the others run on.
 """
 
 from __future__ import annotations
@@ -42,6 +48,7 @@ from .seeks import (
     SeekRun,
     SeekSettings,
     Variant,
+    _estimator,
     model_polys,
     run_seeks,
 )
@@ -69,6 +76,16 @@ class RunSpec:
         Its noise seed.
     model : (B, A) or control.TransferFunction, optional
         The identified model (the fixed inverse's, the structure monitor's reference).
+    rls : str or callable, optional
+        ``run_seeks``' ``rls``: the estimator's form or a factory of one (e.g. a fixed-point
+        word's, :class:`~adaptive_inverse.method.estimators.FixedPointRLS`); default the
+        variant's ``rls_form``.  Given (or with ``rls_dtype`` or ``coefficients``), the run
+        brings its own single-drive estimator into its batch
+        (:class:`.batched.EachDriveRLS`).
+    rls_dtype : numpy dtype, optional
+        ``run_seeks``' ``rls_dtype`` (default float64).
+    coefficients : callable, optional
+        ``run_seeks``' ``coefficients``: how the inverses' coefficients are stored.
     """
 
     plant: Plant
@@ -76,9 +93,30 @@ class RunSpec:
     settings: SeekSettings
     seed: int
     model: object = None
+    rls: object = None
+    rls_dtype: object = None
+    coefficients: object = None
+
+    @property
+    def own_estimator(self) -> bool:
+        """The run brings its own estimator or stores its coefficients (the fields above)."""
+        return self.rls is not None or self.rls_dtype is not None or self.coefficients is not None
+
+    def single(self) -> SeekRun:
+        """The run alone: :func:`.seeks.run_seeks` with these arguments."""
+        return run_seeks(
+            self.plant,
+            self.variant,
+            self.settings,
+            seed=self.seed,
+            model=self.model,
+            rls=self.rls,
+            rls_dtype=np.float64 if self.rls_dtype is None else self.rls_dtype,
+            coefficients=self.coefficients,
+        )
 
 
-def run_many(specs, max_drives: int = MAX_BATCH_DRIVES) -> list[SeekRun]:
+def run_many(specs, max_drives: int = MAX_BATCH_DRIVES, stopped: bool = False) -> list:
     """Every run of ``specs``, batched where the batched loop can (module doc).
 
     Parameters
@@ -87,32 +125,40 @@ def run_many(specs, max_drives: int = MAX_BATCH_DRIVES) -> list[SeekRun]:
         The runs.
     max_drives : int
         The largest batch (memory, :data:`MAX_BATCH_DRIVES`).
+    stopped : bool
+        A run that stops (:class:`~adaptive_inverse.errors.RunError`: a non-finite position
+        or estimate, too many estimates not inverted) gives its message in its place and the
+        others run on (in a batch of runs that bring their own estimators, the batch goes on
+        without it; in another batch, the batch's runs are then made alone); default the call
+        raises.
 
     Returns
     -------
-    list of SeekRun
-        One per spec, in their order: what :func:`.seeks.run_seeks` returns for it.
+    list of SeekRun (or str)
+        One per spec, in their order: what :func:`.seeks.run_seeks` returns for it (with
+        ``stopped``, the message it raises where it stops).
 
     Raises
     ------
     RunError, InversionError, ValueError
-        As :func:`.seeks.run_seeks` raises them for a run.
+        As :func:`.seeks.run_seeks` raises them for a run (RunError not with ``stopped``).
     """
     specs = list(specs)
     runs: list[SeekRun | None] = [None] * len(specs)
     groups: dict[tuple, list[int]] = {}
     seeking = {}
     for k, sp in enumerate(specs):
-        if batch_problem(sp.variant, sp.settings) is not None:
-            runs[k] = run_seeks(sp.plant, sp.variant, sp.settings, seed=sp.seed, model=sp.model)
+        own = sp.own_estimator and sp.variant.adaptive
+        if batch_problem(sp.variant, sp.settings, own, sp.coefficients) is not None:
+            runs[k] = _alone(sp, stopped)
             continue
         p = seeking[k] = sp.plant.seeking()  # as the batch holds it (DriveBatch.from_plants)
-        shared = (p.sample_time, p.params.quantisation)
+        shared = (p.sample_time, p.params.quantisation, own)
         groups.setdefault((batch_key(sp.variant, sp.settings), shared), []).append(k)
     for ks in _by_state_dimension(groups.values(), seeking):
         for first in range(0, len(ks), max_drives):
             chunk = ks[first : first + max_drives]
-            for k, run in zip(chunk, _run_batch([specs[k] for k in chunk]), strict=True):
+            for k, run in zip(chunk, _run_batch([specs[k] for k in chunk], stopped), strict=True):
                 runs[k] = run
     return runs
 
@@ -135,8 +181,19 @@ def _by_state_dimension(groups, seeking: dict) -> list[list[int]]:
     return out
 
 
-def _run_batch(specs: list[RunSpec]) -> list[SeekRun]:
-    """One batch of specs that share their :func:`.batched.batch_key`."""
+def _alone(spec: RunSpec, stopped: bool):
+    """``spec.single()``; with ``stopped``, a RunError's message in place of the run."""
+    try:
+        return spec.single()
+    except RunError as exc:
+        if not stopped:
+            raise
+        return str(exc)
+
+
+def _run_batch(specs: list[RunSpec], stopped: bool = False) -> list:
+    """One batch of specs that share their :func:`.batched.batch_key` (``stopped``: as
+    :func:`run_many`'s)."""
     settings = specs[0].settings
     batch = DriveBatch.from_plants(
         [sp.plant for sp in specs], settings, [int(sp.seed) for sp in specs]
@@ -144,18 +201,59 @@ def _run_batch(specs: list[RunSpec]) -> list[SeekRun]:
     variants = [sp.variant for sp in specs]
     fixed = [model_polys(sp.model) for sp in specs]
     needs_model = not variants[0].adaptive or any(is_supervised(v) for v in variants)
-    run = run_batched(
-        batch,
-        variants,
-        [sp.settings for sp in specs],
-        model=fixed if needs_model else None,
-        record=True,
-    )
+    estimators = None
+    if variants[0].adaptive and specs[0].own_estimator:  # run_seeks' estimator for each run
+        estimators = [
+            _estimator(
+                sp.variant,
+                sp.settings,
+                None,
+                None,
+                RLS_FORM_NAMES[sp.variant.rls_form] if sp.rls is None else sp.rls,
+                np.float64 if sp.rls_dtype is None else sp.rls_dtype,
+            )
+            for sp in specs
+        ]
+    hooks = [sp.coefficients for sp in specs]
+    alone = stopped and variants[0].adaptive and estimators is None
+    try:
+        run = run_batched(
+            batch,
+            variants,
+            [sp.settings for sp in specs],
+            model=fixed if needs_model else None,
+            record=True,
+            estimators=estimators,
+            coefficients=None if all(h is None for h in hooks) else hooks,
+            stop_drives=stopped and not alone,
+        )
+    except RunError:
+        if not alone:
+            raise
+        return [_alone(sp, stopped) for sp in specs]  # a run stopped: each alone
     tracks = settings.first_track + np.arange(settings.n_seeks)
-    return [_seek_run(run, d, sp, fixed[d], batch, tracks) for d, sp in enumerate(specs)]
+    out = []
+    for d, sp in enumerate(specs):
+        if run.stopped and run.stopped[d] is not None:
+            out.append(run.stopped[d])
+            continue
+        try:
+            out.append(_seek_run(run, d, sp, fixed[d], batch, tracks, estimators and estimators[d]))
+        except RunError as exc:  # more estimates not inverted than a run may have
+            if not stopped:
+                raise
+            out.append(str(exc))
+    return out
 
 
-def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> SeekRun:
+def _rls_name(rls) -> str:
+    """``meta["rls"]`` of a run: the form's name, or the factory's ``name``."""
+    return rls if isinstance(rls, str) else getattr(rls, "name", type(rls).__name__)
+
+
+def _seek_run(
+    run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks, estimator=None
+) -> SeekRun:
     """Drive ``d`` of a :class:`.batched.BatchedRun` as :func:`.seeks.run_seeks` returns it."""
     v, s = spec.variant, spec.settings
     failed = run.inverse_failed[d]
@@ -196,7 +294,7 @@ def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> S
         trajectory_d=run.trajectory_d[d],
         meta=dict(
             seed=spec.seed,
-            rls=RLS_FORM_NAMES[v.rls_form],
+            rls=_rls_name(RLS_FORM_NAMES[v.rls_form] if spec.rls is None else spec.rls),
             n=s.n,
             m=s.m,
             guard=v.guard,
@@ -204,5 +302,6 @@ def _seek_run(run, d: int, spec: RunSpec, fixed, batch: DriveBatch, tracks) -> S
             structure_reference=monitor.reference is not None,
             acceptance=None if v.acceptance is None else v.acceptance.rule,
             **({"online_d": list(v.online_d)} if v.online_d else {}),
+            **({"arithmetic": estimator.stats()} if hasattr(estimator, "stats") else {}),
         ),
     )
