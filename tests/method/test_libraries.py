@@ -207,3 +207,27 @@ def test_a_module_that_keeps_the_stand_in_makes_the_import_scipys_own(monkeypatc
     assert libraries._import_signal("signal") == "SciPy's own"
     assert calls == ["scipy.signal", "scipy.signal"]
     assert "scipy._keeps_stats" not in sys.modules and "scipy.stats" not in sys.modules
+
+
+def test_lfilter_is_scipys_lfilter_bit_for_bit():
+    """The prediction gate's filter: SciPy's routine as lfilter calls it, the same values for
+    every filter (a leading denominator coefficient other than 1 included), and lfilter itself
+    for what it does not take (a one-coefficient denominator, integers, 2-D)."""
+    import numpy as np
+
+    from adaptive_inverse.method.libraries import lfilter, scipy_signal
+
+    signal = scipy_signal()
+    rng = np.random.default_rng(4)
+    for _ in range(300):
+        b = rng.standard_normal(rng.integers(1, 12))
+        a = np.concatenate(
+            ([rng.choice([1.0, 0.7, -2.5])], 0.2 * rng.standard_normal(rng.integers(0, 11)))
+        )
+        x = rng.standard_normal(rng.integers(1, 400))
+        np.testing.assert_array_equal(lfilter(b, a, x), signal.lfilter(b, a, x))
+    x2 = rng.standard_normal((3, 50))
+    np.testing.assert_array_equal(lfilter(b, a, x2), signal.lfilter(b, a, x2))
+    np.testing.assert_array_equal(
+        lfilter(np.ones(2), np.ones(1), x), signal.lfilter(np.ones(2), np.ones(1), x)
+    )

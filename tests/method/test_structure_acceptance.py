@@ -278,3 +278,49 @@ def test_projection_keeps_the_adaptive_inverse_where_rls_drifts_off_the_structur
     assert safe_on.settling[late].mean() < safe_off.settling[late].mean() - 0.3  # 7.96, 8.52
     assert safe_on.settling[late].mean() < fixed - 1.5
     assert not safe_on.structure_changed.any() and not safe_off.structure_changed.any()
+
+
+def test_structures_from_zeros_already_computed_are_the_ones_computed_again():
+    """of_rows(zeros=, known=) takes the batched inverse's zeros for the rows it marks: the
+    same LAPACK call on the same matrix, so the same zeros bit for bit whatever rows are stacked
+    with them, and the same structures."""
+    from adaptive_inverse.method.structure import Structure, companion_roots
+
+    rng = np.random.default_rng(11)
+    D = 40
+    B = rng.standard_normal((D, 6))
+    A = np.concatenate((np.ones((D, 1)), 0.3 * rng.standard_normal((D, 7))), axis=1)
+    B[3, -1] = 0.0  # done alone by Structure.of
+    zeros = companion_roots(np.where(B[:, :1] != 0, B, 1.0))
+    for rows in (np.arange(D), np.arange(0, D, 3), np.array([5])):
+        np.testing.assert_array_equal(companion_roots(B[rows]), zeros[rows])
+    known = rng.random(D) < 0.6
+    assert Structure.of_rows(B, A, 1e-3, zeros, known) == Structure.of_rows(B, A, 1e-3)
+    assert Structure.of_rows(B, A, 1e-3, zeros, np.ones(D, bool)) == Structure.of_rows(B, A, 1e-3)
+
+
+def test_the_revert_test_is_its_numpy_formula_seek_for_seek():
+    """Supervisor._worse (step 5) sums the adaptive branch's last k seeks in Python floats: the
+    same verdict as the formula in numpy (cumsum over the reversed window, the margin with
+    np.sqrt) on every window, near the boundary included."""
+    import math
+
+    rng = np.random.default_rng(8)
+    rule = AcceptanceRule(window=50, confidence=2.0)
+    reference = Structure(n_nmp=1, cancelled_pairs=0, max_pole=0.9)
+    verdicts = []
+    for _ in range(3000):
+        sup = Supervisor(rule, reference, 0.995, 1e-3, 50)
+        fixed = rng.integers(5, 30, rng.integers(2, 50))
+        sup._fixed.extend(int(t) for t in fixed)
+        shift = fixed.mean() + rng.uniform(-5.0, 15.0)
+        adapt = np.clip(np.round(shift + rng.normal(0, 4, rng.integers(1, 51))), 0, 50)
+        sup._adapt.extend(int(t) for t in adapt)
+        f_mean, spread, f_size = sup._fixed_stats()
+        a = np.asarray(sup._adapt, float)[::-1]
+        k = np.arange(1, a.size + 1)
+        margin = rule.confidence * spread * np.sqrt(1.0 / k + 1.0 / f_size)
+        expected = bool(np.any(np.cumsum(a) / k > f_mean + margin))
+        assert sup._worse() == expected
+        verdicts.append(expected)
+    assert 0.1 < np.mean(verdicts) < 0.9 and math.isfinite(f_mean)

@@ -59,6 +59,7 @@ inverse first): the run is then ``adaptive_lpf_reset`` bit for bit (tested).
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass
 
@@ -162,11 +163,8 @@ class SeekPredictor:
             The largest settling time over the last :data:`PREDICTED_SEEKS` seeks (``N`` for a
             censored one); ``None`` if ``B/A`` cannot be inverted.
         """
-        from .libraries import scipy_signal
-
-        signal = scipy_signal()
-
         from .inversion import InversionError
+        from .libraries import lfilter
         from .nmp_inverses import nmp_inverse
         from .settling import settling_time
 
@@ -178,9 +176,10 @@ class SeekPredictor:
             self._last = (B, A, inv)
             inverse = (inv.num, inv.den)
         Bp = np.concatenate((np.zeros(len(A) - len(B)), B))
-        ideal = signal.lfilter(Bp, A, signal.lfilter(*inverse, self.yd))
+        num, den = (np.asarray(c, float) for c in inverse)
+        ideal = lfilter(Bp, A, lfilter(num, den, self.yd))
         N = self.N
-        error = (y - signal.lfilter(Bp, A, u)).reshape(-1, N)[-PREDICTED_SEEKS:]
+        error = (y - lfilter(Bp, A, u)).reshape(-1, N)[-PREDICTED_SEEKS:]
         st = settling_time(ideal[None] + error, 1.0, self.window)
         return int(np.where(st.censored, N, st.samples).max())
 
@@ -345,12 +344,14 @@ class Supervisor:
         """Step 5: the mean of the adaptive branch's last ``k`` seeks, for every ``k`` up to
         ``window``, against the fixed inverse's (so one seek far worse reverts at once, and a
         small excess reverts once enough seeks show it)."""
-        a = np.asarray(self._adapt, float)[::-1]
         f_mean, spread, f_size = self._fixed_stats()
-        k = np.arange(1, a.size + 1)
-        means = np.cumsum(a) / k
-        margin = self.rule.confidence * spread * np.sqrt(1.0 / k + 1.0 / f_size)
-        return bool(np.any(means > f_mean + margin))
+        scale = self.rule.confidence * spread
+        total = 0.0  # the running sum of the last k seeks: numpy's cumsum, in Python floats
+        for k, t in enumerate(reversed(self._adapt), start=1):
+            total += t
+            if total / k > f_mean + scale * math.sqrt(1.0 / k + 1.0 / f_size):
+                return True
+        return False
 
     def _fixed_stats(self) -> tuple[float, float, int]:
         """The fixed branch's mean settling time, its spread (``std``, ``ddof=1``, floored at

@@ -41,9 +41,12 @@ import importlib
 import sys
 from contextlib import contextmanager
 
+import numpy as np
+
 __all__ = [
     "DEFERRED",
     "NUMPY_TOOLS",
+    "lfilter",
     "python_control",
     "scipy_module",
     "scipy_signal",
@@ -184,3 +187,47 @@ def python_control():
     :func:`scipy_signal` (which it imports)."""
     scipy_signal()
     return importlib.import_module("control")
+
+
+_LINEAR_FILTER = []  # [SciPy's filter routine, or None], once looked up
+
+
+def lfilter(b, a, x):
+    """``scipy.signal.lfilter(b, a, x)`` of 1-D float arrays, no initial state: for a
+    denominator of two or more coefficients SciPy's own filter routine, called as ``lfilter``
+    calls it there (``scipy.signal._sigtools._linear_filter(b, a, x, -1)``) without the
+    argument checks and array-API dispatch around it (about half of its 6 us per call, which
+    ``adaptive_safe``'s prediction gate pays three times per drive and seek); anything else,
+    or a SciPy without that routine, goes to ``lfilter`` itself.  The same values bit for bit
+    (tested against ``lfilter``).
+
+    Parameters
+    ----------
+    b, a : ndarray
+        Numerator and denominator coefficients (powers of ``z^-1``).
+    x : ndarray
+        The signal.
+
+    Returns
+    -------
+    ndarray
+        The filtered signal.
+    """
+    if not _LINEAR_FILTER:
+        try:
+            routine = getattr(scipy_module("signal._sigtools"), "_linear_filter", None)
+        except ImportError:
+            routine = None
+        _LINEAR_FILTER.append(routine)
+    routine = _LINEAR_FILTER[0]
+    plain = (
+        routine is not None
+        and type(b) is type(a) is type(x) is np.ndarray
+        and b.ndim == a.ndim == x.ndim == 1
+        and b.size > 0
+        and a.size > 1
+        and b.dtype == a.dtype == x.dtype == np.float64
+    )
+    if plain:
+        return routine(b, a, x, -1)
+    return scipy_signal().lfilter(b, a, x)

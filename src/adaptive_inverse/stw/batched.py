@@ -734,6 +734,9 @@ class BatchedInverse:
         NMP zeros of each model.
     ok : (D,) ndarray of bool
         False where the model could not be inverted (its row is then not usable).
+    zeros : (D, m) ndarray of complex, optional
+        The zeros of each estimate's ``B`` (:func:`_zeros`; of the unity-gain estimate where
+        not ok).
     """
 
     num: np.ndarray
@@ -741,6 +744,7 @@ class BatchedInverse:
     dc_gain: np.ndarray
     n_nmp: np.ndarray
     ok: np.ndarray
+    zeros: np.ndarray | None = None
 
 
 def inverse_length(method: str, n: int, m: int, taylor_order: int) -> int:
@@ -865,7 +869,7 @@ def batched_inverse(
         count = n + 1 + (s if method == "zpetc" else 0)
         dc = _row_sums(num, count) / _row_sums(den, count)
     ok &= np.all(np.isfinite(num), axis=1) & np.all(np.isfinite(den), axis=1)
-    return BatchedInverse(num=num, den=den, dc_gain=dc, n_nmp=s, ok=ok)
+    return BatchedInverse(num=num, den=den, dc_gain=dc, n_nmp=s, ok=ok, zeros=z)
 
 
 def _padded(inv, L: int):
@@ -1526,6 +1530,7 @@ def run_batched(
             th_rec[:, i] = theta
         if i + 1 < S:
             inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
+            zeros_of = inv.ok.copy()  # the rows whose inv.zeros are their estimate's
             delay_of = _invert_without_b0(inv, theta, s, L)
             for d in hooked:  # each stored as the single drive's hook stores it
                 if inv.ok[d]:
@@ -1534,7 +1539,17 @@ def run_batched(
             adopt = inv.ok.copy()  # every invertible estimate, but what a supervisor decides
             failed[:, i + 1] = ~inv.ok
             # the structure gates of every supervised drive at once
-            gates = _structures(theta[sup_drives], s, sup_cancellation) if supervised else []
+            gates = (
+                _structures(
+                    theta[sup_drives],
+                    s,
+                    sup_cancellation,
+                    inv.zeros[sup_drives],
+                    zeros_of[sup_drives],
+                )
+                if supervised
+                else []
+            )
             for d, gate in zip(sup_drives, gates, strict=True):
                 action = _supervise(
                     supervisors[d],
@@ -1641,12 +1656,13 @@ def _invert_without_b0(inv: BatchedInverse, theta, s, L: int) -> dict:
     return delays
 
 
-def _structures(theta, s, cancellation) -> list:
+def _structures(theta, s, cancellation, zeros=None, known=None) -> list:
     """:meth:`.structure.Structure.of_rows` of the estimates ``theta`` (R, n+m+1), each with
     its supervisor's cancellation distance: what each supervisor's structure gate computes for
-    its estimate (:meth:`.acceptance.Supervisor.admissible`)."""
+    its estimate (:meth:`.acceptance.Supervisor.admissible`); ``zeros`` of the rows ``known``
+    marks are the batched inverse's (the same values)."""
     A = np.concatenate((np.ones((theta.shape[0], 1)), theta[:, : s.n]), axis=1)
-    return Structure.of_rows(theta[:, s.n :], A, cancellation)
+    return Structure.of_rows(theta[:, s.n :], A, cancellation, zeros, known)
 
 
 def _supervise(sup, i, d, theta, s, history, inverse, structure) -> str:
