@@ -93,6 +93,11 @@ def cases():
         ("a 2/0 fit against kf", {"fit": {"n_poles": 2, "n_zeros": 2}}, "fit.n_zeros"),
         ("corner above Nyquist", {"prefilter": {"corner_hz": 9000.0}}, "prefilter.corner_hz"),
         (
+            "variance-weighted fit without noise",
+            {"plant": {"sensor_noise": 0.0}, "fit": {"method": "pooled"}},
+            "plant.sensor_noise",
+        ),
+        (
             "bad scenario value",
             {"sensitivity": {"scenarios": [{"name": "x", "plant": {"sensor_noise": 5.0}}]}},
             "sensitivity.scenarios[0]",

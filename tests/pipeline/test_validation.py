@@ -160,6 +160,23 @@ def test_cross_key_conflicts_are_refused(overrides, expected):
     assert any(expected in line for line in lines), lines
 
 
+def test_a_variance_weighted_fit_without_noise_is_refused_before_it_runs():
+    """No noise and no disturbance: the identification's periods repeat exactly and the
+    measured variance is zero, so the pooled fit (and the measurement-weighted averaged fit)
+    would divide by it (found with plant.sensor_noise: 0, which the fit job then failed on
+    after the identifications had run)."""
+    quiet = {"sensor_noise": 0.0, "disturbance_rms": 0.0}
+    for fit, key in (
+        ({"method": "pooled"}, "fit.method = pooled"),
+        ({"weighting": "measurement"}, "fit.weighting = measurement"),
+    ):
+        lines = problems({"plant": quiet, "fit": fit})
+        assert any(key in line and "plant.sensor_noise" in line for line in lines), lines
+        assert problems({"plant": {**quiet, "disturbance_rms": 0.01}, "fit": fit}) == []
+        assert problems({"plant": {"sensor_noise": 1e-4}, "fit": fit}) == []
+    assert problems({"plant": quiet}) == []  # track_scatter: the tracks' scatter about the mean
+
+
 def test_reset_check_only_when_the_reset_variant_runs():
     assert (
         problems(

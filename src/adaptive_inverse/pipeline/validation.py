@@ -291,11 +291,48 @@ BAND_NOISE_SIGMAS = 2.0
 MIN_MODE_HZ = 1.0
 
 
+def variance_weighting_problems(config: dict) -> list[str]:
+    """A fit weighted by the measurement variance on a loop without noise.
+
+    ``fit.method: pooled`` weights every track's lines by ``1 / variance``, and so does
+    ``fit.weighting: measurement`` for the averaged fit; the variance is the period-to-period
+    scatter of the identification's measurement, which is exactly zero when nothing random
+    enters it (``plant.sensor_noise`` and ``plant.disturbance_rms`` both 0: the periods repeat
+    sample for sample, the quantisation included), and the weights are then infinite.
+
+    Parameters
+    ----------
+    config : dict
+        The config (defaults set): its ``fit`` and ``plant`` sections.
+
+    Returns
+    -------
+    list of str
+        At most one line naming the keys and what is allowed.
+    """
+    fit, plant = config["fit"], config["plant"]
+    if fit["method"] == "pooled":
+        uses = "fit.method = pooled"
+    elif fit["weighting"] == "measurement":
+        uses = "fit.weighting = measurement"
+    else:
+        return []
+    if plant["sensor_noise"] > 0 or plant["disturbance_rms"] > 0:
+        return []
+    return [
+        f"{uses} weights each line by 1 / (its measurement variance), which is zero here: "
+        "plant.sensor_noise and plant.disturbance_rms are both 0, so the identification's "
+        "periods repeat exactly; give either a value > 0, or fit the averaged FRF "
+        "(fit.method: averaged) with fit.weighting track_scatter or uniform"
+    ]
+
+
 def cross_problems(config: dict, loop=None) -> list[str]:
     """Checks that involve several keys (run after the schema passed).
 
     Without a loop: the fit's orders, ``seeks.kf`` against them, the trajectory and the
     largest ``online_d.d_values``, the identification band, the encoder gain's range, the
+    fit's variance weights against the noise (:func:`variance_weighting_problems`), the
     variants (:func:`variant_problems`), the example seeks, the identification amplitude
     and the settling band against the noise and the quantisation, the RLS memory, leakage
     and the long run's keys.  With one: every frequency below its Nyquist frequency and
@@ -351,6 +388,7 @@ def cross_problems(config: dict, loop=None) -> list[str]:
             f"plant.encoder_gain_offset = {plant['encoder_gain_offset']} (the encoder gain "
             "must stay positive)"
         )
+    lines += variance_weighting_problems(config)
     lines += variant_problems(config, seeks["variants"])
     late = [s for s in config["figures"]["example_seeks"] if s > seek_count]
     if late:
