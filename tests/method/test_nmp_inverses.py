@@ -195,3 +195,17 @@ def test_nmp_tracking_of_stacked_zeros_is_np_roots_seek_by_seek_bit_for_bit():
         got = nmp_tracking(run, B_true)
         for key, values in want.items():
             np.testing.assert_array_equal(got[key], np.asarray(values, float), err_msg=key)
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("B, A", MODELS)
+def test_every_inverse_is_the_models_whatever_scale_its_polynomials_are_given_in(method, B, A):
+    """c B / (c A) is the same model: every method normalises A to monic together with B (ZPETC,
+    ZMETC and NPZ-ignore divided A alone, so a non-monic A scaled their inverse by 1/a_0)."""
+    ref = nmp_inverse(B, A, method, 1)
+    for c in (2.5, -0.4):
+        inv = nmp_inverse(c * B, c * A, method, 1)
+        np.testing.assert_allclose(inv.num, ref.num, rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(inv.den, ref.den, rtol=1e-12, atol=1e-14)
+        assert inv.delay == ref.delay and inv.n_nmp == ref.n_nmp
+        assert inv.dc_gain == pytest.approx(ref.dc_gain, rel=1e-12)

@@ -84,7 +84,8 @@ def _inverse(num_desc, den_desc, delay, n_nmp, Bu, method) -> Inverse:
 
 def _factors(B, A, dc_tol):
     B, A = trim_leading_zeros(B), trim_leading_zeros(A)
-    A = A / A[0]
+    if A[0] != 1.0:  # the same model B/A with A monic (as taylor_inverse normalises it)
+        B, A = B / A[0], A / A[0]
     Bm, Bu, _, zeros_nmp = split_zeros(B)
     d = A.size - B.size
     if d < 1:
