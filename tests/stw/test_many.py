@@ -230,6 +230,7 @@ def test_runs_with_their_own_estimators_and_stored_coefficients_are_run_seeks_bi
         recording = _Recording(hold)
         run_seeks(plant, variant, settings, seed=3, model=model, rls=recording)
         ranges[hold] = recording.last.ranges
+    own = partial(RunSpec, plant, variant, settings)
     specs = []
     for seed in (3, 4):
         for rls, dtype, precision in [
@@ -240,18 +241,7 @@ def test_runs_with_their_own_estimators_and_stored_coefficients_are_run_seeks_bi
             ("fixed", "f4", "float32"),
             ("fast", "f8", "float64"),
         ]:
-            specs.append(
-                RunSpec(
-                    plant,
-                    variant,
-                    settings,
-                    seed,
-                    model,
-                    rls,
-                    np.dtype(dtype),
-                    stored_coefficients(precision),
-                )
-            )
+            specs.append(own(seed, model, rls, np.dtype(dtype), stored_coefficients(precision)))
         for hold in (False, True):
             for name in ("q15", "q31"):
                 word = WORDS[name]
@@ -259,18 +249,7 @@ def test_runs_with_their_own_estimators_and_stored_coefficients_are_run_seeks_bi
                     FixedPointRLS, word=word, frac=scaling(ranges[hold], word), hold=hold
                 )
                 factory.name = f"{hold} in {name}"
-                specs.append(
-                    RunSpec(
-                        plant,
-                        variant,
-                        settings,
-                        seed,
-                        model,
-                        factory,
-                        None,
-                        stored_coefficients(name),
-                    )
-                )
+                specs.append(own(seed, model, factory, None, stored_coefficients(name)))
     specs.append(  # a fixed inverse stored in float32
         RunSpec(
             plant,
