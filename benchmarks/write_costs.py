@@ -51,6 +51,13 @@ ROWS = [
         "one job's start-up: every job / simulating / drawing (s); the study's floor",
         None,
     ),
+    (
+        "bench_roundoff",
+        "roundoff",
+        "the held inverse's response summed in another exact order: runs whose positions "
+        "change, settling times changed, largest change of a mean t_s (samples), of an estimate",
+        None,
+    ),
 ]
 
 
@@ -90,6 +97,12 @@ def _figure(name: str, v: dict) -> tuple[str, float | None]:
         return (
             f"{v['job_s']:.2f} / {v['sim_s']:.2f} / {v['fig_s']:.2f} s; {v['jobs']} jobs: "
             f"{v['floor_s']:.0f} s of job time",
+            None,
+        )
+    if name == "roundoff":
+        return (
+            f"{v['runs_changed']} of {v['runs']} runs, {v['seeks_changed']} settling times, "
+            f"{v['max_mean_change']:.4f}, {v['max_theta_change']:.1e}",
             None,
         )
     raise KeyError(name)
