@@ -281,9 +281,9 @@ def test_projection_keeps_the_adaptive_inverse_where_rls_drifts_off_the_structur
 
 
 def test_structures_from_zeros_already_computed_are_the_ones_computed_again():
-    """of_rows(zeros=, known=) takes the batched inverse's zeros for the rows it marks: the
+    """of_rows(zeros=) takes the batched inverse's zeros for the rows it does at once: the
     same LAPACK call on the same matrix, so the same zeros bit for bit whatever rows are stacked
-    with them, and the same structures."""
+    with them, and the same structures (a row it does alone may hold anything)."""
     from adaptive_inverse.method.structure import Structure, companion_roots
 
     rng = np.random.default_rng(11)
@@ -294,9 +294,9 @@ def test_structures_from_zeros_already_computed_are_the_ones_computed_again():
     zeros = companion_roots(np.where(B[:, :1] != 0, B, 1.0))
     for rows in (np.arange(D), np.arange(0, D, 3), np.array([5])):
         np.testing.assert_array_equal(companion_roots(B[rows]), zeros[rows])
-    known = rng.random(D) < 0.6
-    assert Structure.of_rows(B, A, 1e-3, zeros, known) == Structure.of_rows(B, A, 1e-3)
-    assert Structure.of_rows(B, A, 1e-3, zeros, np.ones(D, bool)) == Structure.of_rows(B, A, 1e-3)
+    assert Structure.of_rows(B, A, 1e-3, zeros) == Structure.of_rows(B, A, 1e-3)
+    zeros[3] = np.nan  # the row done alone: not read
+    assert Structure.of_rows(B, A, 1e-3, zeros) == Structure.of_rows(B, A, 1e-3)
 
 
 def test_the_revert_test_is_its_numpy_formula_seek_for_seek():

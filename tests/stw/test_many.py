@@ -269,35 +269,28 @@ def test_runs_with_their_own_estimators_and_stored_coefficients_are_run_seeks_bi
 
 def test_an_estimate_with_b0_rounded_to_zero_is_inverted_as_the_single_drive_inverts_it():
     """A fixed-point word can round b_0 to exactly zero: the single drive's nmp_inverse then
-    inverts the lower-degree B (one more delay); the batch's row gets that inverse too."""
+    inverts the lower-degree B (one more sample of relative degree); the batched inverse's row is
+    that inverse, with its delay, in every method."""
     from adaptive_inverse.method.nmp_inverses import nmp_inverse
     from adaptive_inverse.method.polynomials import theta_to_polys
-    from adaptive_inverse.stw.batched import (
-        _invert_without_b0,
-        batched_inverse,
-        inverse_length,
-    )
+    from adaptive_inverse.stw.batched import BATCHED_METHODS, batched_inverse
 
     s = SeekSettings()
     n, m = s.n, s.m
     rng = np.random.default_rng(5)
-    plant = Plant()
-    B, A = plant.nominal_polys
+    B, A = Plant().nominal_polys
     theta = np.tile(np.concatenate((A[1:], B)), (4, 1))
     theta[:, n + 1 :] += 1e-3 * rng.standard_normal((4, m))
     theta[1:3, n] = 0.0  # b_0 exactly zero on two rows
-    L = inverse_length(s.inverse_method, n, m, s.taylor_order)
-    inv = batched_inverse(theta, n, m, s.inverse_method, s.taylor_order)
-    assert not inv.ok[1:3].any()
-    delays = _invert_without_b0(inv, theta, s, L)
-    assert sorted(delays) == [1, 2] and inv.ok.all()
-    for d in range(4):
-        one = nmp_inverse(*theta_to_polys(theta[d], n, m), s.inverse_method, s.taylor_order)
-        np.testing.assert_array_equal(inv.num[d, : one.num.size], one.num)
-        np.testing.assert_array_equal(inv.den[d, : one.den.size], one.den)
-        assert inv.dc_gain[d] == one.dc_gain and inv.n_nmp[d] == one.n_nmp
-        if d in delays:
-            assert delays[d] == one.delay
+    for method in BATCHED_METHODS:
+        inv = batched_inverse(theta, n, m, method, 1)
+        assert inv.ok.all()
+        for d in range(4):
+            one = nmp_inverse(*theta_to_polys(theta[d], n, m), method, 1)
+            np.testing.assert_array_equal(inv.num[d, : one.num.size], one.num)
+            np.testing.assert_array_equal(inv.den[d, : one.den.size], one.den)
+            assert inv.dc_gain[d] == one.dc_gain and inv.n_nmp[d] == one.n_nmp
+            assert inv.delay[d] == one.delay
 
 
 def test_what_the_batch_cannot_store_or_supervise_with_its_own_estimator_runs_alone(plant):

@@ -88,7 +88,7 @@ class Structure:
         )
 
     @classmethod
-    def of_rows(cls, B, A, cancellation=CANCELLATION, zeros=None, known=None) -> list[Structure]:
+    def of_rows(cls, B, A, cancellation=CANCELLATION, zeros=None) -> list[Structure]:
         """:meth:`of` of every row of ``B`` (D, m+1) and ``A`` (D, n+1), the same values: the
         rows' companion eigenvalues in one stacked LAPACK ``dgeev`` call and their cancelled
         pairs at once.  A row with a zero leading or trailing coefficient (a lower degree, or
@@ -102,12 +102,11 @@ class Structure:
         cancellation : float or array_like, shape (D,)
             Each row's cancellation distance (:meth:`of`).
         zeros : ndarray, shape (D, m), optional
-            The rows' zeros where the caller has them already (:func:`companion_roots` of
-            these very rows of ``B``: the batched inverse's), used on the rows ``known``
-            marks instead of computing them again (the same LAPACK call on the same matrix:
-            the same values).
-        known : array_like of bool, shape (D,), optional
-            The rows whose ``zeros`` are given (default none).
+            The rows' zeros when the caller has them already (:func:`companion_roots` of these
+            very rows of ``B``: the batched inverse's), used instead of computing them again
+            (the same LAPACK call on the same matrix: the same values).  Only the rows done at
+            once are read: a row that is not finite or has a zero leading coefficient may hold
+            anything.
 
         Returns
         -------
@@ -128,12 +127,7 @@ class Structure:
         out = [None] * D
         rows = np.flatnonzero(plain) if B.shape[1] > 2 and A.shape[1] > 2 else np.zeros(0, int)
         if rows.size:
-            have = np.zeros(rows.size, bool) if known is None else np.asarray(known, bool)[rows]
-            z = np.empty((rows.size, B.shape[1] - 1), complex)
-            if have.any():
-                z[have] = zeros[rows[have]]
-            if not have.all():
-                z[~have] = companion_roots(B[rows[~have]])
+            z = companion_roots(B[rows]) if zeros is None else zeros[rows]
             p = companion_roots(A[rows])
             n_nmp = np.sum(is_nmp(z, -UNIT_CIRCLE_TOL), axis=1)
             pairs = _cancelled(z, A[rows], cancellation[rows][:, None])

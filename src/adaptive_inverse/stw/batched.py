@@ -734,9 +734,12 @@ class BatchedInverse:
         NMP zeros of each model.
     ok : (D,) ndarray of bool
         False where the model could not be inverted (its row is then not usable).
+    delay : (D,) ndarray of int
+        Each inverse's ``k_p`` (eq. 7).
     zeros : (D, m) ndarray of complex, optional
-        The zeros of each estimate's ``B`` (:func:`_zeros`; of the unity-gain estimate where
-        not ok).
+        The zeros of each estimate's ``B`` (:func:`_zeros`), of the unity-gain estimate where
+        the estimate is not finite or has ``b_0 = 0`` (rows
+        :meth:`.structure.Structure.of_rows` does alone).
     """
 
     num: np.ndarray
@@ -744,6 +747,7 @@ class BatchedInverse:
     dc_gain: np.ndarray
     n_nmp: np.ndarray
     ok: np.ndarray
+    delay: np.ndarray
     zeros: np.ndarray | None = None
 
 
@@ -780,10 +784,11 @@ def batched_inverse(
     (D, n+m+1) (eq. 13).
 
     Zeros with ``|z| > 1 - unit_circle_tol`` are NMP (eq. 2-5); ``ok`` is False where
-    the estimate is not finite, ``b_0 = 0``, or the DC normalisation is undefined
-    (the single-drive code's :class:`~adaptive_inverse.method.inversion.InversionError`).  The
-    rows that are not
-    ok are computed from the unity-gain estimate instead.
+    the estimate is not finite or the DC normalisation is undefined (the single-drive code's
+    :class:`~adaptive_inverse.method.inversion.InversionError`).  The rows that are not ok are
+    computed from the unity-gain estimate instead.  An estimate with ``b_0 = 0`` exactly (a
+    fixed-point word can round it to zero) is inverted as the single drive inverts it
+    (:func:`_invert_without_b0`).
 
     Parameters
     ----------
@@ -869,7 +874,17 @@ def batched_inverse(
         count = n + 1 + (s if method == "zpetc" else 0)
         dc = _row_sums(num, count) / _row_sums(den, count)
     ok &= np.all(np.isfinite(num), axis=1) & np.all(np.isfinite(den), axis=1)
-    return BatchedInverse(num=num, den=den, dc_gain=dc, n_nmp=s, ok=ok, zeros=z)
+    inv = BatchedInverse(
+        num=num,
+        den=den,
+        dc_gain=dc,
+        n_nmp=s,
+        ok=ok,
+        delay=_delays(method, n, m, taylor_order, s),
+        zeros=z,
+    )
+    _invert_without_b0(inv, theta, n, m, method, taylor_order)
+    return inv
 
 
 def _padded(inv, L: int):
@@ -1530,8 +1545,6 @@ def run_batched(
             th_rec[:, i] = theta
         if i + 1 < S:
             inv = batched_inverse(theta, s.n, s.m, s.inverse_method, s.taylor_order)
-            zeros_of = inv.ok.copy()  # the rows whose inv.zeros are their estimate's
-            delay_of = _invert_without_b0(inv, theta, s, L)
             for d in hooked:  # each stored as the single drive's hook stores it
                 if inv.ok[d]:
                     held = hooks[d](_Held(inv.num[d], inv.den[d], float(inv.dc_gain[d])))
@@ -1545,7 +1558,6 @@ def run_batched(
                     s,
                     sup_cancellation,
                     inv.zeros[sup_drives],
-                    zeros_of[sup_drives],
                 )
                 if supervised
                 else []
@@ -1598,10 +1610,7 @@ def run_batched(
             elif adopt.any():
                 w = adopt
                 command.hold(inv.num[w], inv.den[w], inv.dc_gain[w], inv.n_nmp[w], which=w)
-            delays = _delays(s.inverse_method, s.n, s.m, s.taylor_order, inv.n_nmp)
-            for d, delay in delay_of.items():
-                delays[d] = delay
-            k_p = np.where(adopt, delays, k_p)
+            k_p = np.where(adopt, inv.delay, k_p)
             held_now = np.where(adopt, i, held_now)
     recorded = {}
     if record:
@@ -1636,33 +1645,31 @@ def _stop(stopped: list, rows, drives: _Drives, what: str) -> None:
             stopped[d] = f"{drives.variants[d].name}: {what}"
 
 
-def _invert_without_b0(inv: BatchedInverse, theta, s, L: int) -> dict:
-    """The rows of ``inv`` whose estimate has ``b_0 = 0`` exactly (a fixed-point word can
-    round it to zero), inverted as the single drive inverts them: :func:`nmp_inverse` drops
-    the zero leading coefficient and inverts the lower-degree ``B`` (whose delay is one more).
-    Such a row is not ok in :func:`batched_inverse`; here it gets the single drive's inverse
-    (padded to ``L``), or stays not ok where that fails too.  Returns ``{row: delay}``."""
-    delays = {}
-    for d in np.flatnonzero(~inv.ok & (theta[:, s.n] == 0.0) & np.all(np.isfinite(theta), axis=1)):
+def _invert_without_b0(inv: BatchedInverse, theta, n: int, m: int, method, taylor_order) -> None:
+    """The rows of ``inv`` whose estimate has ``b_0 = 0`` exactly, inverted as the single
+    drive inverts them: :func:`nmp_inverse` drops the zero leading coefficient and inverts the
+    lower-degree ``B`` (one more sample of relative degree); the single drive's inverse padded
+    to ``inv``'s coefficient count, or the row left not ok where that fails too."""
+    L = inv.num.shape[1]
+    for d in np.flatnonzero(~inv.ok & (theta[:, n] == 0.0) & np.all(np.isfinite(theta), axis=1)):
         try:
-            one = nmp_inverse(*theta_to_polys(theta[d], s.n, s.m), s.inverse_method, s.taylor_order)
+            one = nmp_inverse(*theta_to_polys(theta[d], n, m), method, taylor_order)
         except InversionError:
             continue
         if one.num.size > L:  # every method's coefficient count is at most L (inverse_length)
-            raise BatchError(f"{s.inverse_method}: {one.num.size} coefficients, more than {L}")
+            raise BatchError(f"{method}: {one.num.size} coefficients, more than {L}")
         inv.num[d], inv.den[d] = _padded(one, L)
         inv.dc_gain[d], inv.n_nmp[d], inv.ok[d] = one.dc_gain, one.n_nmp, True
-        delays[int(d)] = one.delay
-    return delays
+        inv.delay[d] = one.delay
 
 
-def _structures(theta, s, cancellation, zeros=None, known=None) -> list:
+def _structures(theta, s, cancellation, zeros=None) -> list:
     """:meth:`.structure.Structure.of_rows` of the estimates ``theta`` (R, n+m+1), each with
     its supervisor's cancellation distance: what each supervisor's structure gate computes for
-    its estimate (:meth:`.acceptance.Supervisor.admissible`); ``zeros`` of the rows ``known``
-    marks are the batched inverse's (the same values)."""
+    its estimate (:meth:`.acceptance.Supervisor.admissible`); ``zeros``: the batched
+    inverse's of the same estimates (the same values)."""
     A = np.concatenate((np.ones((theta.shape[0], 1)), theta[:, : s.n]), axis=1)
-    return Structure.of_rows(theta[:, s.n :], A, cancellation, zeros, known)
+    return Structure.of_rows(theta[:, s.n :], A, cancellation, zeros)
 
 
 def _supervise(sup, i, d, theta, s, history, inverse, structure) -> str:
