@@ -26,17 +26,12 @@ import numpy as np
 from record import record
 
 import adaptive_inverse.method.filtering as filtering
+from adaptive_inverse.config.defaults import DEFAULTS
 from adaptive_inverse.io import load_model
 from adaptive_inverse.stw.plant import Plant
 from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
 
-VARIANTS = (
-    "nonadaptive",
-    "adaptive_baseline",
-    "adaptive_lpf",
-    "adaptive_lpf_reset",
-    "adaptive_safe",
-)
+VARIANTS = tuple(DEFAULTS["seeks"]["variants"])  # the default study's seek runs
 MODEL = Path("results/model/seed1/fitted_model.json")
 
 
@@ -56,19 +51,10 @@ def impulse_responses_one_power_at_a_time(num, den, K: int) -> np.ndarray:
     -------
     ndarray, shape (D, K)
     """
-    D, L = den.shape
-    h = np.empty((D, K))
-    h[:, 0] = num[:, 0]
-    if L == 1 or K == 1:
-        h[:, 1:] = 0.0
+    h, start = filtering._companion_start(num, den, K)
+    if start is None:
         return h
-    q = L - 1
-    c = num[:, 1:] - num[:, :1] * den[:, 1:]
-    AcT = np.empty((D, q, q))
-    AcT[:] = np.eye(q, k=1)
-    AcT[:, :, 0] = -den[:, 1:]
-    W = np.empty((D, K - 1, q))
-    W[:, 0] = np.eye(q)[0]
+    c, AcT, W = start
     for j in range(1, K - 1):
         W[:, j] = np.matmul(W[:, j - 1 : j], AcT)[:, 0]
     h[:, 1:] = np.einsum("dkq,dq->dk", W, c)

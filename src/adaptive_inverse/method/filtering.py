@@ -79,20 +79,11 @@ def impulse_responses(num: np.ndarray, den: np.ndarray, K: int) -> np.ndarray:
     ndarray, shape (D, K)
         ``h(0) .. h(K-1)`` of each filter.
     """
-    D, L = den.shape
-    h = np.empty((D, K))
-    h[:, 0] = num[:, 0]
-    if L == 1 or K == 1:
-        h[:, 1:] = 0.0
+    h, start = _companion_start(num, den, K)
+    if start is None:
         return h
-    q = L - 1
-    c = num[:, 1:] - num[:, :1] * den[:, 1:]
+    c, AcT, W = start
     # rows of W: (Ac^j e_1)^T, j = 0 .. K-2, and W[:, w + i] = W[:, i] (Ac^w)^T
-    AcT = np.empty((D, q, q))
-    AcT[:] = _shift(q)
-    AcT[:, :, 0] = -den[:, 1:]
-    W = np.empty((D, K - 1, q))
-    W[:, 0] = _unit(q)
     w, PT = 1, AcT
     while w < K - 1:
         step = min(w, K - 1 - w)
@@ -102,6 +93,27 @@ def impulse_responses(num: np.ndarray, den: np.ndarray, K: int) -> np.ndarray:
             PT = _rowmat(PT, PT)
     h[:, 1:] = _rowmat(W, c[:, :, None])[:, :, 0]
     return h
+
+
+def _companion_start(num: np.ndarray, den: np.ndarray, K: int):
+    """What :func:`impulse_responses` starts from: ``h`` (D, K) with ``h(0) = b_0`` (and the
+    rest zero for a filter without state or ``K = 1``, returned with None), else with
+    ``(c, Ac^T, W)``: ``c = b[1:] - b_0 a[1:]``, the companion matrices transposed (D, q, q) and
+    ``W`` (D, K-1, q) with its first row ``e_1``, the other rows to be filled."""
+    D, L = den.shape
+    h = np.empty((D, K))
+    h[:, 0] = num[:, 0]
+    if L == 1 or K == 1:
+        h[:, 1:] = 0.0
+        return h, None
+    q = L - 1
+    c = num[:, 1:] - num[:, :1] * den[:, 1:]
+    AcT = np.empty((D, q, q))
+    AcT[:] = _shift(q)
+    AcT[:, :, 0] = -den[:, 1:]
+    W = np.empty((D, K - 1, q))
+    W[:, 0] = _unit(q)
+    return h, (c, AcT, W)
 
 
 @lru_cache(maxsize=16)

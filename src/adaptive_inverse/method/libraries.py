@@ -40,6 +40,7 @@ from __future__ import annotations
 import importlib
 import sys
 from contextlib import contextmanager
+from functools import lru_cache
 
 import numpy as np
 
@@ -189,7 +190,13 @@ def python_control():
     return importlib.import_module("control")
 
 
-_LINEAR_FILTER = []  # [SciPy's filter routine, or None], once looked up
+@lru_cache(maxsize=1)
+def _linear_filter():
+    """SciPy's filter routine behind ``lfilter`` (None if this SciPy has none)."""
+    try:
+        return getattr(scipy_module("signal._sigtools"), "_linear_filter", None)
+    except ImportError:
+        return None
 
 
 def lfilter(b, a, x):
@@ -213,13 +220,7 @@ def lfilter(b, a, x):
     ndarray
         The filtered signal.
     """
-    if not _LINEAR_FILTER:
-        try:
-            routine = getattr(scipy_module("signal._sigtools"), "_linear_filter", None)
-        except ImportError:
-            routine = None
-        _LINEAR_FILTER.append(routine)
-    routine = _LINEAR_FILTER[0]
+    routine = _linear_filter()
     plain = (
         routine is not None
         and type(b) is type(a) is type(x) is np.ndarray
