@@ -337,14 +337,13 @@ def test_the_precision_tables_runs_in_one_batch_are_each_run_seeks_as_the_table_
 
     from adaptive_inverse.method.estimators import FixedPointRLS
     from adaptive_inverse.method.fixed_point import WORDS, scaling
-    from adaptive_inverse.stw.many import RunSpec
     from adaptive_inverse.stw.plant import Plant
     from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
 
     plant, settings = Plant(), SeekSettings(n_seeks=40)
     variant, seeds = paper_variant("adaptive_lpf_reset", covariance_reset_seek=5), [2, 7]
     model = plant.nominal_polys
-    spec = partial(dsp._spec, RunSpec, plant, variant, settings, model)
+    spec = partial(dsp._spec, plant, variant, settings, model)
     recording = dsp._Recording(hold=True)
     floats = {
         (form, precision): [spec(seed, rls, precision, precision) for seed in seeds]

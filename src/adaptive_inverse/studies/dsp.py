@@ -740,7 +740,6 @@ def precision_table(
         ``steady_vs_float64_square_root`` (samples).
     """
     from ..method.estimators import FixedPointRLS
-    from ..stw.many import RunSpec
     from ..stw.run_config import run_setup_from_config
 
     rows = []
@@ -748,7 +747,7 @@ def precision_table(
         cfg = {**run_cfg, "rls": regressor_rls(run_cfg["rls"], regressor)}
         plant, settings, variant = run_setup_from_config(cfg, loop_file)
 
-        spec = partial(_spec, RunSpec, plant, variant, settings, model)
+        spec = partial(_spec, plant, variant, settings, model)
         recordings = {f: _Recording(hold=f == "fixed_covariance") for f in FIXED_POINT_FORMS}
         # the floats first, in one batch: the fixed-point forms' float64 run on seeds[0]
         # records the ranges that scale their words
@@ -822,10 +821,12 @@ def precision_table(
     return rows
 
 
-def _spec(run_spec, plant, variant, settings, model, seed, rls, precision, dtype="f8"):
+def _spec(plant, variant, settings, model, seed, rls, precision, dtype="f8"):
     """One run of :func:`precision_table`: ``rls`` (a form or a factory) in ``dtype``, the
     inverse's coefficients stored in ``precision`` (:func:`stored_coefficients`)."""
-    return run_spec(
+    from ..stw.many import RunSpec
+
+    return RunSpec(
         plant,
         variant,
         settings,

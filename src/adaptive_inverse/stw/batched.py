@@ -1527,7 +1527,7 @@ def run_batched(
         start = tracks[i] - 1.0
         sig = units(prefilter(y, r, start), start).reshape(D, 2 * N)
         if own:
-            estimator.update_rows(sig, N, [m is not None for m in stopped])
+            estimator.update_rows(sig, N, [m is not None for m in stopped] if stop_drives else None)
         else:
             estimator.update(*stacked_regressors(sig, N, s.n, s.m))
         theta = estimator.theta
