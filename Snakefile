@@ -38,6 +38,7 @@ hash_params_without_pandas(snakemake.persistence)
 from adaptive_inverse.pipeline.validation import (  # noqa: E402
     check_configfiles,
     check_consistency,
+    check_environment,
     check_results,
     check_schema,
     load_loop,
@@ -57,6 +58,7 @@ report: "workflow/report/workflow.rst"
 
 # every problem at once, each named by its key with the allowed range; then defaults
 check_configfiles(workflow.configfiles)  # a key given twice, which YAML resolves silently
+check_environment()  # ADAPTIVE_INVERSE_COMPILED, which the jobs read
 check_schema(config, SCHEMA)
 validate(config, str(SCHEMA), set_default=True)
 # the closed loop (plant.model_file), checked; its sample time bounds every frequency

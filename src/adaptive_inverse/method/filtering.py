@@ -22,6 +22,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from .compiled import wanted
+
 __all__ = [
     "command_steps",
     "convolve_rows",
@@ -58,12 +60,14 @@ def convolve_rows(a, b) -> np.ndarray:
     return out
 
 
-def impulse_responses(num: np.ndarray, den: np.ndarray, K: int) -> np.ndarray:
+def impulse_responses(
+    num: np.ndarray, den: np.ndarray, K: int, compiled: bool = True
+) -> np.ndarray:
     """The first ``K`` samples (D, K) of the impulse responses of the filters ``num/den``
     (D, L) in powers of ``z^-1`` (``den[:, 0] = 1``): ``h(0) = b_0``,
     ``h(k) = c Ac^(k-1) e_1`` with the companion matrix ``Ac`` of ``den`` and
-    ``c = b[1:] - b_0 a[1:]``; the powers by repeated doubling, as elementwise
-    products summed over the state (a fixed order for any number of rows).
+    ``c = b[1:] - b_0 a[1:]``; the powers by repeated doubling, one matrix product per row
+    of the stack (the same call for a row whatever the stack's length).
 
     Parameters
     ----------
@@ -73,12 +77,21 @@ def impulse_responses(num: np.ndarray, den: np.ndarray, K: int) -> np.ndarray:
         Denominators, same layout, ``den[:, 0] = 1`` (not checked).
     K : int
         Number of samples of each impulse response (``>= 1``).
+    compiled : bool or None
+        Run :func:`.blas_kernels.impulse_responses` (the same matrix products, numpy's own
+        BLAS calls made from compiled code: the same bits) where it is available; false:
+        numpy, the reference; None: where the process runs compiled kernels
+        (:func:`.compiled.wanted`).
 
     Returns
     -------
     ndarray, shape (D, K)
         ``h(0) .. h(K-1)`` of each filter.
     """
+    if wanted(compiled):
+        h = _kernels().impulse_responses(num, den, K)
+        if h is not None:
+            return h
     h, start = _companion_start(num, den, K)
     if start is None:
         return h
@@ -130,6 +143,14 @@ def _unit(q: int) -> np.ndarray:
     e[0] = 1.0
     e.setflags(write=False)
     return e
+
+
+def _kernels():
+    """:mod:`.blas_kernels`, imported at the first compiled call (numba's import and cache
+    load are paid only by the processes that use it)."""
+    from . import blas_kernels
+
+    return blas_kernels
 
 
 def _rowmat(X, M):
@@ -201,7 +222,7 @@ def step_contributions(num: np.ndarray, den: np.ndarray, steps, K: int) -> np.nd
     return step_responses(impulse_responses(num, den, K), steps)
 
 
-def step_responses(h: np.ndarray, steps) -> np.ndarray:
+def step_responses(h: np.ndarray, steps, compiled: bool | None = None) -> np.ndarray:
     """The responses (D, K) of filters with impulse responses ``h`` (D, K) to the command
     whose increments are ``steps``: :func:`step_contributions` after its
     :func:`impulse_responses`, for a caller that tries several commands on the same filters.
@@ -210,14 +231,22 @@ def step_responses(h: np.ndarray, steps) -> np.ndarray:
     ----------
     h : ndarray, shape (D, K)
         The filters' impulse responses (:func:`impulse_responses`).
-    steps : iterable of (int, float)
+    steps : sequence of (int, float)
         The command's increments ``(k, y_d(k) - y_d(k-1))``, each with ``0 <= k < K``.
+    compiled : bool or None
+        Run :func:`.blas_kernels.step_responses` (the same products and sums, compiled) where
+        numba is available; false: numpy, the reference; None: where the process runs
+        compiled kernels (:func:`.compiled.wanted`).
 
     Returns
     -------
     ndarray, shape (D, K)
         Each filter's response to the command.
     """
+    if wanted(compiled):
+        g = _kernels().step_responses(h, steps)
+        if g is not None:
+            return g
     K = h.shape[1]
     g = np.zeros_like(h)
     for lag, step in steps:

@@ -880,6 +880,23 @@ def check_configfiles(paths) -> None:
         raise ConfigError("invalid config file:\n  " + "\n  ".join(problems))
 
 
+def check_environment() -> None:
+    """Raise :class:`ConfigError` if an environment variable the jobs read has a value they
+    refuse (:data:`adaptive_inverse.method.compiled.ENV`), before any job starts.
+
+    Raises
+    ------
+    ConfigError
+        Naming the variable and its allowed values.
+    """
+    from ..method.compiled import wanted
+
+    try:
+        wanted()
+    except ValueError as exc:
+        raise ConfigError(f"invalid environment: {exc}") from None
+
+
 def check_schema(config: dict, schema_path) -> None:
     """Raise :class:`ConfigError` listing every schema violation of ``config``.
 

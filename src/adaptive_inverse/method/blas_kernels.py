@@ -1,0 +1,296 @@
+"""numpy's own matrix products, callable from compiled (numba) code, bit for bit.
+
+A float64 ``numpy.matmul`` of small matrices costs a microsecond or two of dispatch around a
+BLAS call that takes a fraction of that.  Its result, though, is fixed by *which* BLAS routine
+numpy calls with *which* arguments (the routine's kernel, chosen by OpenBLAS for this machine,
+sets the summation order), not by numpy's Python-level machinery.  This module makes the same
+calls from compiled code:
+
+* the routines are the ones numpy itself links: ``cblas_dgemm``, ``cblas_dgemv`` and
+  ``cblas_ddot`` of the OpenBLAS library shipped in numpy's wheel (``scipy-openblas64``, 64-bit
+  integers), looked up by symbol and registered with LLVM under names of our own, so a
+  compiled function that calls them is cached like any other (the address is resolved when
+  the cache is loaded, in each process);
+* :func:`matmul` makes numpy's choice for C-contiguous operands (numpy's ``DOUBLE_matmul`` in
+  ``numpy/_core/src/umath/matmul.c.src``): a ``(1, n) @ (n, 1)`` product is numpy's ``dot``
+  (``cblas_ddot``, added to 0.0), a product with an inner dimension of 1 and one output
+  dimension of 1 is numpy's plain loop, a vector times a matrix and a matrix times a vector are
+  ``cblas_dgemv`` with numpy's order and transposition, an outer product is numpy's plain loop,
+  and everything else is ``cblas_dgemm`` (row-major, neither operand transposed; numpy's
+  ``syrk`` case, an operand times its own transpose, cannot arise between C-contiguous
+  operands).
+
+:func:`available` says whether the library was found and the compiled products equal numpy's
+on a check run once per process (cases of every branch above); if not -- another numpy build,
+numba missing -- the callers run numpy instead, with the same bits, slower.
+``tests/method/test_numpy_blas.py`` compares :func:`matmul` with ``numpy.matmul`` on thousands of
+random shapes and values.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import glob
+import os
+from functools import lru_cache
+
+import numpy as np
+
+__all__ = ["available", "matmul"]
+
+#: CBLAS enumerations (cblas.h).
+ROW_MAJOR, COL_MAJOR, NO_TRANS, TRANS = 101, 102, 111, 112
+
+#: numpy's routines as our symbols: ``(our name, numpy's OpenBLAS symbol)``.
+SYMBOLS = (
+    ("adaptive_inverse_numpy_dgemm", "scipy_cblas_dgemm64_"),
+    ("adaptive_inverse_numpy_dgemv", "scipy_cblas_dgemv64_"),
+    ("adaptive_inverse_numpy_ddot", "scipy_cblas_ddot64_"),
+)
+
+
+def _library_candidates() -> list[str]:
+    """The OpenBLAS libraries numpy's wheel ships (Linux ``numpy.libs``, macOS ``.dylibs``)."""
+    root = os.path.dirname(np.__file__)
+    patterns = (
+        os.path.join(root, os.pardir, "numpy.libs", "libscipy_openblas64_*"),
+        os.path.join(root, ".dylibs", "libscipy_openblas64_*"),
+    )
+    return sorted(p for pattern in patterns for p in glob.glob(pattern))
+
+
+@lru_cache(maxsize=1)
+def _register() -> bool:
+    """Find numpy's routines and register them with LLVM; False where that is impossible."""
+    try:
+        import llvmlite.binding as llvm
+    except ImportError:  # pragma: no cover - the lock installs numba (and llvmlite)
+        return False
+    for path in _library_candidates():
+        try:
+            lib = ctypes.CDLL(path)
+            addresses = [
+                ctypes.cast(getattr(lib, sym), ctypes.c_void_p).value for _, sym in SYMBOLS
+            ]
+        except (OSError, AttributeError):
+            continue
+        for (name, _), address in zip(SYMBOLS, addresses, strict=True):
+            llvm.add_symbol(name, address)
+        return True
+    return False
+
+
+try:  # numba is in the lock; without it the callers run numpy (the same bits, slower)
+    from numba import njit, types
+except ImportError:  # pragma: no cover - the lock installs numba
+    njit = None
+
+if njit is not None:
+    _i32, _i64, _f64, _ptr = types.int32, types.int64, types.float64, types.voidptr
+    _dgemm = types.ExternalFunction(
+        SYMBOLS[0][0],
+        types.void(
+            _i32, _i32, _i32, _i64, _i64, _i64, _f64, _ptr, _i64, _ptr, _i64, _f64, _ptr, _i64
+        ),
+    )
+    _dgemv = types.ExternalFunction(
+        SYMBOLS[1][0],
+        types.void(_i32, _i32, _i64, _i64, _f64, _ptr, _i64, _ptr, _i64, _f64, _ptr, _i64),
+    )
+    _ddot = types.ExternalFunction(SYMBOLS[2][0], _f64(_i64, _ptr, _i64, _ptr, _i64))
+
+    @njit(cache=True)
+    def matmul(a, b, out):  # pragma: no cover - compiled; tested against numpy.matmul
+        """``out[:] = a @ b`` for C-contiguous float64 ``a`` (m, n), ``b`` (n, p), ``out``
+        (m, p) with numpy's own BLAS call for those shapes (module doc); ``out`` must not
+        overlap ``a`` or ``b``."""
+        m, n = a.shape
+        p = b.shape[1]
+        if m == 0 or n == 0 or p == 0:  # numpy's plain loop: zeros (or nothing)
+            out[:, :] = 0.0
+        elif m == 1 and p == 1:  # row @ column: numpy's dot, a double sum from 0.0
+            s = 0.0
+            s += _ddot(n, a.ctypes.data, 1, b.ctypes.data, 1)
+            out[0, 0] = s
+        elif n == 1:
+            # an inner dimension of 1 with a vector side ("scalar_vec") or an outer
+            # product ("column @ row"): numpy's plain loop, 0.0 + a b
+            for i in range(m):
+                for j in range(p):
+                    out[i, j] = 0.0 + a[i, 0] * b[0, j]
+        elif m == 1:  # vector @ matrix: gemv on b, row-major, transposed
+            _dgemv(
+                ROW_MAJOR,
+                TRANS,
+                n,
+                p,
+                1.0,
+                b.ctypes.data,
+                p,
+                a.ctypes.data,
+                1,
+                0.0,
+                out.ctypes.data,
+                1,
+            )
+        elif p == 1:  # matrix @ vector: gemv on a, column-major, transposed
+            _dgemv(
+                COL_MAJOR,
+                TRANS,
+                n,
+                m,
+                1.0,
+                a.ctypes.data,
+                n,
+                b.ctypes.data,
+                1,
+                0.0,
+                out.ctypes.data,
+                1,
+            )
+        else:  # matrix @ matrix: gemm, row-major, neither transposed
+            _dgemm(
+                ROW_MAJOR,
+                NO_TRANS,
+                NO_TRANS,
+                m,
+                p,
+                n,
+                1.0,
+                a.ctypes.data,
+                n,
+                b.ctypes.data,
+                p,
+                0.0,
+                out.ctypes.data,
+                p,
+            )
+
+else:  # pragma: no cover - the lock installs numba
+    matmul = None
+
+
+#: Shapes (m, n, p) of the check :func:`available` runs: every branch of :func:`matmul`.
+CHECK_SHAPES = ((1, 7, 1), (5, 1, 1), (1, 1, 6), (4, 1, 3), (1, 7, 7), (7, 7, 1), (9, 7, 7))
+
+
+@lru_cache(maxsize=1)
+def available() -> bool:
+    """Whether compiled code can make numpy's own BLAS calls here: numba imported, numpy's
+    OpenBLAS found, and :func:`matmul` equal to ``numpy.matmul`` on :data:`CHECK_SHAPES`
+    (random values; checked once per process)."""
+    if matmul is None or not _register():
+        return False
+    rng = np.random.default_rng(0)
+    for m, n, p in CHECK_SHAPES:
+        a, b = rng.standard_normal((m, n)), rng.standard_normal((n, p))
+        out = np.empty((m, p))
+        matmul(a, b, out)
+        if not np.array_equal(out, a @ b):
+            return False
+    return True
+
+
+def _impulse_responses(num, den, K):  # pragma: no cover - compiled; tested against filtering
+    """:func:`.filtering.impulse_responses` drive by drive, each matrix product numpy's own
+    (:func:`matmul`): the same powers of the companion matrix by repeated doubling."""
+    D, L = den.shape
+    h = np.empty((D, K))
+    for d in range(D):
+        h[d, 0] = num[d, 0]
+    if L == 1 or K == 1:
+        h[:, 1:] = 0.0
+        return h
+    q = L - 1
+    c = np.empty((D, q, 1))
+    W = np.empty((D, K - 1, q))
+    out = np.empty((K - 1, 1))
+    for d in range(D):
+        for i in range(q):
+            c[d, i, 0] = num[d, 1 + i] - num[d, 0] * den[d, 1 + i]
+        PT = np.zeros((q, q))  # the companion matrix transposed: shift above the diagonal,
+        for i in range(q - 1):  # -a in the first column
+            PT[i, i + 1] = 1.0
+        for i in range(q):
+            PT[i, 0] = -den[d, 1 + i]
+        Wd = W[d]
+        Wd[0, :] = 0.0
+        Wd[0, 0] = 1.0
+        w = 1
+        while w < K - 1:
+            step = min(w, K - 1 - w)
+            matmul(Wd[:step], PT, Wd[w : w + step])
+            w += step
+            if w < K - 1:
+                P2 = np.empty((q, q))
+                matmul(PT, PT, P2)
+                PT = P2
+        matmul(Wd, c[d], out)
+        for k in range(K - 1):
+            h[d, 1 + k] = out[k, 0]
+    return h
+
+
+def _step_responses(h, lags, increments):  # pragma: no cover - compiled; tested
+    """:func:`.filtering.step_responses`: each increment times the shifted impulse response
+    added to the sum (two roundings, as numpy's ``+=`` of a product), then the running sum."""
+    D, K = h.shape
+    g = np.zeros((D, K))
+    for d in range(D):
+        for s in range(lags.shape[0]):
+            lag, inc = lags[s], increments[s]
+            for k in range(K - lag):
+                g[d, lag + k] = g[d, lag + k] + inc * h[d, k]
+        acc = g[d, 0]
+        for k in range(1, K):
+            acc = acc + g[d, k]
+            g[d, k] = acc
+    return g
+
+
+if njit is not None:
+    _impulse_responses = njit(cache=True)(_impulse_responses)
+    _step_responses = njit(cache=True)(_step_responses)
+
+
+def impulse_responses(num, den, K: int):
+    """:func:`.filtering.impulse_responses` compiled, the same bits; None where
+    :func:`available` is false (the caller then runs numpy).
+
+    Parameters
+    ----------
+    num, den : ndarray, shape (D, L)
+        The filters, coefficients of ``z^0, z^-1, ...``, ``den[:, 0] = 1``.
+    K : int
+        Number of samples of each impulse response (``>= 1``).
+
+    Returns
+    -------
+    ndarray, shape (D, K), or None
+    """
+    if not available():
+        return None
+    num = np.ascontiguousarray(num, np.float64)
+    den = np.ascontiguousarray(den, np.float64)
+    return _impulse_responses(num, den, int(K))
+
+
+def step_responses(h, steps):
+    """:func:`.filtering.step_responses` compiled, the same bits; None where numba is missing.
+
+    Parameters
+    ----------
+    h : ndarray, shape (D, K)
+        The filters' impulse responses.
+    steps : sequence of (int, float)
+        The command's increments ``(k, y_d(k) - y_d(k-1))``, each with ``0 <= k < K``.
+
+    Returns
+    -------
+    ndarray, shape (D, K), or None
+    """
+    if njit is None:
+        return None
+    lags = np.array([k for k, _ in steps], np.int64)
+    increments = np.array([v for _, v in steps], np.float64)
+    return _step_responses(np.ascontiguousarray(h, np.float64), lags, increments)

@@ -1,0 +1,185 @@
+"""Defining property of :mod:`adaptive_inverse.method.blas_kernels`: numpy's own matrix
+products and the held inverse's responses, made from compiled code, bit for bit numpy's."""
+
+import numpy as np
+import pytest
+
+from adaptive_inverse.method import blas_kernels
+from adaptive_inverse.method.filtering import (
+    command_steps,
+    impulse_responses,
+    step_contributions,
+    step_responses,
+)
+
+
+def test_the_compiled_path_is_available_in_the_locked_environment():
+    """The lock installs numba and numpy's OpenBLAS wheel: the compiled products must be in
+    use (a silent fallback to numpy would keep the bits but lose the speed the docs claim)."""
+    assert blas_kernels.available()
+
+
+def _values(rng, shape):
+    """Standard normal values with a sprinkling of the awkward ones: signed zeros, huge,
+    tiny and subnormal magnitudes."""
+    x = rng.standard_normal(shape)
+    special = np.array([0.0, -0.0, 1e300, -1e-300, 5e-324, 1e-8, 3.0])
+    mask = rng.random(shape) < 0.1
+    x[mask] = rng.choice(special, size=int(mask.sum()))
+    return x
+
+
+def test_matmul_is_numpys_for_every_shape_branch():
+    """Every (m, n, p) with dimensions 0..9 (numpy's dot, plain-loop, gemv and gemm cases),
+    three draws each: :func:`blas_kernels.matmul` equals ``numpy.matmul`` bit for bit."""
+    rng = np.random.default_rng(0)
+    for m in range(10):
+        for n in range(10):
+            for p in range(10):
+                for _ in range(3):
+                    a, b = _values(rng, (m, n)), _values(rng, (n, p))
+                    out = np.full((m, p), np.nan)
+                    blas_kernels.matmul(a, b, out)
+                    with np.errstate(over="ignore", invalid="ignore"):
+                        want = a @ b
+                    assert np.array_equal(out, want, equal_nan=True), (m, n, p)
+                    assert np.array_equal(np.signbit(out), np.signbit(want)), (m, n, p)
+
+
+def test_matmul_is_numpys_on_the_inverses_shapes():
+    """The shapes the held inverse's doubling makes (K - 1 up to 1000 rows of a state of 1-16),
+    with values spanning many orders of magnitude."""
+    rng = np.random.default_rng(1)
+    for _ in range(400):
+        q = int(rng.integers(1, 17))
+        m = int(rng.integers(1, 1000))
+        a = rng.standard_normal((m, q)) * 10.0 ** rng.uniform(-8, 8, (m, 1))
+        b = rng.standard_normal((q, q))
+        out = np.empty((m, q))
+        blas_kernels.matmul(a, b, out)
+        assert np.array_equal(out, a @ b)
+        c = rng.standard_normal((q, 1))
+        out = np.empty((m, 1))
+        blas_kernels.matmul(a, c, out)
+        assert np.array_equal(out, a @ c)
+
+
+def _filters(rng, D, L):
+    num = rng.standard_normal((D, L))
+    den = rng.standard_normal((D, L)) * rng.uniform(0.05, 0.6)
+    den[:, 0] = 1.0
+    return num, den
+
+
+def test_the_compiled_impulse_responses_are_numpys_bit_for_bit():
+    """Random stacks of 1-5 filters of 1-11 coefficients over 1-450 samples (every branch:
+    no state, one sample, a state of one, the doubling's single-row and block steps), stable
+    and unstable denominators (whose responses overflow to inf and nan)."""
+    rng = np.random.default_rng(2)
+    for _ in range(1500):
+        D, L, K = int(rng.integers(1, 6)), int(rng.integers(1, 12)), int(rng.integers(1, 451))
+        num, den = _filters(rng, D, L)
+        want = impulse_responses(num, den, K, compiled=False)
+        got = impulse_responses(num, den, K, compiled=True)
+        assert np.array_equal(got, want, equal_nan=True), (D, L, K)
+
+
+def test_the_compiled_step_responses_are_numpys_bit_for_bit():
+    """Every trajectory of eq. (1) with d = 1..8 and arbitrary increments, on random responses."""
+    rng = np.random.default_rng(3)
+    for _ in range(500):
+        D, K = int(rng.integers(1, 6)), int(rng.integers(1, 451))
+        h = _values(rng, (D, K))
+        steps = command_steps(int(rng.integers(1, 9)), K)
+        if rng.random() < 0.5:  # arbitrary increments at arbitrary lags
+            lags = np.sort(rng.choice(K, size=min(K, 5), replace=False))
+            steps = [
+                (int(k), float(v))
+                for k, v in zip(lags, rng.standard_normal(lags.size), strict=True)
+            ]
+        want = step_responses(h, steps, compiled=False)
+        got = step_responses(h, steps, compiled=True)
+        assert np.array_equal(got, want, equal_nan=True)
+
+
+def test_a_stack_row_is_that_drive_alone():
+    """A drive's held response does not depend on the drives stacked with it (the batched
+    loop's bit-identity with the single drive rests on it)."""
+    rng = np.random.default_rng(4)
+    num, den = _filters(rng, 7, 8)
+    steps = command_steps(3, 400)
+    stacked = impulse_responses(num, den, 400, compiled=True)
+    for d in range(7):
+        alone = impulse_responses(num[d : d + 1], den[d : d + 1], 400, compiled=True)
+        assert np.array_equal(stacked[d], alone[0])
+    assert np.array_equal(
+        step_contributions(num, den, steps, 400),
+        step_responses(impulse_responses(num, den, 400, compiled=False), steps, compiled=False),
+    )
+
+
+def test_without_the_compiled_path_numpy_runs(monkeypatch):
+    """Where numpy's BLAS cannot be reached (another numpy build), the callers get numpy's
+    result from numpy."""
+    rng = np.random.default_rng(5)
+    num, den = _filters(rng, 2, 8)
+    want = impulse_responses(num, den, 100, compiled=False)
+    monkeypatch.setattr(blas_kernels, "available", lambda: False)
+    assert blas_kernels.impulse_responses(num, den, 100) is None
+    assert np.array_equal(impulse_responses(num, den, 100, compiled=True), want)
+
+
+@pytest.mark.parametrize(
+    ("value", "numba_loaded", "want"),
+    [
+        (None, True, True),
+        (None, False, False),
+        ("auto", False, False),
+        ("always", False, True),
+        (" Always ", False, True),
+        ("never", True, False),
+        ("", True, True),
+    ],
+)
+def test_where_the_compiled_kernels_run(monkeypatch, value, numba_loaded, want):
+    """ADAPTIVE_INVERSE_COMPILED: auto runs them where numba already runs; always, never."""
+    import sys
+
+    from adaptive_inverse.method import compiled
+
+    if value is None:
+        monkeypatch.delenv(compiled.ENV, raising=False)
+    else:
+        monkeypatch.setenv(compiled.ENV, value)
+    if not numba_loaded:
+        monkeypatch.delitem(sys.modules, "numba")
+    assert compiled.wanted() is want
+    assert compiled.wanted(True) is True and compiled.wanted(False) is False
+
+
+def test_a_bad_setting_is_refused_before_any_job(monkeypatch):
+    """A value other than auto / always / never: the DAG build names the variable."""
+    from adaptive_inverse.errors import ConfigError
+    from adaptive_inverse.method import compiled
+    from adaptive_inverse.pipeline.validation import check_environment
+
+    monkeypatch.setenv(compiled.ENV, "yes")
+    with pytest.raises(ConfigError, match="ADAPTIVE_INVERSE_COMPILED='yes': allowed values are"):
+        check_environment()
+    with pytest.raises(ValueError, match="auto, always, never"):
+        compiled.wanted()
+    monkeypatch.setenv(compiled.ENV, "never")
+    check_environment()
+
+
+@pytest.mark.parametrize("found", [[], ["/nonexistent/libscipy_openblas64_.so"]])
+def test_no_library_no_registration(monkeypatch, found):
+    """No numpy OpenBLAS library (or one that does not load): nothing is registered."""
+    monkeypatch.setattr(blas_kernels, "_library_candidates", lambda: found)
+    blas_kernels._register.cache_clear()
+    try:
+        assert blas_kernels._register() is False
+    finally:
+        monkeypatch.undo()
+        blas_kernels._register.cache_clear()
+        assert blas_kernels._register() is True
