@@ -183,3 +183,99 @@ def test_no_library_no_registration(monkeypatch, found):
         monkeypatch.undo()
         blas_kernels._register.cache_clear()
         assert blas_kernels._register() is True
+
+
+def _same_inverse(a, b):
+    for field in ("num", "den", "Bn", "alpha"):
+        x, y = getattr(a, field), getattr(b, field)
+        assert x.shape == y.shape and np.array_equal(x, y), field
+        assert np.array_equal(np.signbit(x), np.signbit(y)), field
+    assert (a.delay, a.n_nmp, a.taylor_order, a.method) == (
+        b.delay,
+        b.n_nmp,
+        b.taylor_order,
+        b.method,
+    )
+    assert a.dc_gain == b.dc_gain or (np.isnan(a.dc_gain) and np.isnan(b.dc_gain))
+
+
+def _outcome(B, A, order, **kw):
+    from adaptive_inverse.errors import InversionError
+    from adaptive_inverse.method.inversion import taylor_inverse
+
+    out = []
+    for compiled in (False, True):
+        try:
+            out.append(taylor_inverse(B, A, order, compiled=compiled, **kw))
+        except InversionError as exc:
+            out.append(str(exc))
+    return out
+
+
+def _models(rng):
+    """Random (B, A): zeros anywhere (inside, outside, on and near the unit circle, at the
+    origin, at z = 1, complex pairs), leading and trailing exact zeros, non-monic A."""
+    n = int(rng.integers(0, 11))
+    m = int(rng.integers(0, n + 2))  # sometimes deg B > deg A (improper)
+    kind = rng.integers(0, 4)
+    if kind == 0:  # plain random coefficients
+        B = rng.standard_normal(m + 1)
+    else:  # from zeros
+        zs = []
+        while len(zs) < m:
+            r = rng.choice([rng.uniform(0, 0.99), rng.uniform(1.01, 3), 1.0, 1 - 1e-10, 0.0])
+            if rng.random() < 0.5 and len(zs) + 2 <= m:
+                ang = rng.uniform(0, np.pi)
+                zs += [r * np.exp(1j * ang), r * np.exp(-1j * ang)]
+            else:
+                zs.append(r * rng.choice([-1.0, 1.0]))
+        B = np.real(np.poly(zs)) * rng.uniform(0.01, 10) if zs else np.array([rng.uniform(0.1, 2)])
+    A = np.concatenate(([1.0], rng.standard_normal(n) * 0.3))
+    if rng.random() < 0.2:
+        A = A * rng.uniform(0.1, 5)
+    if rng.random() < 0.15:
+        B = np.concatenate((np.zeros(int(rng.integers(1, 3))), B))
+    if rng.random() < 0.15:
+        B = np.concatenate((B[: max(1, B.size - 1)], [0.0]))
+    if rng.random() < 0.03:
+        B = np.zeros(B.size)
+    if rng.random() < 0.03:
+        B = B.copy()
+        B[0] = np.nan
+    return B, A
+
+
+def test_the_compiled_taylor_inverse_is_numpys_bit_for_bit():
+    """Defining property: for 4000 random models and Taylor orders 0-4, the compiled
+    inverse equals :func:`~adaptive_inverse.method.inversion.taylor_inverse`'s numpy path
+    field for field, bit for bit, or raises the same error."""
+    rng = np.random.default_rng(6)
+    seen = set()
+    for _ in range(4000):
+        B, A = _models(rng)
+        order = int(rng.integers(0, 5))
+        want, got = _outcome(B, A, order)
+        if isinstance(want, str):
+            assert got == want
+            seen.add(want.split(":")[0][:20])
+        else:
+            _same_inverse(got, want)
+            seen.add(("nmp", want.n_nmp > 0))
+    assert ("nmp", True) in seen and ("nmp", False) in seen and len(seen) >= 5, seen
+
+
+def test_the_compiled_taylor_inverse_on_the_study_models():
+    """The paper's model and RLS estimates around it (small perturbations), every order."""
+    from adaptive_inverse.stw.plant import Plant
+
+    B0, A0 = Plant().nominal_polys
+    rng = np.random.default_rng(7)
+    for _ in range(500):
+        B = np.asarray(B0) * (1 + 1e-3 * rng.standard_normal(len(B0)))
+        A = np.asarray(A0) + 1e-3 * rng.standard_normal(len(A0)) * (np.arange(len(A0)) > 0)
+        for order in range(4):
+            want, got = _outcome(B, A, order)
+            if isinstance(want, str):
+                assert got == want
+            else:
+                _same_inverse(got, want)

@@ -59,12 +59,22 @@ def _library_candidates() -> list[str]:
     return sorted(p for pattern in patterns for p in glob.glob(pattern))
 
 
+#: SciPy's LAPACK routine as our symbol (the one ``scipy.linalg.lapack.dgeev`` wraps).
+DGEEV = "adaptive_inverse_scipy_dgeev"
+
+
 @lru_cache(maxsize=1)
 def _register() -> bool:
-    """Find numpy's routines and register them with LLVM; False where that is impossible."""
+    """Find numpy's routines and SciPy's ``dgeev`` and register them with LLVM; False where
+    that is impossible."""
     try:
         import llvmlite.binding as llvm
+        from numba.extending import get_cython_function_address
     except ImportError:  # pragma: no cover - the lock installs numba (and llvmlite)
+        return False
+    try:
+        llvm.add_symbol(DGEEV, get_cython_function_address("scipy.linalg.cython_lapack", "dgeev"))
+    except (ImportError, ValueError):  # pragma: no cover - SciPy always has it
         return False
     for path in _library_candidates():
         try:
@@ -98,6 +108,9 @@ if njit is not None:
         types.void(_i32, _i32, _i64, _i64, _f64, _ptr, _i64, _ptr, _i64, _f64, _ptr, _i64),
     )
     _ddot = types.ExternalFunction(SYMBOLS[2][0], _f64(_i64, _ptr, _i64, _ptr, _i64))
+    # Fortran dgeev(jobvl, jobvr, n, a, lda, wr, wi, vl, ldvl, vr, ldvr, work, lwork, info),
+    # every argument by address, SciPy's 32-bit integers
+    _dgeev = types.ExternalFunction(DGEEV, types.void(*([_ptr] * 14)))
 
     @njit(cache=True)
     def matmul(a, b, out):  # pragma: no cover - compiled; tested against numpy.matmul
@@ -294,3 +307,229 @@ def step_responses(h, steps):
     lags = np.array([k for k, _ in steps], np.int64)
     increments = np.array([v for _, v in steps], np.float64)
     return _step_responses(np.ascontiguousarray(h, np.float64), lags, increments)
+
+
+# -- the Taylor inverse (eq. 7-8), as inversion.taylor_inverse computes it ------------------
+
+#: :func:`taylor_inverse`'s outcomes (the reasons ``inversion.taylor_inverse`` raises).
+OK, NOT_FINITE, B_ZERO, A_ZERO, IMPROPER, NO_CONVERGENCE, BN0_ZERO, DC_UNDEFINED = range(8)
+#: Longest polynomial the compiled inverse takes (numpy sums up to 128 entries in one block).
+MAX_COEFFICIENTS = 128
+
+
+def _pairwise(a, n):  # pragma: no cover - compiled; tested against numpy.sum
+    """``numpy.sum`` of ``a[:n]`` for ``n <= 128``, in numpy's order: a plain loop from 0.0
+    below 8 entries, else eight accumulators combined pairwise, then the rest in order.
+    (:mod:`.rls_compiled` has the same function; numba's cache tracks one source file, so each
+    compiled module keeps its own.)"""
+    if n < 8:
+        res = 0.0
+        for i in range(n):
+            res += a[i]
+        return res
+    r0, r1, r2, r3 = a[0], a[1], a[2], a[3]
+    r4, r5, r6, r7 = a[4], a[5], a[6], a[7]
+    m = n - n % 8
+    for i in range(8, m, 8):
+        r0 += a[i]
+        r1 += a[i + 1]
+        r2 += a[i + 2]
+        r3 += a[i + 3]
+        r4 += a[i + 4]
+        r5 += a[i + 5]
+        r6 += a[i + 6]
+        r7 += a[i + 7]
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    for i in range(m, n):
+        res += a[i]
+    return res
+
+
+def _trimmed(p):  # pragma: no cover - compiled
+    """``p`` without its exactly zero leading coefficients (empty if all are zero)."""
+    i = 0
+    while i < p.size and p[i] == 0.0:
+        i += 1
+    return p[i:].copy()
+
+
+def _roots(p, zr, zi):  # pragma: no cover - compiled
+    """``inversion._roots`` of ``p`` (nonzero leading coefficient) into ``zr + 1j zi``: the
+    exact zeros at the origin split off, then the companion matrix's eigenvalues by SciPy's
+    ``dgeev`` as ``scipy.linalg.lapack.dgeev`` calls it (the matrix in column order, no
+    eigenvectors, ``lwork = 4 deg``).  Returns ``dgeev``'s ``info`` (0: converged)."""
+    size = p.size
+    while size > 1 and p[size - 1] == 0.0:
+        size -= 1
+    deg = size - 1
+    zr[:] = 0.0
+    zi[:] = 0.0
+    if deg == 1:
+        zr[0] = -p[1] / p[0]
+    elif deg > 1:
+        a = np.zeros(deg * deg)  # column-major: a[i + j deg] = C[i, j]
+        for j in range(deg):
+            a[j * deg] = -p[1 + j] / p[0]
+        for i in range(1, deg):
+            a[i + (i - 1) * deg] = 1.0
+        ints = np.array([deg, deg, 1, 1, 4 * deg, 0], np.int32)  # n lda ldvl ldvr lwork info
+        job = np.array([ord("N")], np.uint8)
+        wr, wi = np.empty(deg), np.empty(deg)
+        vl, vr, work = np.empty(1), np.empty(1), np.empty(4 * deg)
+        _dgeev(
+            job.ctypes.data,
+            job.ctypes.data,
+            ints[0:].ctypes.data,
+            a.ctypes.data,
+            ints[1:].ctypes.data,
+            wr.ctypes.data,
+            wi.ctypes.data,
+            vl.ctypes.data,
+            ints[2:].ctypes.data,
+            vr.ctypes.data,
+            ints[3:].ctypes.data,
+            work.ctypes.data,
+            ints[4:].ctypes.data,
+            ints[5:].ctypes.data,
+        )
+        if ints[5] != 0:
+            return ints[5]
+        zr[:deg] = wr
+        zi[:deg] = wi
+    return 0
+
+
+def _poly(zr, zi, pick, want):  # pragma: no cover - compiled
+    """``inversion._poly`` of the zeros ``zr + 1j zi`` where ``pick == want``: the monic
+    polynomial built in Python's complex arithmetic (``c[i] - z c[i-1]``, ``(-z) c[-1]``, each
+    product ``(a c - b d) + (a d + b c) j``), its real parts."""
+    count = 0
+    for k in range(zr.size):
+        if pick[k] == want:
+            count += 1
+    cr, ci = np.zeros(count + 1), np.zeros(count + 1)
+    nr, ni = np.zeros(count + 1), np.zeros(count + 1)
+    cr[0] = 1.0
+    size = 1
+    for k in range(zr.size):
+        if pick[k] != want:
+            continue
+        a, b = zr[k], zi[k]
+        nr[0], ni[0] = cr[0], ci[0]
+        for i in range(1, size):
+            nr[i] = cr[i] - (a * cr[i - 1] - b * ci[i - 1])
+            ni[i] = ci[i] - (a * ci[i - 1] + b * cr[i - 1])
+        nr[size] = (-a) * cr[size - 1] - (-b) * ci[size - 1]
+        ni[size] = (-a) * ci[size - 1] + (-b) * cr[size - 1]
+        size += 1
+        cr[:size], ci[:size] = nr[:size], ni[:size]
+    return cr
+
+
+def _taylor(B, A, taylor_order, unit_circle_tol, dc_tol):  # pragma: no cover - compiled
+    """``inversion.taylor_inverse`` step by step (its docstring): ``(status, num, den, k_p,
+    m_n, m_T, B_n, alpha, dc_gain, norm)``, the arrays empty unless ``status == OK``."""
+    empty = np.zeros(0)
+    for v in B:
+        if not np.isfinite(v):
+            return NOT_FINITE, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+    for v in A:
+        if not np.isfinite(v):
+            return NOT_FINITE, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+    B, A = _trimmed(B), _trimmed(A)
+    if B.size == 0:
+        return B_ZERO, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+    if A.size == 0:
+        return A_ZERO, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+    if A[0] != 1.0:
+        a0 = A[0]
+        B, A = B / a0, A / a0
+    n = A.size - 1
+    if B.size - 1 > n:
+        return IMPROPER, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+    zr, zi = np.zeros(B.size - 1), np.zeros(B.size - 1)
+    if _roots(B, zr, zi) != 0:
+        return NO_CONVERGENCE, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+    bound = 1.0 + -unit_circle_tol
+    nmp = np.empty(zr.size, np.bool_)
+    for k in range(zr.size):
+        nmp[k] = np.hypot(zr[k], zi[k]) > bound
+    Bm = B[0] * _poly(zr, zi, nmp, False)
+    Bn = _poly(zr, zi, nmp, True)
+    m_n = Bn.size - 1
+    m_m = Bm.size - 1
+    m_T = taylor_order if m_n > 0 else 0
+    alpha = np.empty(m_T + 1)
+    if m_n > 0:
+        c0 = Bn[m_n]  # ascending powers: c_l = Bn[m_n - l]
+        if c0 == 0.0:
+            return BN0_ZERO, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+        for i in range(m_T + 1):
+            acc = 1.0 if i == 0 else 0.0
+            for l in range(1, min(i, m_n) + 1):
+                acc -= Bn[m_n - l] * alpha[i - l]
+            alpha[i] = acc / c0
+    else:
+        alpha[0] = 1.0
+    norm = _pairwise(Bn, Bn.size) * _pairwise(alpha, alpha.size)
+    biggest = 0.0
+    for v in Bn:
+        biggest = max(biggest, abs(v))
+    if abs(norm) < dc_tol * biggest:
+        return DC_UNDEFINED, empty, empty, 0, 0, 0, empty, empty, 0.0, norm
+    p = n - m_m - m_n
+    k_p = p + m_n + m_T
+    L = n + m_T + 1
+    pad = taylor_order - m_T
+    num, den = np.zeros(L + pad), np.zeros(L + pad)
+    if m_T == 0:  # convolve_rows with one coefficient: the products alone
+        for i in range(n + 1):
+            num[i] = A[i] * alpha[0]
+    else:
+        for i in range(n + 1):
+            for k in range(m_T + 1):
+                num[i + k] = num[i + k] + A[i] * alpha[m_T - k]
+    for j in range(L):
+        den[j] = (Bm[j] if j <= m_m else 0.0) * norm
+    dc = _pairwise(num, num.size) / _pairwise(den, den.size)
+    d0 = den[0]
+    return OK, num / d0, den / d0, k_p, m_n, m_T, Bn, alpha, dc, norm
+
+
+if njit is not None:
+    _pairwise = njit(cache=True)(_pairwise)
+    _trimmed = njit(cache=True)(_trimmed)
+    _roots = njit(cache=True)(_roots)
+    _poly = njit(cache=True)(_poly)
+    _taylor = njit(cache=True)(_taylor)
+
+
+def taylor_inverse(B, A, taylor_order: int, unit_circle_tol: float, dc_tol: float):
+    """``inversion.taylor_inverse``'s arithmetic compiled, the same bits; None where
+    :func:`available` is false or a polynomial is longer than :data:`MAX_COEFFICIENTS`
+    (the caller then runs numpy).
+
+    Parameters
+    ----------
+    B, A : array_like
+        Closed-loop numerator and denominator (descending powers of ``z``).
+    taylor_order : int
+        ``m_T >= 0``.
+    unit_circle_tol : float
+        Zeros with ``|z| > 1 - unit_circle_tol`` are NMP.
+    dc_tol : float
+        Smallest admissible ``|B_n(1) sum alpha|`` relative to ``max|B_n|``.
+
+    Returns
+    -------
+    tuple or None
+        ``(status, num, den, k_p, m_n, m_T, B_n, alpha, dc_gain, norm)``: ``status`` one of
+        :data:`OK` .. :data:`DC_UNDEFINED`, the inverse's fields where it is :data:`OK`.
+    """
+    if not available():
+        return None
+    B = np.ascontiguousarray(B, np.float64).reshape(-1)
+    A = np.ascontiguousarray(A, np.float64).reshape(-1)
+    if max(B.size, A.size) + taylor_order > MAX_COEFFICIENTS:
+        return None
+    return _taylor(B, A, int(taylor_order), float(unit_circle_tol), float(dc_tol))

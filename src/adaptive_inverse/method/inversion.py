@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InversionError
+from .compiled import wanted
 from .filtering import convolve_rows
 from .libraries import scipy_module
 from .polynomials import UNIT_CIRCLE_TOL, is_nmp, trim_leading_zeros
@@ -99,6 +100,56 @@ class Inverse:
         return fir
 
 
+_NOT_FINITE = "the model has non-finite coefficients (NaN or inf): nothing to invert"
+_B_ZERO = "B is identically zero: the model has no gain"
+_A_ZERO = "A is identically zero"
+_NO_CONVERGENCE = "eigenvalue computation for the zeros did not converge"
+_BN0_ZERO = "B_n(0) = 0: a zero at the origin is not NMP"
+
+
+def _improper(B, A) -> str:
+    return f"improper model: deg B = {B.size - 1} > deg A = {A.size - 1}"
+
+
+def _dc_undefined(norm: float) -> str:
+    return (
+        f"B_n(1)*sum(alpha) = {norm:.3g}: a zero at or near z = 1 makes the "
+        "DC normalisation of eq. (8) undefined"
+    )
+
+
+def _compiled_inverse(done, B, A) -> Inverse:
+    """The :class:`Inverse` of :func:`.blas_kernels.taylor_inverse`'s result, or the
+    :class:`InversionError` :func:`taylor_inverse` raises for its status."""
+    from . import blas_kernels as k
+
+    status, num, den, k_p, m_n, m_T, Bn, alpha, dc, norm = done
+    if status == k.OK:
+        return Inverse(
+            num=num,
+            den=den,
+            delay=int(k_p),
+            n_nmp=int(m_n),
+            taylor_order=int(m_T),
+            Bn=Bn,
+            alpha=alpha,
+            dc_gain=float(dc),
+        )
+    if status == k.IMPROPER:
+        message = _improper(trim_leading_zeros(B), trim_leading_zeros(A))
+    elif status == k.DC_UNDEFINED:
+        message = _dc_undefined(float(norm))
+    else:
+        message = {
+            k.NOT_FINITE: _NOT_FINITE,
+            k.B_ZERO: _B_ZERO,
+            k.A_ZERO: _A_ZERO,
+            k.NO_CONVERGENCE: _NO_CONVERGENCE,
+            k.BN0_ZERO: _BN0_ZERO,
+        }[status]
+    raise InversionError(message)
+
+
 def split_zeros(B, unit_circle_tol: float = UNIT_CIRCLE_TOL):
     """Partition ``B`` into ``B_m`` (with ``b_0``) and monic ``B_n`` (eq. 2-5).
 
@@ -154,7 +205,7 @@ def _roots(p) -> np.ndarray:
         C.flat[deg :: deg + 1] = 1.0
         wr, wi, _, _, info = lapack.dgeev(C, compute_vl=0, compute_vr=0)
         if info != 0:
-            raise InversionError("eigenvalue computation for the zeros did not converge")
+            raise InversionError(_NO_CONVERGENCE)
         r = wr + 1j * wi
     if trailing:
         r = np.concatenate((r, np.zeros(trailing, complex)))
@@ -198,7 +249,7 @@ def taylor_coefficients(Bn, order: int) -> np.ndarray:
     """
     asc = np.asarray(Bn, float)[::-1].tolist()  # ascending powers: c_0 + c_1 z + ...
     if asc[0] == 0.0:
-        raise InversionError("B_n(0) = 0: a zero at the origin is not NMP")
+        raise InversionError(_BN0_ZERO)
     alpha = []
     for i in range(order + 1):
         acc = 1.0 if i == 0 else 0.0
@@ -209,7 +260,12 @@ def taylor_coefficients(Bn, order: int) -> np.ndarray:
 
 
 def taylor_inverse(
-    B, A, taylor_order: int = 0, unit_circle_tol: float = UNIT_CIRCLE_TOL, dc_tol: float = 1e-9
+    B,
+    A,
+    taylor_order: int = 0,
+    unit_circle_tol: float = UNIT_CIRCLE_TOL,
+    dc_tol: float = 1e-9,
+    compiled: bool | None = None,
 ) -> Inverse:
     """The zero-order (or ``m_T``-order) Taylor NMP inverse, eq. (7)-(8).
 
@@ -224,6 +280,10 @@ def taylor_inverse(
         Zeros with ``|z| > 1 - unit_circle_tol`` are treated as NMP.
     dc_tol : float
         Smallest admissible ``|B_n(1) sum alpha|`` relative to ``max|B_n|``.
+    compiled : bool or None
+        Run :func:`.blas_kernels.taylor_inverse` (the same operations compiled, the zeros by
+        the same LAPACK call: the same bits) where it is available; false: numpy, the
+        reference; None: where the process runs compiled kernels (:func:`.compiled.wanted`).
 
     Returns
     -------
@@ -240,23 +300,27 @@ def taylor_inverse(
     """
     if taylor_order < 0:
         raise InversionError(f"taylor_order must be >= 0, got {taylor_order}")
+    if wanted(compiled):
+        from . import blas_kernels
+
+        done = blas_kernels.taylor_inverse(B, A, taylor_order, unit_circle_tol, dc_tol)
+        if done is not None:
+            return _compiled_inverse(done, B, A)
     if not (np.all(np.isfinite(B)) and np.all(np.isfinite(A))):
-        raise InversionError(
-            "the model has non-finite coefficients (NaN or inf): nothing to invert"
-        )
+        raise InversionError(_NOT_FINITE)
     try:
         B = trim_leading_zeros(B)
     except ValueError as exc:
-        raise InversionError("B is identically zero: the model has no gain") from exc
+        raise InversionError(_B_ZERO) from exc
     try:
         A = trim_leading_zeros(A)
     except ValueError as exc:
-        raise InversionError("A is identically zero") from exc
+        raise InversionError(_A_ZERO) from exc
     if A[0] != 1.0:
         B, A = B / A[0], A / A[0]
     n = A.size - 1
     if B.size - 1 > n:
-        raise InversionError(f"improper model: deg B = {B.size - 1} > deg A = {n}")
+        raise InversionError(_improper(B, A))
     Bm, Bn, _, zeros_nmp = _split(B, unit_circle_tol)
     m_n = zeros_nmp.size
     m_m = Bm.size - 1
@@ -264,10 +328,7 @@ def taylor_inverse(
     alpha = taylor_coefficients(Bn, m_T) if m_n > 0 else np.array([1.0])
     norm = float(Bn.sum() * alpha.sum())  # B_n(1) sum alpha_i
     if abs(norm) < dc_tol * np.abs(Bn).max():
-        raise InversionError(
-            f"B_n(1)*sum(alpha) = {norm:.3g}: a zero at or near z = 1 makes the "
-            "DC normalisation of eq. (8) undefined"
-        )
+        raise InversionError(_dc_undefined(norm))
     p = n - m_m - m_n
     k_p = p + m_n + m_T
     num = convolve_rows(A, alpha[::-1])  # degree n + m_T
