@@ -38,8 +38,19 @@ ROWS = [
     ("baseline", "noop", "no-op: this commit / 5e57b22", ("<=", 0.59)),
     ("baseline", "lpf", "LPF rerun: this commit / 5e57b22", ("<=", 0.13)),
     ("baseline", "compute", "summed compute: this commit / 5e57b22 (the study's size)", None),
-    ("bench_seeks", "ratio", "one drive, 1000 seeks: reference / fast form", (">=", 5.0)),
+    (
+        "bench_seeks",
+        "ratio",
+        "one drive, 1000 seeks: reference / fast form (compiled kernels; numpy)",
+        (">=", 5.0),
+    ),
     ("bench_seeks", "fast", "one drive, 1000 seeks, fast form (s)", None),
+    (
+        "bench_seeks",
+        "job",
+        "one 1000-seek run as a job of its own (fresh process): numpy / compiled (s)",
+        None,
+    ),
     ("bench_seeks", "floor", "one seek: arithmetic (kflop), its floor, the fast form (us)", None),
     ("bench_population", "rate", "batched population (drive-seeks/s)", (">=", 100000.0)),
     ("bench_population", "vs", "batched / single drive", (">=", 15.0)),
@@ -73,8 +84,12 @@ def _figure(name: str, v: dict) -> tuple[str, float | None]:
         return f"{v['compute_s']:.1f} s", v["compute_s"]
     if name == "wall":
         return f"{v['wall_over_compute']:.2f}", v["wall_over_compute"]
-    if name == "ratio":
+    if name == "ratio":  # the compiled engine's (since a279519), with numpy's beside it
+        if "numpy_ratio" in v:
+            return f"{v['ratio']:.2f}x (numpy: {v['numpy_ratio']:.2f}x)", v["ratio"]
         return f"{v['ratio']:.2f}x", v["ratio"]
+    if name == "job":
+        return f"{v['job_numpy_s']:.2f} / {v['job_compiled_s']:.2f} s", None
     if name == "fast":
         return f"{v['fast_s_per_1000']:.3f} s", v["fast_s_per_1000"]
     if name == "floor":

@@ -1,6 +1,10 @@
 """Defining property of :mod:`adaptive_inverse.method.blas_kernels`: numpy's own matrix
 products and the held inverse's responses, made from compiled code, bit for bit numpy's."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -143,8 +147,6 @@ def test_without_the_compiled_path_numpy_runs(monkeypatch):
 )
 def test_where_the_compiled_kernels_run(monkeypatch, value, numba_loaded, want):
     """ADAPTIVE_INVERSE_COMPILED: auto runs them where numba already runs; always, never."""
-    import sys
-
     from adaptive_inverse.method import compiled
 
     if value is None:
@@ -279,3 +281,35 @@ def test_the_compiled_taylor_inverse_on_the_study_models():
                 assert got == want
             else:
                 _same_inverse(got, want)
+
+
+@pytest.mark.parametrize(
+    ("choice", "loaded"), [("auto", False), ("never", False), ("always", True)]
+)
+def test_a_run_imports_numba_only_where_the_compiled_kernels_run(choice, loaded):
+    """The default (auto) keeps a process that does not already run numba on numpy: a
+    fresh process's adaptive run does not import numba (whose start, ~0.5 s, would cost a
+    job more than one run saves); ``always`` runs the compiled kernels, with the same run."""
+    from adaptive_inverse.method.compiled import ENV
+
+    code = (
+        "import sys\n"
+        "from adaptive_inverse.stw.plant import Plant\n"
+        "from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks\n"
+        "r = run_seeks(Plant(), paper_variant('adaptive_lpf_reset'), SeekSettings(n_seeks=30),"
+        " seed=0)\n"
+        "print('numba' in sys.modules, r.settling.sum())\n"
+    )
+    env = {**os.environ, ENV: choice}
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, check=True, capture_output=True, text=True
+    ).stdout.split()
+    assert out[0] == str(loaded)
+    reference = subprocess.run(
+        [sys.executable, "-c", code],
+        env={**env, ENV: "never"},
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.split()
+    assert out[1] == reference[1]

@@ -61,7 +61,7 @@ def convolve_rows(a, b) -> np.ndarray:
 
 
 def impulse_responses(
-    num: np.ndarray, den: np.ndarray, K: int, compiled: bool = True
+    num: np.ndarray, den: np.ndarray, K: int, compiled: bool | None = None
 ) -> np.ndarray:
     """The first ``K`` samples (D, K) of the impulse responses of the filters ``num/den``
     (D, L) in powers of ``z^-1`` (``den[:, 0] = 1``): ``h(0) = b_0``,
