@@ -889,3 +889,22 @@ def test_loop_suite_outputs(study):
     assert nc.loc["adaptive_safe", "steady_mean"] <= nc.loc["nonadaptive", "steady_mean"] + 0.2
     html = (study / "results" / "paper" / "paper.html").read_text()
     assert "The loop suite" in html and "Table L2" in html and "Table L4" in html
+
+
+def test_a_bad_compiled_kernels_setting_is_refused_before_any_job(tmp_path):
+    """ADAPTIVE_INVERSE_COMPILED, which the jobs read, is checked at the DAG build: a value
+    other than auto / always / never fails the dry run, naming the variable."""
+    from snakemake_runs import copy_tree
+
+    work = copy_tree(tmp_path / "wf")
+    code, out = snakemake(
+        work,
+        "--dry-run",
+        "--configfile",
+        str(TEST_CONFIG),
+        check=False,
+        env={"ADAPTIVE_INVERSE_COMPILED": "fast"},
+    )
+    assert code != 0
+    assert "invalid environment: ADAPTIVE_INVERSE_COMPILED='fast'" in out
+    assert "auto, always, never" in out and "Traceback" not in out
