@@ -426,30 +426,35 @@ def _poly(zr, zi, pick, want):  # pragma: no cover - compiled
     return cr
 
 
+def _failed(status, norm):  # pragma: no cover - compiled
+    """:func:`_taylor`'s result for an estimate it does not invert: ``status``, no arrays."""
+    empty = np.zeros(0)
+    return status, empty, empty, 0, 0, 0, empty, empty, 0.0, norm
+
+
 def _taylor(B, A, taylor_order, unit_circle_tol, dc_tol):  # pragma: no cover - compiled
     """``inversion.taylor_inverse`` step by step (its docstring): ``(status, num, den, k_p,
     m_n, m_T, B_n, alpha, dc_gain, norm)``, the arrays empty unless ``status == OK``."""
-    empty = np.zeros(0)
     for v in B:
         if not np.isfinite(v):
-            return NOT_FINITE, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+            return _failed(NOT_FINITE, 0.0)
     for v in A:
         if not np.isfinite(v):
-            return NOT_FINITE, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+            return _failed(NOT_FINITE, 0.0)
     B, A = _trimmed(B), _trimmed(A)
     if B.size == 0:
-        return B_ZERO, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+        return _failed(B_ZERO, 0.0)
     if A.size == 0:
-        return A_ZERO, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+        return _failed(A_ZERO, 0.0)
     if A[0] != 1.0:
         a0 = A[0]
         B, A = B / a0, A / a0
     n = A.size - 1
     if B.size - 1 > n:
-        return IMPROPER, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+        return _failed(IMPROPER, 0.0)
     zr, zi = np.zeros(B.size - 1), np.zeros(B.size - 1)
     if _roots(B, zr, zi) != 0:
-        return NO_CONVERGENCE, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+        return _failed(NO_CONVERGENCE, 0.0)
     bound = 1.0 + -unit_circle_tol
     nmp = np.empty(zr.size, np.bool_)
     for k in range(zr.size):
@@ -463,7 +468,7 @@ def _taylor(B, A, taylor_order, unit_circle_tol, dc_tol):  # pragma: no cover - 
     if m_n > 0:
         c0 = Bn[m_n]  # ascending powers: c_l = Bn[m_n - l]
         if c0 == 0.0:
-            return BN0_ZERO, empty, empty, 0, 0, 0, empty, empty, 0.0, 0.0
+            return _failed(BN0_ZERO, 0.0)
         for i in range(m_T + 1):
             acc = 1.0 if i == 0 else 0.0
             for l in range(1, min(i, m_n) + 1):
@@ -476,7 +481,7 @@ def _taylor(B, A, taylor_order, unit_circle_tol, dc_tol):  # pragma: no cover - 
     for v in Bn:
         biggest = max(biggest, abs(v))
     if abs(norm) < dc_tol * biggest:
-        return DC_UNDEFINED, empty, empty, 0, 0, 0, empty, empty, 0.0, norm
+        return _failed(DC_UNDEFINED, norm)
     p = n - m_m - m_n
     k_p = p + m_n + m_T
     L = n + m_T + 1
@@ -500,6 +505,7 @@ if njit is not None:
     _pairwise = njit(cache=True)(_pairwise)
     _trimmed = njit(cache=True)(_trimmed)
     _roots = njit(cache=True)(_roots)
+    _failed = njit(cache=True)(_failed)
     _poly = njit(cache=True)(_poly)
     _taylor = njit(cache=True)(_taylor)
 
