@@ -313,3 +313,48 @@ def test_a_run_imports_numba_only_where_the_compiled_kernels_run(choice, loaded)
         text=True,
     ).stdout.split()
     assert out[1] == reference[1]
+
+
+def test_the_compiled_seek_update_is_numpys_bit_for_bit():
+    """Defining property of :func:`blas_kernels.seek_update`: the square-root RLS's seek
+    (eq. 14-16 as one QR) equals :func:`~adaptive_inverse.method.rls.rls_seek_update`'s numpy
+    path bit for bit, from a contiguous factor and from the strided one an update leaves,
+    over two chained updates, for 1-15 parameters and 1-59 rows over six orders of magnitude;
+    the factor it returns has numpy's strides (the next seek's product depends on them)."""
+    from adaptive_inverse.method.rls import rls_seek_update
+
+    rng = np.random.default_rng(8)
+    for _ in range(1500):
+        q, N = int(rng.integers(1, 16)), int(rng.integers(1, 60))
+        R = np.triu(rng.standard_normal((q, q))) + 3.0 * np.eye(q)
+        if rng.random() < 0.5:
+            T = np.zeros((q + 1, q + 1))
+            T[:q, :q] = R
+            R = T[:q, :q]
+        theta = rng.standard_normal(q)
+        Phi = rng.standard_normal((N, q)) * 10.0 ** rng.uniform(-3, 3)
+        Y = rng.standard_normal(N)
+        want = rls_seek_update(theta, R, Phi, Y, compiled=False)
+        got = rls_seek_update(theta, R, Phi, Y, compiled=True)
+        want += rls_seek_update(*want, Phi, Y, compiled=False)
+        got += rls_seek_update(*got, Phi, Y, compiled=True)
+        for a, b in zip(got, want, strict=True):
+            assert np.array_equal(a, b) and np.array_equal(np.signbit(a), np.signbit(b))
+        assert got[1].strides == want[1].strides
+
+
+def test_the_compiled_seek_update_declines_and_fails_as_numpy():
+    """Forgetting, float32 and a column-strided factor go to numpy; a singular factor (no data
+    and no prior in a direction) raises numpy's error."""
+    from adaptive_inverse.method.rls import rls_seek_update
+
+    rng = np.random.default_rng(9)
+    Phi, Y = rng.standard_normal((5, 3)), rng.standard_normal(5)
+    assert blas_kernels.seek_update(np.zeros(3), np.eye(3), Phi, Y, 0.99) is None
+    assert blas_kernels.seek_update(np.zeros(3, np.float32), np.eye(3), Phi, Y, 1.0) is None
+    assert blas_kernels.seek_update(np.zeros(3), np.eye(3).T[:, ::-1], Phi, Y, 1.0) is None
+    Phi[:, 2] = 0.0
+    R = np.diag([1.0, 1.0, 0.0])
+    for compiled in (False, True):
+        with pytest.raises(np.linalg.LinAlgError, match="singular information factor"):
+            rls_seek_update(np.zeros(3), R, Phi, Y, compiled=compiled)

@@ -59,8 +59,14 @@ def _library_candidates() -> list[str]:
     return sorted(p for pattern in patterns for p in glob.glob(pattern))
 
 
-#: SciPy's LAPACK routine as our symbol (the one ``scipy.linalg.lapack.dgeev`` wraps).
-DGEEV = "adaptive_inverse_scipy_dgeev"
+#: SciPy's LAPACK routines as our symbols: ``(our name, SciPy's name)`` (the ones
+#: ``scipy.linalg.lapack.dgeev``, ``dgeqrf`` and ``dtrtrs`` wrap).
+LAPACK = (
+    ("adaptive_inverse_scipy_dgeev", "dgeev"),
+    ("adaptive_inverse_scipy_dgeqrf", "dgeqrf"),
+    ("adaptive_inverse_scipy_dtrtrs", "dtrtrs"),
+)
+DGEEV = LAPACK[0][0]
 
 
 @lru_cache(maxsize=1)
@@ -73,8 +79,10 @@ def _register() -> bool:
     except ImportError:  # pragma: no cover - the lock installs numba (and llvmlite)
         return False
     try:
-        llvm.add_symbol(DGEEV, get_cython_function_address("scipy.linalg.cython_lapack", "dgeev"))
-    except (ImportError, ValueError):  # pragma: no cover - SciPy always has it
+        for name, routine in LAPACK:
+            address = get_cython_function_address("scipy.linalg.cython_lapack", routine)
+            llvm.add_symbol(name, address)
+    except (ImportError, ValueError):  # pragma: no cover - SciPy always has them
         return False
     for path in _library_candidates():
         try:
@@ -111,6 +119,10 @@ if njit is not None:
     # Fortran dgeev(jobvl, jobvr, n, a, lda, wr, wi, vl, ldvl, vr, ldvr, work, lwork, info),
     # every argument by address, SciPy's 32-bit integers
     _dgeev = types.ExternalFunction(DGEEV, types.void(*([_ptr] * 14)))
+    # dgeqrf(m, n, a, lda, tau, work, lwork, info); dtrtrs(uplo, trans, diag, n, nrhs, a, lda,
+    # b, ldb, info)
+    _dgeqrf = types.ExternalFunction(LAPACK[1][0], types.void(*([_ptr] * 8)))
+    _dtrtrs = types.ExternalFunction(LAPACK[2][0], types.void(*([_ptr] * 10)))
 
     @njit(cache=True)
     def matmul(a, b, out):  # pragma: no cover - compiled; tested against numpy.matmul
@@ -539,3 +551,135 @@ def taylor_inverse(B, A, taylor_order: int, unit_circle_tol: float, dc_tol: floa
     if max(B.size, A.size) + taylor_order > MAX_COEFFICIENTS:
         return None
     return _taylor(B, A, int(taylor_order), float(unit_circle_tol), float(dc_tol))
+
+
+# -- the square-root RLS's seek update, as rls.rls_seek_update computes it ------------------
+
+#: :func:`seek_update`'s outcomes (the reasons ``rls.rls_seek_update`` raises).
+QR_FAILED, SINGULAR = 1, 2
+
+
+def _seek_update(theta, R, Phi, Y):  # pragma: no cover - compiled; tested against rls
+    """``rls.rls_seek_update`` in float64 without forgetting: ``M = [R, R theta; Phi, Y]``
+    (``R theta`` numpy's product for ``R``'s own row stride), SciPy's ``dgeqrf`` on it in
+    column order with ``lwork = 3 (q + 1)``, the triangle times the 0/1 mask, ``dtrtrs`` on
+    it.  Returns ``(status, info, theta, T)``: ``T`` (q + 1, q + 1), whose ``[:q, :q]`` is the
+    new ``R``."""
+    N, q = Phi.shape
+    m, n = q + N, q + 1
+    lda = R.strides[0] // 8
+    Rt = np.empty(q)
+    if q == 1:  # numpy's dot for (1, 1) @ (1,)
+        s = 0.0
+        s += _ddot(1, R.ctypes.data, 1, theta.ctypes.data, 1)
+        Rt[0] = s
+    else:  # numpy's matrix @ vector: gemv, column-major, transposed, R's row stride
+        _dgemv(
+            COL_MAJOR,
+            TRANS,
+            q,
+            q,
+            1.0,
+            R.ctypes.data,
+            lda,
+            theta.ctypes.data,
+            1,
+            0.0,
+            Rt.ctypes.data,
+            1,
+        )
+    a = np.empty(m * n)  # column-major: a[i + j m] = M[i, j]
+    for i in range(q):
+        for j in range(q):
+            a[i + j * m] = R[i, j]
+        a[i + q * m] = Rt[i]
+    for k in range(N):
+        for j in range(q):
+            a[q + k + j * m] = Phi[k, j]
+        a[q + k + q * m] = Y[k]
+    lwork = max(3 * n, 1)
+    ints = np.array([m, n, m, lwork, 0], np.int32)  # m n lda lwork info
+    tau, work = np.empty(min(m, n)), np.empty(lwork)
+    _dgeqrf(
+        ints[0:].ctypes.data,
+        ints[1:].ctypes.data,
+        a.ctypes.data,
+        ints[2:].ctypes.data,
+        tau.ctypes.data,
+        work.ctypes.data,
+        ints[3:].ctypes.data,
+        ints[4:].ctypes.data,
+    )
+    T = np.empty((n, n))
+    if ints[4] != 0:
+        return QR_FAILED, ints[4], theta, T
+    for i in range(n):
+        for j in range(n):
+            T[i, j] = a[i + j * m] * (1.0 if j >= i else 0.0)
+    b = np.empty(q)
+    u = np.empty(q * q)  # the new R in column order, for dtrtrs
+    for i in range(q):
+        b[i] = T[i, q]
+        for j in range(q):
+            u[i + j * q] = T[i, j]
+    flags = np.array([ord("U"), ord("N"), ord("N")], np.uint8)
+    ints2 = np.array([q, 1, q, q, 0], np.int32)  # n nrhs lda ldb info
+    _dtrtrs(
+        flags[0:].ctypes.data,
+        flags[1:].ctypes.data,
+        flags[2:].ctypes.data,
+        ints2[0:].ctypes.data,
+        ints2[1:].ctypes.data,
+        u.ctypes.data,
+        ints2[2:].ctypes.data,
+        b.ctypes.data,
+        ints2[3:].ctypes.data,
+        ints2[4:].ctypes.data,
+    )
+    if ints2[4] != 0:
+        return SINGULAR, ints2[4], theta, T
+    return 0, 0, b, T
+
+
+if njit is not None:
+    _seek_update = njit(cache=True)(_seek_update)
+
+
+def seek_update(theta, R, Phi, Y, forgetting: float):
+    """``rls.rls_seek_update``'s float64 arithmetic compiled, the same bits; None where
+    :func:`available` is false, ``forgetting != 1`` (numpy's array power would have to be
+    reproduced) or an array is not float64 (the caller then runs numpy).
+
+    Parameters
+    ----------
+    theta : ndarray, shape (q,)
+        The estimate before the block.
+    R : ndarray, shape (q, q)
+        The square-root information factor before the block (rows contiguous, any row
+        stride: numpy's product depends on it, and is made with it).
+    Phi : ndarray, shape (N, q)
+        The regressors, ``N >= 1``.
+    Y : ndarray, shape (N,)
+        The targets.
+    forgetting : float
+        ``lambda``; only 1 is taken.
+
+    Returns
+    -------
+    tuple or None
+        ``(status, info, theta, R)``: ``status`` 0, :data:`QR_FAILED` or :data:`SINGULAR`
+        with LAPACK's ``info``; the new estimate and factor where it is 0.
+    """
+    if forgetting != 1.0 or not available():
+        return None
+    arrays = (theta, R, Phi, Y)
+    if any(np.asarray(x).dtype != np.float64 for x in arrays):
+        return None
+    R = np.asarray(R)
+    if R.ndim != 2 or R.strides[1] != 8 or R.strides[0] < 8 * R.shape[1]:
+        return None
+    theta = np.ascontiguousarray(theta)
+    Phi, Y = np.ascontiguousarray(Phi), np.ascontiguousarray(Y)
+    status, info, new, T = _seek_update(theta, R, Phi, Y)
+    q = theta.shape[0]
+    return int(status), int(info), new, T[:q, :q]

@@ -198,9 +198,13 @@ class FastRLS(_SingleDriveRLS):
             self.state = self.state.astype(self.dtype)
         self._factors = []
 
+    #: Whether the update runs compiled (:func:`.rls.rls_seek_update`'s ``compiled``; None:
+    #: the process's choice); the seek loop sets it once for its run.
+    compiled = None
+
     def _update(self, Phi, Y):
         self.theta, self.state = rls_seek_update(
-            self.theta, self.state, Phi, Y, self.forgetting, self.dtype
+            self.theta, self.state, Phi, Y, self.forgetting, self.dtype, self.compiled
         )
         self._factors.append(self.state)
 

@@ -198,7 +198,9 @@ def command_steps(d: int, K: int) -> tuple[tuple[int, float], ...]:
     return tuple(trajectory_steps(desired_trajectory(int(d), K)))
 
 
-def step_contributions(num: np.ndarray, den: np.ndarray, steps, K: int) -> np.ndarray:
+def step_contributions(
+    num: np.ndarray, den: np.ndarray, steps, K: int, compiled: bool | None = None
+) -> np.ndarray:
     """The responses (D, K) of the filters ``num/den`` (D, L) to the command whose
     increments are ``steps`` (:func:`trajectory_steps`): its impulse responses
     convolved with the increments, then summed over time.
@@ -213,13 +215,16 @@ def step_contributions(num: np.ndarray, den: np.ndarray, steps, K: int) -> np.nd
         :func:`command_steps`), each with ``0 <= k < K``.
     K : int
         Number of samples of the responses.
+    compiled : bool or None
+        Whether the responses run compiled (:func:`impulse_responses`' and
+        :func:`step_responses`' ``compiled``: the same bits); None: the process's choice.
 
     Returns
     -------
     ndarray, shape (D, K)
         Each filter's response to the command, ``lfilter(num, den, y_d)`` to round-off.
     """
-    return step_responses(impulse_responses(num, den, K), steps)
+    return step_responses(impulse_responses(num, den, K, compiled), steps, compiled)
 
 
 def step_responses(h: np.ndarray, steps, compiled: bool | None = None) -> np.ndarray:

@@ -187,7 +187,9 @@ def zmetc_inverse(B, A, dc_tol: float = 1e-9) -> Inverse:
     return _inverse(A, den, d, s, Bu, "zmetc")
 
 
-def nmp_inverse(B, A, method: str = "taylor", taylor_order: int = 0) -> Inverse:
+def nmp_inverse(
+    B, A, method: str = "taylor", taylor_order: int = 0, compiled: bool | None = None
+) -> Inverse:
     """The inverse of ``B/A`` by ``method`` (:data:`METHODS`).
 
     Parameters
@@ -198,6 +200,9 @@ def nmp_inverse(B, A, method: str = "taylor", taylor_order: int = 0) -> Inverse:
         One of :data:`METHODS`; each with its default tolerances.
     taylor_order : int
         ``m_T`` of eq. (8); used by ``"taylor"`` only.
+    compiled : bool or None
+        Whether the Taylor inverse runs compiled (:func:`.inversion.taylor_inverse`'s
+        ``compiled``: the same bits); None: the process's choice.
 
     Returns
     -------
@@ -211,7 +216,7 @@ def nmp_inverse(B, A, method: str = "taylor", taylor_order: int = 0) -> Inverse:
         If ``method`` is unknown or the method cannot invert ``B/A``.
     """
     if method == "taylor":
-        return taylor_inverse(B, A, taylor_order)
+        return taylor_inverse(B, A, taylor_order, compiled=compiled)
     if method == "zpetc":
         return zpetc_inverse(B, A)
     if method == "zmetc":

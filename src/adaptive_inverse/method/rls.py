@@ -34,6 +34,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .compiled import wanted
 from .libraries import scipy_module
 
 linalg = scipy_module("linalg")
@@ -557,7 +558,12 @@ def covariance(R) -> np.ndarray:
     return 0.5 * (P + P.T)
 
 
-def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0, dtype=np.float64):
+_SINGULAR_FACTOR = "singular information factor: no data and no prior in some direction"
+
+
+def rls_seek_update(
+    theta, R, Phi, Y, forgetting: float = 1.0, dtype=np.float64, compiled: bool | None = None
+):
     """RLS over a block of samples as one least-squares update (see module doc).
 
     Works on the square-root information factor ``R`` (``R^T R = P^{-1}``):
@@ -581,6 +587,11 @@ def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0, dtype=np.float64)
         Forgetting factor ``lambda`` in (0, 1]; 1 is none.
     dtype : ``np.float64`` or ``np.float32``
         The arithmetic of the QR and the back substitution (LAPACK's d- or s-routines).
+    compiled : bool or None
+        In float64 without forgetting, run :func:`.blas_kernels.seek_update` (the same LAPACK
+        and BLAS calls made from compiled code: the same bits) where it is available; false:
+        numpy, the reference; None: where the process runs compiled kernels
+        (:func:`.compiled.wanted`).
 
     Returns
     -------
@@ -606,6 +617,17 @@ def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0, dtype=np.float64)
     N, q = Phi.shape
     if N == 0:
         return np.array(theta, dtype), np.array(R, dtype)
+    if wanted(compiled) and dtype == np.float64:
+        from . import blas_kernels
+
+        done = blas_kernels.seek_update(theta, R, Phi, Y, forgetting)
+        if done is not None:
+            status, info, theta_new, Rn = done
+            if status == blas_kernels.QR_FAILED:
+                raise np.linalg.LinAlgError(f"geqrf failed (info={info})")
+            if status == blas_kernels.SINGULAR:
+                raise np.linalg.LinAlgError(_SINGULAR_FACTOR)
+            return theta_new, Rn
     M = np.empty((q + N, q + 1), dtype)
     M[:q, :q] = R
     M[:q, q] = R @ theta
@@ -626,7 +648,5 @@ def rls_seek_update(theta, R, Phi, Y, forgetting: float = 1.0, dtype=np.float64)
     Rn = T[:q, :q]
     theta_new, info = trtrs(Rn, T[:q, q])
     if info != 0:
-        raise np.linalg.LinAlgError(
-            "singular information factor: no data and no prior in some direction"
-        )
+        raise np.linalg.LinAlgError(_SINGULAR_FACTOR)
     return theta_new, Rn

@@ -49,6 +49,7 @@ from ..config.defaults import DEFAULTS
 from ..config.variants import VARIANTS
 from ..errors import RunError
 from ..method.acceptance import HISTORY_SEEKS, AcceptanceRule, SeekPredictor, Supervisor
+from ..method.compiled import wanted
 from ..method.estimators import RLS_FORMS, FixedModel
 from ..method.filtering import command_steps, step_contributions
 from ..method.guards import GUARDS, structural_problem
@@ -438,9 +439,14 @@ class SeekCommand:
     coefficients : callable, optional
         ``coefficients(inverse) -> inverse``: how each held inverse's coefficients are
         stored (e.g. rounded to a DSP's words); default None: float64 as computed.
+    compiled : bool or None
+        Whether the inverses and their responses run compiled (the same bits,
+        :mod:`~adaptive_inverse.method.blas_kernels`); None: the process's choice
+        (:func:`~adaptive_inverse.method.compiled.wanted`), fixed here for the whole run.
     """
 
-    def __init__(self, settings: SeekSettings, coefficients=None):
+    def __init__(self, settings: SeekSettings, coefficients=None, compiled: bool | None = None):
+        self.compiled = wanted(compiled)
         self.N = settings.kf + 1
         #: how the inverse's coefficients are stored (None: float64 as computed)
         self.coefficients = coefficients
@@ -470,7 +476,7 @@ class SeekCommand:
             inverse = self.coefficients(inverse)
         self.inverse = inverse
         self._contrib = step_contributions(
-            inverse.num[None], inverse.den[None], self._steps, self.K
+            inverse.num[None], inverse.den[None], self._steps, self.K, self.compiled
         )[0]
 
     def invert(self, B, A, inverse: Inverse | None = None) -> None:
@@ -479,7 +485,7 @@ class SeekCommand:
         impossible.  ``inverse``: that inverse, already computed (``adaptive_safe``'s
         prediction gate inverts the candidate first)."""
         if inverse is None:
-            inverse = nmp_inverse(B, A, self.method, self.taylor_order)
+            inverse = nmp_inverse(B, A, self.method, self.taylor_order, self.compiled)
         self.hold(inverse)
 
     def dc_gain(self):
@@ -667,6 +673,7 @@ def run_seeks(
     tracks = s.first_track + np.arange(S)
     gains = plant.seek_gain(tracks)
     command = SeekCommand(s, coefficients)
+    estimator.compiled = command.compiled  # the run's one choice (FastRLS's update reads it)
     initial = fixed if supervisor is not None else estimator.model()
     command.invert(*initial)
     initial_inverse = command.inverse
