@@ -1,4 +1,5 @@
-"""numpy's own matrix products, callable from compiled (numba) code, bit for bit.
+"""numpy's own matrix products and SciPy's own LAPACK calls, made from compiled (numba) code,
+bit for bit, and the seek loop's kernels built on them.
 
 A float64 ``numpy.matmul`` of small matrices costs a microsecond or two of dispatch around a
 BLAS call that takes a fraction of that.  Its result, though, is fixed by *which* BLAS routine
@@ -11,6 +12,9 @@ calls from compiled code:
   integers), looked up by symbol and registered with LLVM under names of our own, so a
   compiled function that calls them is cached like any other (the address is resolved when
   the cache is loaded, in each process);
+* SciPy's ``dgeev``, ``dgeqrf`` and ``dtrtrs`` (``scipy.linalg.cython_lapack``, the routines
+  ``scipy.linalg.lapack`` wraps) are registered the same way and called with the arguments
+  SciPy's wrappers pass (column order, their default ``lwork``);
 * :func:`matmul` makes numpy's choice for C-contiguous operands (numpy's ``DOUBLE_matmul`` in
   ``numpy/_core/src/umath/matmul.c.src``): a ``(1, n) @ (n, 1)`` product is numpy's ``dot``
   (``cblas_ddot``, added to 0.0), a product with an inner dimension of 1 and one output
@@ -20,11 +24,14 @@ calls from compiled code:
   ``syrk`` case, an operand times its own transpose, cannot arise between C-contiguous
   operands).
 
-:func:`available` says whether the library was found and the compiled products equal numpy's
-on a check run once per process (cases of every branch above); if not -- another numpy build,
-numba missing -- the callers run numpy instead, with the same bits, slower.
-``tests/method/test_numpy_blas.py`` compares :func:`matmul` with ``numpy.matmul`` on thousands of
-random shapes and values.
+On them: :func:`impulse_responses` and :func:`step_responses` (the held inverse's response,
+:mod:`.filtering`), :func:`taylor_inverse` (:func:`.inversion.taylor_inverse`) and
+:func:`seek_update` (:func:`.rls.rls_seek_update`), each the numpy code's operations in its
+order.  :func:`available` says whether the libraries were found and the compiled products equal
+numpy's on a check run once per process (cases of every branch above); if not -- another numpy
+build, numba missing -- the callers run numpy instead, with the same bits, slower.  Where they
+run is the process's choice (:mod:`.compiled`).  ``tests/method/test_blas_kernels.py`` compares
+each with the numpy code it replaces on thousands of random shapes and values.
 """
 
 from __future__ import annotations
@@ -36,7 +43,14 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["available", "matmul"]
+__all__ = [
+    "available",
+    "impulse_responses",
+    "matmul",
+    "seek_update",
+    "step_responses",
+    "taylor_inverse",
+]
 
 #: CBLAS enumerations (cblas.h).
 ROW_MAJOR, COL_MAJOR, NO_TRANS, TRANS = 101, 102, 111, 112
