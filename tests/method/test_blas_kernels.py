@@ -358,3 +358,33 @@ def test_the_compiled_seek_update_declines_and_fails_as_numpy():
     for compiled in (False, True):
         with pytest.raises(np.linalg.LinAlgError, match="singular information factor"):
             rls_seek_update(np.zeros(3), R, Phi, Y, compiled=compiled)
+
+
+def test_a_factory_estimator_without_the_attribute_runs():
+    """``run_seeks(rls=factory)`` with an estimator that has no ``compiled`` attribute (and
+    cannot take one): the loop's choice is not forced on it."""
+    from adaptive_inverse.method.estimators import FastRLS
+    from adaptive_inverse.stw.plant import Plant
+    from adaptive_inverse.stw.seeks import SeekSettings, paper_variant, run_seeks
+
+    class Slotted:
+        __slots__ = ("inner",)
+
+        def __init__(self, *args, **kwargs):
+            self.inner = FastRLS(*args, **kwargs)
+
+        def __getattr__(self, name):
+            if name == "compiled":  # an estimator of one's own, without the attribute
+                raise AttributeError(name)
+            return getattr(self.inner, name)
+
+        def __setattr__(self, name, value):
+            if name != "inner":
+                raise AttributeError(name)
+            object.__setattr__(self, name, value)
+
+    s = SeekSettings(n_seeks=20)
+    variant = paper_variant("adaptive_lpf_reset")
+    want = run_seeks(Plant(), variant, s, seed=0, rls="fast")
+    got = run_seeks(Plant(), variant, s, seed=0, rls=Slotted)
+    assert np.array_equal(got.y, want.y)

@@ -673,7 +673,8 @@ def run_seeks(
     tracks = s.first_track + np.arange(S)
     gains = plant.seek_gain(tracks)
     command = SeekCommand(s, coefficients)
-    estimator.compiled = command.compiled  # the run's one choice (FastRLS's update reads it)
+    if hasattr(estimator, "compiled"):  # the run's one choice (FastRLS's update reads it)
+        estimator.compiled = command.compiled
     initial = fixed if supervisor is not None else estimator.model()
     command.invert(*initial)
     initial_inverse = command.inverse
