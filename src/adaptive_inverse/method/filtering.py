@@ -224,6 +224,7 @@ def step_contributions(
     ndarray, shape (D, K)
         Each filter's response to the command, ``lfilter(num, den, y_d)`` to round-off.
     """
+    compiled = wanted(compiled)  # one choice for both steps
     return step_responses(impulse_responses(num, den, K, compiled), steps, compiled)
 
 
