@@ -3,6 +3,7 @@
 #
 #   snakemake --cores all                 # everything
 #   snakemake --cores all --configfile .test/config/config.yaml   # small test study
+import os
 import sys
 from pathlib import Path
 
@@ -46,6 +47,7 @@ from adaptive_inverse.pipeline.validation import (  # noqa: E402
 )
 from adaptive_inverse.pipeline.scope import resolve  # noqa: E402
 from adaptive_inverse.config.defaults import canonical_order  # noqa: E402
+from adaptive_inverse.pipeline import warm  # noqa: E402
 
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 
@@ -58,7 +60,7 @@ report: "workflow/report/workflow.rst"
 
 # every problem at once, each named by its key with the allowed range; then defaults
 check_configfiles(workflow.configfiles)  # a key given twice, which YAML resolves silently
-check_environment()  # ADAPTIVE_INVERSE_COMPILED, which the jobs read
+check_environment()  # ADAPTIVE_INVERSE_COMPILED, which the jobs read; ADAPTIVE_INVERSE_WARM
 check_schema(config, SCHEMA)
 validate(config, str(SCHEMA), set_default=True)
 # the closed loop (plant.model_file), checked; its sample time bounds every frequency
@@ -79,6 +81,29 @@ if workflow.is_main_process:
     remember_truth_verdicts(Path(".snakemake") / "adaptive_inverse" / "truth_verdicts.json")
     check_consistency(config, LOOP)
     check_results(Path("results"))
+    # the warm worker (adaptive_inverse.pipeline.warm) is this run's own, started below
+    os.environ.pop(warm.ENV_ADDRESS, None)
+
+WARM_WORKER = {}
+
+
+# A local run's jobs fork from one warm worker that has imported what they import
+# (adaptive_inverse.pipeline.warm; ADAPTIVE_INVERSE_WARM=never turns it off); a cluster's
+# jobs run on their own nodes as before.  Each job gives the same bytes either way.
+onstart:
+    if workflow.local_exec and not workflow.touch:
+        WARM_WORKER["handle"] = warm.start(
+            ROOT / "workflow" / "scripts",
+            Path(".snakemake") / "adaptive_inverse" / "warm_worker.log",
+        )
+
+
+onsuccess:
+    warm.stop(WARM_WORKER.pop("handle", None))
+
+
+onerror:
+    warm.stop(WARM_WORKER.pop("handle", None))
 
 
 include: "workflow/rules/common.smk"

@@ -27,6 +27,12 @@ def _rule_scripts() -> dict[str, str]:
     return found
 
 
+#: Imported by every script but setting no output's content: the warm worker's client, which
+#: only moves the job into another process (the same bytes: tests/pipeline/test_warm.py), so
+#: a change to it reruns nothing.
+NOT_CONTENT = {"src/adaptive_inverse/pipeline/warm.py"}
+
+
 def _script_modules(script: str) -> set[str]:
     """The package files a script imports, by the scan ``src()`` uses."""
     package = ROOT / "src" / "adaptive_inverse"
@@ -63,7 +69,7 @@ def test_every_scripts_package_imports_are_its_rules_inputs(rule_inputs):
     for rule, script in scripts.items():
         if rule not in rule_inputs:
             continue  # not in the default DAG
-        lacking = _script_modules(script) - rule_inputs[rule]
+        lacking = _script_modules(script) - rule_inputs[rule] - NOT_CONTENT
         if lacking:
             missing[rule] = sorted(lacking)
     assert missing == {}

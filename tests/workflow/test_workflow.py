@@ -685,6 +685,16 @@ def _same_bytes(a: Path, b: Path, pattern: str):
     return names
 
 
+def test_the_study_s_jobs_ran_in_the_warm_worker(study):
+    # so the comparisons with the API (below) and with a deployed module hold for warm jobs
+    log = (study / ".snakemake" / "adaptive_inverse" / "warm_worker.log").read_text()
+    ran = re.findall(r"ran tmp\w+\.(\w+)\.py \(pid \d+\) in [\d.]+ s: exit (\d+)", log)
+    scripts = {name for name, _ in ran}
+    assert len(ran) > 50 and {rc for _, rc in ran} == {"0"}, log[-3000:]
+    assert {"identify", "fit_model", "seek_run", "seek_table", "paper"} <= scripts
+    assert "declined" not in log and "is gone" not in log  # stopped by the run's onsuccess
+
+
 def test_api_reproduces_the_pipeline_tables_to_the_last_digit(study, tmp_path, monkeypatch):
     from adaptive_inverse.pipeline.study import run_study
 

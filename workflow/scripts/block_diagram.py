@@ -1,5 +1,9 @@
 """Rule block_diagram: Fig. 1, Fig. 6 and Fig. 7 drawn from code, one job."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from adaptive_inverse.io import log_to
 from adaptive_inverse.plots import figures
 from adaptive_inverse.plots.figures import save_figure

@@ -1,5 +1,9 @@
 """Rule dsp: the adaptive inverse's cost per sample and per seek, and the precision table."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.io import load_json, load_model, log_to, save_csv

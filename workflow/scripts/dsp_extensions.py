@@ -1,6 +1,10 @@
 """Rule dsp_extensions: the final scheme, the fixed covariance and the on-line choice of d on
 the loop (Table D4), with their per-seek cycles on the reference DSP."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.io import load_json, load_model, log_to, save_csv

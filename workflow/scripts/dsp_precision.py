@@ -1,6 +1,10 @@
 """Rule dsp_precision: the RLS and the inverse's coefficients in float64, float32 and fixed
 point, every form, for one regressor unit."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.io import load_model, log_to, save_csv

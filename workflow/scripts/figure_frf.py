@@ -1,5 +1,9 @@
 """Rule figure_frf: Fig. 2."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from adaptive_inverse.io import FRF_MEMBERS, load_model, load_npz, log_to
 from adaptive_inverse.plots.figures import fig2_frf, save_figure
 from adaptive_inverse.stw.loop import load_closed_loop

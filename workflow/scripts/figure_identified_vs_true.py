@@ -1,5 +1,9 @@
 """Rule figure_identified_vs_true: Fig. S5, final RLS models vs the true closed loop."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import numpy as np
 
 from adaptive_inverse.config.variants import VARIANT_LABELS

@@ -1,5 +1,9 @@
 """Rule figure_magnitude_vs_track: Fig. 3."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from adaptive_inverse.io import FRF_MEMBERS, load_npz, log_to
 from adaptive_inverse.plots.figures import fig3_magnitude_vs_track, save_figure
 from adaptive_inverse.stw.identification import magnitude_vs_track

@@ -1,5 +1,9 @@
 """Rule fit_model: weighted least-squares fit of the closed-loop model (eq. 10), the main seed."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from adaptive_inverse.io import log_to
 from adaptive_inverse.pipeline.models import fit_model
 

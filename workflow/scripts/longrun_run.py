@@ -1,5 +1,9 @@
 """Rule longrun_run: one long run of an adaptive variant on the main noise seed."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import numpy as np
 
 from adaptive_inverse.io import load_model, log_to

@@ -1,5 +1,9 @@
 """Rule longrun_table: the long runs in blocks (table) and Fig. S6."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.io import load_model, log_to, save_csv

@@ -1,5 +1,9 @@
 """Rule loop_suite_loop: one loop of the suite built from its physical parameters."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from adaptive_inverse.io import log_to
 from adaptive_inverse.pipeline.loop_suite import SuiteLoop, build_loop, loop_structure
 from adaptive_inverse.stw.loop import write_closed_loop

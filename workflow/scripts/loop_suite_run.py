@@ -1,6 +1,10 @@
 """Rule loop_suite_run: every seed and variant of the suite on one loop at every prefilter
 corner, without and with the STW effects (one batch), one table per corner and STW setting."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.io import log_to, save_csv

@@ -1,5 +1,9 @@
 """Rule loop_suite: the suite's table, adaptive_safe's check against the fixed inverse, Fig. S10."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.io import log_to, save_csv

@@ -1,6 +1,10 @@
 """Rule mechanism: the pivot friction's two loops, noise-free fixed-inverse seeks (Fig. S1),
 seek 1 from the unity-gain start on four truths."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import numpy as np
 import pandas as pd
 

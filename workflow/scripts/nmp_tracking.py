@@ -1,5 +1,9 @@
 """Rule nmp_tracking: the adaptive estimates' NMP zeros, seek by seek (table, Fig. S8)."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.io import log_to, save_csv

@@ -1,5 +1,9 @@
 """Rule paper: execute paper/paper.md against results/ and render HTML + PDF."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from pathlib import Path
 
 from adaptive_inverse.io import log_to

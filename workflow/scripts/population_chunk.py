@@ -1,5 +1,9 @@
 """Rule population_chunk: one chunk of the population's drives run as one variant, batched."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import time
 
 from adaptive_inverse.io import load_model, log_to, save_npz

@@ -1,5 +1,9 @@
 """Rule population_table: the per-drive table, its summary over the drives and Fig. S9."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import numpy as np
 import pandas as pd
 

@@ -1,5 +1,9 @@
 """Rule seek_figure: settling time, trajectories or theta of one variant (Figs. 4, 5, 8-13)."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from adaptive_inverse.io import load_json, load_model, log_to
 from adaptive_inverse.plots import figures
 from adaptive_inverse.plots.figures import save_figure

@@ -6,6 +6,10 @@ adaptive_safe's fallback); the seeds run as one batch of drives
 (:func:`adaptive_inverse.stw.many.run_many`, each run as ``run_seeks`` gives it).
 """
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import numpy as np
 
 from adaptive_inverse.io import load_model, log_to

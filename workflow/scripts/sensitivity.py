@@ -1,5 +1,9 @@
 """Rule sensitivity: the paper's behaviours under each scenario, means over the seeds."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.config.params import SCENARIO_SECTIONS

@@ -1,5 +1,9 @@
 """Rule sensitivity_fits: identification and fit of every sensitivity scenario's plant."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from adaptive_inverse.io import log_to, save_json
 from adaptive_inverse.studies.fidelity import scenario_fit
 from adaptive_inverse.stw.plant import plant_from_config

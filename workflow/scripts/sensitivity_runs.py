@@ -1,6 +1,10 @@
 """Rule sensitivity_runs: one variant's seek runs under every sensitivity scenario, batched
 (:func:`adaptive_inverse.stw.many.run_many`)."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from adaptive_inverse.io import load_scenario_fits, log_to
 from adaptive_inverse.stw.many import RunSpec, run_many
 from adaptive_inverse.stw.run_config import run_setup_from_config

@@ -1,5 +1,9 @@
 """Rule settling_summary: the settling-time table of every variant, with the paper's values."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.io import load_model, log_to, save_csv

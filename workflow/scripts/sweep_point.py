@@ -1,6 +1,10 @@
 """Rule sweep_point: one value of one sweep, every variant that reads the key, every seed
 (one batch of drives: :func:`adaptive_inverse.stw.many.run_many`)."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 import pandas as pd
 
 from adaptive_inverse.io import load_model, log_to, save_csv

@@ -1,5 +1,9 @@
 """Rule sweep_table: a sweep's table and figure (start-up and steady state per variant)."""
 
+from adaptive_inverse.pipeline.warm import delegate
+
+delegate()  # in the warm worker, if the run started one: imports paid once per run
+
 from adaptive_inverse.io import log_to, save_csv
 from adaptive_inverse.plots.figures import fig_sweep, save_figure
 from adaptive_inverse.studies.sweeps import read_point, sweep_summary

@@ -50,6 +50,7 @@ __all__ = [
     "seek_update",
     "step_responses",
     "taylor_inverse",
+    "warm_up",
 ]
 
 #: CBLAS enumerations (cblas.h).
@@ -697,3 +698,27 @@ def seek_update(theta, R, Phi, Y, forgetting: float):
     status, info, new, T = _seek_update(theta, R, Phi, Y)
     q = theta.shape[0]
     return int(status), int(info), new, T[:q, :q]
+
+
+def warm_up() -> bool:
+    """Compile or load from the cache every kernel above for the argument types the seek
+    loop gives them, in this process (the warm worker does it once, so the jobs it forks
+    start with them loaded: :mod:`adaptive_inverse.pipeline.warm`).
+
+    Returns
+    -------
+    bool
+        :func:`available` (false: nothing to load, the callers run numpy).
+    """
+    if not available():
+        return False
+    num, den = np.array([[1.0, 0.5]]), np.array([[1.0, -0.5]])
+    h = impulse_responses(num, den, 8)
+    step_responses(h, [(0, 1.0), (3, -0.5)])
+    taylor_inverse([1.0, 0.5], [1.0, -0.5, 0.1], 2, 1e-6, 1e-9)
+    theta, Phi, Y = np.zeros(2), np.eye(2), np.ones(2)
+    square = np.eye(2)
+    strided = np.eye(3)[:2, :2]  # a factor an update left as a view (row stride q + 1)
+    for R in (square, strided):
+        seek_update(theta, R, Phi, Y, 1.0)
+    return True

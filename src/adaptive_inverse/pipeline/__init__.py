@@ -10,5 +10,7 @@ loop_suite  the study's seek runs on loops other than the one it was tuned on
 claims      every sentence of the paper that states a result, as a check
 report      the Snakemake report's table pages
 paper       the paper's build (jupytext -> typst -> PDF)
+warm        the warm worker: a local run's jobs forked from one process that has imported
+            what they import
 cli         the command line
 """

@@ -881,8 +881,9 @@ def check_configfiles(paths) -> None:
 
 
 def check_environment() -> None:
-    """Raise :class:`ConfigError` if an environment variable the jobs read has a value they
-    refuse (:data:`adaptive_inverse.method.compiled.ENV`), before any job starts.
+    """Raise :class:`ConfigError` if an environment variable the run reads has a value it
+    refuses (:data:`adaptive_inverse.method.compiled.ENV`, which the jobs read, and
+    :data:`adaptive_inverse.pipeline.warm.ENV_MODE`, the warm worker's), before any job starts.
 
     Raises
     ------
@@ -890,11 +891,13 @@ def check_environment() -> None:
         Naming the variable and its allowed values.
     """
     from ..method.compiled import wanted
+    from .warm import mode
 
-    try:
-        wanted()
-    except ValueError as exc:
-        raise ConfigError(f"invalid environment: {exc}") from None
+    for check in (wanted, mode):
+        try:
+            check()
+        except ValueError as exc:
+            raise ConfigError(f"invalid environment: {exc}") from None
 
 
 def check_schema(config: dict, schema_path) -> None:
