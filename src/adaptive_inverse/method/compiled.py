@@ -5,7 +5,8 @@ only the speed.  It is not free: a process pays numba's import and runtime start
 measured in a simulating job, whose own imports are already paid) the first time it runs one,
 which is more than one 1000-seek run of a single drive saves.  So, by default, they run in a
 process that already runs numba for something else (the fixed covariance's and the UD form's
-RLS, the DSP table's fixed-point words), and numpy runs elsewhere.
+RLS, the DSP table's fixed-point words, or every job of a local run, forked from the warm
+worker that has loaded them: :mod:`adaptive_inverse.pipeline.warm`), and numpy runs elsewhere.
 
 The environment variable :data:`ENV` sets it: ``auto`` (the default, as above), ``always``
 (a long interactive session, a benchmark of the compiled path) or ``never``.  A caller's

@@ -419,6 +419,7 @@ class Server:
             return
         t0 = time.monotonic()
         loaded = load_kernels()
+        _freeze()
         self._say(
             f"kernels compiled in {took:.1f} s, loaded in {time.monotonic() - t0:.2f} s: "
             + ("the jobs from now on run them" if loaded else "not usable here, jobs run numpy")
@@ -532,6 +533,16 @@ def preload(scripts_dir=None) -> list[str]:
         except Exception:  # noqa: BLE001 - the job imports it again and reports it
             pass
     return done
+
+
+def _freeze() -> None:
+    """Move every object the worker has into the collector's permanent generation
+    (``gc.freeze``): a job's collections then neither walk the modules it inherited (more
+    than a job of its own would import) nor write to their pages, which the fork shares."""
+    import gc
+
+    gc.collect()
+    gc.freeze()
 
 
 def kernels_wanted() -> bool:
@@ -665,6 +676,7 @@ def main(argv=None) -> int:
     server.bind()  # first: jobs that come during the imports wait for them
     t0 = time.monotonic()
     done = preload(args.scripts)
+    _freeze()
     server._say(f"imported {len(done)} modules in {time.monotonic() - t0:.2f} s; taking jobs")
     server.serve(kernels=not args.no_compiled and kernels_wanted())
     return 0
