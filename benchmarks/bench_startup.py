@@ -14,12 +14,16 @@ processes (best of ``--repeat``), one after the other on this machine:
   package imports it (:mod:`adaptive_inverse.method.libraries`, without SciPy's docstring
   rewriting): every job that identifies, fits or runs seeks; and, for comparison, with
   SciPy's own import;
-* FIG: SIM and ``matplotlib.pyplot``: a figure job.
+* FIG: SIM and ``matplotlib.pyplot``: a figure job;
+* WARM: a FIG job run through the warm worker of a local run
+  (:mod:`adaptive_inverse.pipeline.warm`, started here as the Snakefile starts it): its
+  process's preamble, the hand-over, the fork, the imports already done.
 
 Then the default study's jobs (``snakemake -n``) are counted by the most each pays
 (:data:`FIGURE_RULES` FIG, :data:`LIGHT_RULES` JOB, the others SIM) and the start-up floor of the
-clean run is their sum: job time that no engine change removes, only fewer jobs.
-Ends with the line ``startup_seconds BARE JOB SIM FIG FLOOR JOBS``.
+clean run is their sum: job time that no engine change removes, only fewer jobs; with the
+warm worker every job pays WARM instead.
+Ends with the line ``startup_seconds BARE JOB SIM FIG FLOOR JOBS WARM WARM_FLOOR``.
 """
 
 from __future__ import annotations
@@ -29,11 +33,15 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 import time
 from collections import Counter
 from pathlib import Path
 
 from record import record
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+from adaptive_inverse.pipeline import warm  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -50,15 +58,44 @@ KINDS = {
 SIM_PLAIN = f"{_JOB}, scipy.signal"
 
 
-def best(code: str, repeat: int) -> float:
-    """The shortest wall time of ``python -c code`` in a fresh process, over ``repeat`` runs."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+def best(code: str, repeat: int, env=None) -> float:
+    """The shortest wall time of ``python -c code`` in a fresh process, over ``repeat`` runs
+    (``code`` in a script file where ``env`` is given: the warm worker runs files)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), **(env or {})}
     t = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-c", code], check=True, env=env, cwd=ROOT)
-        t = min(t, time.perf_counter() - t0)
+    with tempfile.TemporaryDirectory() as tmp:
+        script = Path(tmp) / "job.py"
+        script.write_text(code.replace("; ", "\n") + "\n")
+        args = ["-c", code] if env.get(warm.ENV_ADDRESS) is None else [str(script)]
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, *args], check=True, env=env, cwd=ROOT)
+            t = min(t, time.perf_counter() - t0)
     return t
+
+
+#: A figure job as its script starts: the preamble, the hand-over to the worker, its imports.
+WARM_JOB = (
+    "import snakemake.script; from adaptive_inverse.pipeline.warm import delegate; delegate(); "
+    + KINDS["fig"].replace("import snakemake.script, ", "import ")
+)
+
+
+def warm_job(repeat: int) -> float:
+    """The shortest wall time of :data:`WARM_JOB` through a warm worker started here."""
+    os.environ["PYTHONPATH"] = str(ROOT / "src")  # as the Snakefile has it for its jobs
+    with tempfile.TemporaryDirectory() as tmp:
+        handle = warm.start(ROOT / "workflow" / "scripts", Path(tmp) / "worker.log")
+        if handle is None:
+            return float("nan")
+        try:
+            env = {**warm.JOB_THREADS, warm.ENV_ADDRESS: handle.address}
+            best(WARM_JOB, 1, env)  # waits for the worker's imports
+            t = best(WARM_JOB, repeat, env)
+            assert " ran job.py " in (Path(tmp) / "worker.log").read_text()
+            return t
+        finally:
+            warm.stop(handle)
 
 
 #: Rules that draw (a PNG among their outputs: pay FIG, and ``figure_*``); rules that neither
@@ -121,9 +158,11 @@ def main(argv=None) -> None:
     args = ap.parse_args(argv)
     times = {kind: best(code, args.repeat) for kind, code in KINDS.items()}
     sim_plain = best(SIM_PLAIN, args.repeat)
+    warm_s = warm_job(args.repeat)
     kinds = job_kinds()
     floor = sum(times[k] * n for k, n in kinds.items())
     jobs = sum(kinds.values())
+    warm_floor = warm_s * jobs
     for kind, code in KINDS.items():
         print(f"{kind:5s} {times[kind]:6.3f} s  ({code})")
     print(
@@ -134,7 +173,15 @@ def main(argv=None) -> None:
         f"default study: {jobs} jobs ({', '.join(f'{n} {k}' for k, n in sorted(kinds.items()))}): "
         f"start-up floor {floor:.0f} s of job time"
     )
-    print("startup_seconds " + " ".join(f"{times[k]:.3f}" for k in KINDS) + f" {floor:.1f} {jobs}")
+    print(
+        f"warm  {warm_s:6.3f} s  (a figure job through the warm worker): start-up floor "
+        f"{warm_floor:.0f} s of job time"
+    )
+    print(
+        "startup_seconds "
+        + " ".join(f"{times[k]:.3f}" for k in KINDS)
+        + f" {floor:.1f} {jobs} {warm_s:.3f} {warm_floor:.1f}"
+    )
     record(
         args.record,
         "bench_startup",
@@ -144,6 +191,8 @@ def main(argv=None) -> None:
             "sim_plain_s": round(sim_plain, 3),
             "floor_s": round(floor, 1),
             "jobs": jobs,
+            "warm_s": round(warm_s, 3),
+            "warm_floor_s": round(warm_floor, 1),
         },
         argv,
     )

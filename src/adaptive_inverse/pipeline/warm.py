@@ -506,7 +506,8 @@ def preload(scripts_dir=None) -> list[str]:
     scripts_dir : path, optional
         The rule scripts (``workflow/scripts``): every module a script imports at its top
         level is imported (a module that fails to import is skipped: the job will say why),
-        and the modules of Snakemake's script preamble.
+        with the modules of Snakemake's script preamble, every module of the package but
+        :data:`NUMBA_MODULES`, and the libraries it imports lazily (:data:`LAZY_LIBRARIES`).
 
     Returns
     -------
@@ -525,6 +526,16 @@ def preload(scripts_dir=None) -> list[str]:
                     names += [alias.name for alias in node.names]
                 elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
                     names.append(node.module)
+    # and every module of the package (the scripts' functions import some at their first
+    # call), but for numba's: they come with the kernels (:meth:`Server.serve`), so that no
+    # job starts numba before they are loaded
+    import pkgutil
+
+    import adaptive_inverse
+
+    for module in pkgutil.walk_packages(adaptive_inverse.__path__, "adaptive_inverse."):
+        if module.name not in NUMBA_MODULES and not module.name.endswith("__main__"):
+            names.append(module.name)
     done = []
     for name in dict.fromkeys(names):
         try:
@@ -532,7 +543,33 @@ def preload(scripts_dir=None) -> list[str]:
             done.append(name)
         except Exception:  # noqa: BLE001 - the job imports it again and reports it
             pass
+    # the SciPy and python-control modules the package imports at a function's first call
+    from ..method import libraries
+
+    for name, load in LAZY_LIBRARIES.items():
+        try:
+            load(libraries)
+            done.append(name)
+        except Exception:  # noqa: BLE001 - as above
+            pass
     return done
+
+
+#: The package's modules that import numba (loaded with the kernels, not before).
+NUMBA_MODULES = {
+    "adaptive_inverse.method.blas_kernels",
+    "adaptive_inverse.method.fixed_point_compiled",
+    "adaptive_inverse.method.rls_compiled",
+}
+#: What the package imports lazily, through :mod:`adaptive_inverse.method.libraries`.
+LAZY_LIBRARIES = {
+    "scipy.signal": lambda lib: lib.scipy_signal(),
+    "scipy.signal._sigtools": lambda lib: lib._linear_filter(),
+    "scipy.linalg": lambda lib: lib.scipy_module("linalg"),
+    "scipy.linalg.lapack": lambda lib: lib.scipy_module("linalg.lapack"),
+    "scipy.optimize": lambda lib: lib.scipy_module("optimize"),
+    "control": lambda lib: lib.python_control(),
+}
 
 
 def _freeze() -> None:
@@ -564,7 +601,7 @@ def load_kernels() -> bool:
     bool
         Whether they run here (false: numba's libraries were not found; numpy runs).
     """
-    from ..method import blas_kernels
+    from ..method import blas_kernels, fixed_point_compiled, rls_compiled  # noqa: F401
 
     return blas_kernels.warm_up()
 
