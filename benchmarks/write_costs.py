@@ -59,7 +59,8 @@ ROWS = [
     (
         "bench_startup",
         "startup",
-        "one job's start-up: every job / simulating / drawing (s); the study's floor",
+        "one job's start-up in its own process: every job / simulating / drawing (s); the "
+        "study's floor; through the warm worker",
         None,
     ),
     (
@@ -109,9 +110,15 @@ def _figure(name: str, v: dict) -> tuple[str, float | None]:
         s, m = v["batch45_single_s"], v["batch45_many_s"]
         return f"{s:.2f} / {m:.2f} ({s / m:.1f}x)", None
     if name == "startup":
+        warm = (
+            f"; a drawing job through the warm worker {v['warm_s']:.2f} s: "
+            f"{v['warm_floor_s']:.0f} s"
+            if "warm_s" in v
+            else ""
+        )
         return (
             f"{v['job_s']:.2f} / {v['sim_s']:.2f} / {v['fig_s']:.2f} s; {v['jobs']} jobs: "
-            f"{v['floor_s']:.0f} s of job time",
+            f"{v['floor_s']:.0f} s of job time{warm}",
             None,
         )
     if name == "roundoff":
