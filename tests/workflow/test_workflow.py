@@ -688,6 +688,7 @@ def _same_bytes(a: Path, b: Path, pattern: str):
 def test_the_study_s_jobs_ran_in_the_warm_worker(study):
     # so the comparisons with the API (below) and with a deployed module hold for warm jobs
     log = (study / ".snakemake" / "adaptive_inverse" / "warm_worker.log").read_text()
+    log = log.split("; taking jobs\n")[1]  # the study's own run (later tests' runs follow)
     ran = re.findall(r"ran tmp\w+\.(\w+)\.py \(pid \d+\) in [\d.]+ s: exit (\d+)", log)
     scripts = {name for name, _ in ran}
     assert len(ran) > 50 and {rc for _, rc in ran} == {"0"}, log[-3000:]

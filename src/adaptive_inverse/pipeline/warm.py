@@ -630,7 +630,7 @@ def start(scripts_dir, log_path, python: str | None = None) -> Handle | None:
     scripts_dir : path
         The rule scripts, whose imports the worker preloads.
     log_path : path
-        The worker's log (one line per job).
+        The worker's log (one line per job; each run's lines appended).
     python : str, optional
         Its interpreter (default: this one, the jobs' too).
 
@@ -649,7 +649,7 @@ def start(scripts_dir, log_path, python: str | None = None) -> Handle | None:
     env = dict(os.environ, **JOB_THREADS)
     env[ENV_ADDRESS] = address
     os.makedirs(os.path.dirname(os.path.abspath(log_path)), exist_ok=True)
-    with open(log_path, "w") as log:
+    with open(log_path, "a") as log:  # one section per run, each from its "imported" line
         process = subprocess.Popen(
             [python or sys.executable, "-m", __name__, "--scripts", str(scripts_dir)]
             + ["--parent", str(os.getpid())],
