@@ -230,3 +230,21 @@ def test_preload_imports_what_the_rule_scripts_import():
     done = warm.preload(ROOT / "workflow" / "scripts")
     assert {"adaptive_inverse.stw.many", "pandas", "snakemake.script"} <= set(done)
     assert all(name in sys.modules for name in done)
+
+
+def test_a_malformed_request_is_refused_and_the_worker_goes_on(worker, tmp_path):
+    import socket
+
+    address, log = worker
+    name, _, token = address.partition(" ")
+    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as sock:
+        sock.connect("\0" + name)
+        warm._send(sock, {"token": token}, fds=(1,))  # one stream, not three
+        assert sock.recv(100) == b""  # closed without a job
+    for _ in range(100):
+        if "a request failed" in log.read_text():
+            break
+        time.sleep(0.05)
+    assert "1 standard streams received, not 3" in log.read_text()
+    proc, seen = _run(tmp_path, address)
+    assert proc.returncode == 0 and seen["in_worker"] is True

@@ -18,12 +18,31 @@ from __future__ import annotations
 import os
 import sys
 
-__all__ = ["ENV", "CHOICES", "wanted"]
+__all__ = ["ENV", "CHOICES", "choice", "wanted"]
 
 #: The environment variable that sets where the compiled kernels run.
 ENV = "ADAPTIVE_INVERSE_COMPILED"
 #: Its allowed values.
 CHOICES = ("auto", "always", "never")
+
+
+def choice() -> str:
+    """The process's choice from :data:`ENV`.
+
+    Returns
+    -------
+    str
+        One of :data:`CHOICES` (``auto`` where :data:`ENV` is unset or empty).
+
+    Raises
+    ------
+    ValueError
+        If :data:`ENV` has a value other than :data:`CHOICES`.
+    """
+    value = os.environ.get(ENV, "auto").strip().lower() or "auto"
+    if value not in CHOICES:
+        raise ValueError(f"{ENV}={os.environ[ENV]!r}: allowed values are {', '.join(CHOICES)}")
+    return value
 
 
 def wanted(compiled: bool | None = None) -> bool:
@@ -47,9 +66,7 @@ def wanted(compiled: bool | None = None) -> bool:
     """
     if compiled is not None:
         return bool(compiled)
-    choice = os.environ.get(ENV, "auto").strip().lower() or "auto"
-    if choice not in CHOICES:
-        raise ValueError(f"{ENV}={os.environ[ENV]!r}: allowed values are {', '.join(CHOICES)}")
-    if choice == "auto":
+    value = choice()
+    if value == "auto":
         return "numba" in sys.modules
-    return choice == "always"
+    return value == "always"

@@ -67,13 +67,16 @@ ENV_ADDRESS = "ADAPTIVE_INVERSE_WARM_ADDRESS"
 #: Variables that libraries read when they are imported (thread pools, hash seed, import
 #: path, plotting back-end): a job whose value differs from the worker's runs in its own
 #: process.  Any ``NUMBA_*`` variable counts too.
-IMPORT_TIME = (
+#: The thread counts Snakemake sets for a job from its rule's ``threads:``.
+THREAD_VARIABLES = (
     "OMP_NUM_THREADS",
     "GOTO_NUM_THREADS",
     "OPENBLAS_NUM_THREADS",
     "MKL_NUM_THREADS",
     "VECLIB_MAXIMUM_THREADS",
     "NUMEXPR_NUM_THREADS",
+)
+IMPORT_TIME = THREAD_VARIABLES + (
     "PYTHONPATH",
     "PYTHONHOME",
     "PYTHONHASHSEED",
@@ -82,7 +85,7 @@ IMPORT_TIME = (
     "MPLCONFIGDIR",
 )
 #: The jobs' thread variables as Snakemake sets them for a rule without ``threads:``.
-JOB_THREADS = {name: "1" for name in IMPORT_TIME[:6]}
+JOB_THREADS = {name: "1" for name in THREAD_VARIABLES}
 
 #: Most jobs the worker runs at once (more than any local run's ``--cores``; the rest are
 #: declined and run in their own processes).
@@ -203,6 +206,15 @@ def delegate() -> None:
 # -- the worker ------------------------------------------------------------------------------
 
 
+def _kill_and_reap(pid: int) -> None:
+    """SIGKILL a child of this process and wait for it (gone already: nothing)."""
+    try:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+    except (ProcessLookupError, ChildProcessError):
+        pass
+
+
 def _exit_status(status: int) -> int:
     """A child's wait status as a shell gives it: its code, or 128 + the signal."""
     code = os.waitstatus_to_exitcode(status)
@@ -276,17 +288,20 @@ class Server:
                     if key.data is None:
                         self._accept()
                     elif key.data == "wakeup":
-                        while True:
-                            try:
-                                if not os.read(self.wakeup[0], 512):
-                                    break
-                            except BlockingIOError:
-                                break
+                        self._drain_wakeup()
                     else:
                         self._client_event(key.data)
                 self._reap()
         finally:
             self._shutdown()
+
+    def _drain_wakeup(self) -> None:
+        """Empty the wakeup pipe (its bytes only woke the selector; :meth:`_reap` follows)."""
+        try:
+            while os.read(self.wakeup[0], 512):
+                pass
+        except BlockingIOError:
+            pass
 
     def _on_term(self, signum, frame) -> None:
         self.stopping = True
@@ -317,6 +332,15 @@ class Server:
     @staticmethod
     def _read_request(conn: socket.socket):
         data, fds, _, _ = socket.recv_fds(conn, 1 << 16, 3)
+        try:
+            return Server._parse_request(conn, data, fds), fds
+        except BaseException:
+            for fd in fds:  # the caller has not got them: closed here
+                os.close(fd)
+            raise
+
+    @staticmethod
+    def _parse_request(conn: socket.socket, data: bytes, fds: list) -> dict:
         if len(data) < _HEADER.size:
             raise ValueError("short request")
         (length,) = _HEADER.unpack(data[: _HEADER.size])
@@ -328,7 +352,7 @@ class Server:
             body += chunk
         if len(fds) != 3:
             raise ValueError(f"{len(fds)} standard streams received, not 3")
-        return json.loads(body), fds
+        return json.loads(body)
 
     def _refusal(self, conn: socket.socket, request: dict) -> str:
         """Why this request is not run here ('' if it is)."""
@@ -427,19 +451,11 @@ class Server:
 
     def _shutdown(self) -> None:
         for pid, (conn, _, _) in list(self.jobs.items()):
-            try:
-                os.kill(pid, signal.SIGKILL)
-                os.waitpid(pid, 0)
-            except (ProcessLookupError, ChildProcessError):
-                pass
+            _kill_and_reap(pid)
             conn.close()
         self.jobs.clear()
         if self.compiler is not None:
-            try:
-                os.kill(self.compiler, signal.SIGKILL)
-                os.waitpid(self.compiler, 0)
-            except (ProcessLookupError, ChildProcessError):
-                pass
+            _kill_and_reap(self.compiler)
             self.compiler = None
         if self.selector is not None:
             self.selector.close()
@@ -587,10 +603,9 @@ def kernels_wanted() -> bool:
     ``never`` and numba is installed."""
     import importlib.util
 
-    from ..method.compiled import ENV as COMPILED_ENV
+    from ..method.compiled import choice
 
-    choice = os.environ.get(COMPILED_ENV, "auto").strip().lower()
-    return choice != "never" and importlib.util.find_spec("numba") is not None
+    return choice() != "never" and importlib.util.find_spec("numba") is not None
 
 
 def load_kernels() -> bool:
